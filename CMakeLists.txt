@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(kerb VERSION 0.1.0 LANGUAGES C
+        DESCRIPTION "Car physics for top-down racing games")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" KERB_IS_TOP_LEVEL)
+
+option(KERB_BUILD_TESTS "Build kerb's tests" ${KERB_IS_TOP_LEVEL})
+option(KERB_BUILD_DEMO "Build kerb-replay and the examples" ${KERB_IS_TOP_LEVEL})
+option(KERB_BUILD_IO "Build kerb_io (car files, input scripts, tracks; needs inih)" ON)
+option(KERB_BUILD_BOX2D "Build the Box2D adapter kerb_box2d (needs Box2D 2.4)" ON)
+option(KERB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(KERB_INSTALL "Generate kerb's install rules" ${KERB_IS_TOP_LEVEL})
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_C_VISIBILITY_PRESET hidden)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+
+# Warnings and determinism flags for kerb's own targets (never forced on users).
+add_library(kerb_build_flags INTERFACE)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(kerb_build_flags INTERFACE
+    -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    # Bit-identical results across builds: no fused multiply-add contraction.
+    -ffp-contract=off
+    $<$<BOOL:${KERB_WARNINGS_AS_ERRORS}>:-Werror>)
+endif()
+
+add_subdirectory(src)
+
+if(KERB_BUILD_IO AND EXISTS ${PROJECT_SOURCE_DIR}/src/io/CMakeLists.txt)
+  add_subdirectory(src/io)
+endif()
+if(KERB_BUILD_BOX2D AND EXISTS ${PROJECT_SOURCE_DIR}/src/box2d/CMakeLists.txt)
+  add_subdirectory(src/box2d)
+endif()
+if(KERB_BUILD_DEMO AND EXISTS ${PROJECT_SOURCE_DIR}/demo/CMakeLists.txt)
+  add_subdirectory(demo)
+endif()
+
+if(KERB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(KERB_INSTALL)
+  install(EXPORT kerbTargets NAMESPACE kerb:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerb)
+  configure_package_config_file(cmake/kerbConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/kerbConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerb)
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/kerbConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/kerbConfig.cmake ${PROJECT_BINARY_DIR}/kerbConfigVersion.cmake
+    DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerb)
+  configure_file(cmake/kerb.pc.in ${PROJECT_BINARY_DIR}/kerb.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/kerb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endif()

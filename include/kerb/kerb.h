@@ -1,0 +1,576 @@
+/*
+ * kerb - car physics for top-down racing games.
+ *
+ * This header is the manual. Read it top to bottom.
+ *
+ * Conventions (once, for the whole library):
+ *   - SI units everywhere: metres, kilograms, seconds, newtons, radians,
+ *     newton-metres. Engine speed is the one exception: rpm (revolutions per
+ *     minute), because every torque curve in the world is published in rpm.
+ *   - World axes: x right, y up. Heading 0 points along +x; positive angles
+ *     and yaw rates turn counter-clockwise.
+ *   - Car axes: x forward, y to the left. Positive steer turns left.
+ *   - Wheels are indexed KERB_WHEEL_FRONT_LEFT, _FRONT_RIGHT, _REAR_LEFT,
+ *     _REAR_RIGHT.
+ *
+ * Shape of the API:
+ *   1. Fill a kerb_car_def (start from kerb_default_car_def() or a preset such
+ *      as kerb_corvette_c5_def()), change what you need.
+ *   2. kerb_car_model_init() validates it into an immutable kerb_car_model
+ *      that any number of cars share.
+ *   3. kerb_car_init() places a car (caller-owned storage, no allocation).
+ *   4. Every fixed step: kerb_car_step() with a kerb_car_input, or, when a
+ *      physics engine owns the rigid body, kerb_car_compute_forces() and apply
+ *      the forces yourself (see kerb_box2d.h).
+ *
+ * Nothing here allocates, holds globals or starts threads. Functions that can
+ * fail return a kerb_result and leave their outputs and the car untouched on
+ * failure.
+ */
+#ifndef KERB_KERB_H
+#define KERB_KERB_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "kerb/kerb_export.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ------------------------------------------------------------------------ */
+/* Version                                                                  */
+/* ------------------------------------------------------------------------ */
+
+#define KERB_VERSION_MAJOR 0
+#define KERB_VERSION_MINOR 1
+#define KERB_VERSION_PATCH 0
+
+/** Library version as "major.minor.patch". */
+KERB_API const char *kerb_version_string(void);
+
+/* ------------------------------------------------------------------------ */
+/* Results and errors                                                       */
+/* ------------------------------------------------------------------------ */
+
+typedef enum kerb_result {
+    KERB_OK = 0,
+    KERB_ERROR_NULL_ARGUMENT,  /**< a required pointer was NULL */
+    KERB_ERROR_INVALID_DEF,    /**< a car def field is out of range or NaN */
+    KERB_ERROR_INVALID_INPUT,  /**< a control input is NaN or infinite */
+    KERB_ERROR_INVALID_DT,     /**< time step not finite, <= 0, or > KERB_MAX_DT */
+    KERB_ERROR_INVALID_STATE,  /**< a body state holds NaN or infinity */
+    KERB_ERROR_UNINITIALIZED   /**< a model or car that was never initialised */
+} kerb_result;
+
+/** A short English name of a result, e.g. "invalid time step". Never NULL. */
+KERB_API const char *kerb_result_string(kerb_result result);
+
+/** What validation found wrong: the field's name (as in the def struct,
+ *  e.g. "engine.torque_curve_nm[3]") and why. */
+typedef struct kerb_error {
+    kerb_result result;
+    char field[64];
+    char message[160];
+} kerb_error;
+
+/** Largest accepted time step for one kerb_car_step() call (s). Larger steps
+ *  are refused rather than silently clamped: a game that stalls should use
+ *  kerb_stepper (kerb_loop.h), which caps the catch-up. */
+#define KERB_MAX_DT 0.25
+
+/* ------------------------------------------------------------------------ */
+/* Small math                                                               */
+/* ------------------------------------------------------------------------ */
+
+/** A 2D vector (m, m/s or N depending on use). */
+typedef struct kerb_vec2 {
+    double x, y;
+} kerb_vec2;
+
+/** Standard gravity used by the presets (m/s^2). */
+#define KERB_STANDARD_GRAVITY 9.80665
+
+/* ------------------------------------------------------------------------ */
+/* Car definition                                                           */
+/* ------------------------------------------------------------------------ */
+
+#define KERB_MAX_TORQUE_POINTS 32
+#define KERB_MAX_GEARS 10
+#define KERB_WHEEL_COUNT 4
+
+enum {
+    KERB_WHEEL_FRONT_LEFT = 0,
+    KERB_WHEEL_FRONT_RIGHT = 1,
+    KERB_WHEEL_REAR_LEFT = 2,
+    KERB_WHEEL_REAR_RIGHT = 3
+};
+
+/** Engine (seed 1.1, 2.1). */
+typedef struct kerb_engine_def {
+    /** Full-throttle torque curve: engine speeds (rpm), strictly increasing. */
+    double torque_curve_rpm[KERB_MAX_TORQUE_POINTS];
+    /** Full-throttle torque at each of those speeds (N*m, >= 0). */
+    double torque_curve_nm[KERB_MAX_TORQUE_POINTS];
+    /** Number of points used in the curve (1..KERB_MAX_TORQUE_POINTS). */
+    int torque_point_count;
+    /** Idle speed (rpm): the engine never turns slower; below it the clutch slips. */
+    double idle_rpm;
+    /** Rev limiter (rpm): drive torque fades to zero over the last
+     *  limiter_band_rpm below it. */
+    double limiter_rpm;
+    /** Width of the limiter's torque fade (rpm, > 0). */
+    double limiter_band_rpm;
+    /** Engine-braking torque with the throttle closed at limiter_rpm (N*m, >= 0);
+     *  it falls linearly to zero at idle. */
+    double engine_braking_nm;
+    /** Rotating inertia of engine and flywheel (kg*m^2, > 0). In gear it adds
+     *  inertia * (gear * final drive)^2 to the driven wheels. */
+    double inertia;
+    /** Engine speed the slipping clutch holds at full throttle when launching
+     *  (rpm, between idle and limiter). */
+    double launch_rpm;
+} kerb_engine_def;
+
+/** Gearbox, final drive and clutch (seed 1.1). */
+typedef struct kerb_gearbox_def {
+    /** Forward ratios, first gear first (each > 0). */
+    double gear_ratios[KERB_MAX_GEARS];
+    /** Number of forward gears (1..KERB_MAX_GEARS). */
+    int gear_count;
+    /** Reverse ratio (> 0; the sign is applied by the gearbox). */
+    double reverse_ratio;
+    /** Differential (final drive) ratio (> 0). */
+    double final_drive_ratio;
+    /** Share of engine torque reaching the wheels (0 < n <= 1). */
+    double efficiency;
+    /** Time a gear change takes; no torque flows meanwhile (s, >= 0). */
+    double shift_time;
+    /** Automatic: shift up above this engine speed (rpm). */
+    double upshift_rpm;
+    /** Automatic: shift down below this engine speed (rpm). A downshift is
+     *  only taken if the lower gear's speed stays below upshift_rpm minus
+     *  auto_hysteresis_rpm, so the box never hunts. */
+    double downshift_rpm;
+    /** Automatic: margin that separates downshift and upshift points (rpm, >= 0). */
+    double auto_hysteresis_rpm;
+} kerb_gearbox_def;
+
+/** Which wheels the engine drives. */
+typedef enum kerb_drive_layout {
+    KERB_DRIVE_REAR = 0,
+    KERB_DRIVE_FRONT = 1,
+    KERB_DRIVE_ALL = 2
+} kerb_drive_layout;
+
+/** How a driven axle shares torque between its two wheels. */
+typedef enum kerb_differential_type {
+    KERB_DIFF_OPEN = 0,         /**< equal torque; one spinning wheel limits both */
+    KERB_DIFF_LOCKED = 1,       /**< both wheels turn together */
+    KERB_DIFF_LIMITED_SLIP = 2  /**< locks up to lsd_max_torque_nm of transfer */
+} kerb_differential_type;
+
+/** Driveline layout. */
+typedef struct kerb_driveline_def {
+    kerb_drive_layout layout;
+    kerb_differential_type differential;
+    /** Limited slip: largest torque moved from the faster to the slower wheel (N*m, >= 0). */
+    double lsd_max_torque_nm;
+    /** All-wheel drive: share of torque sent to the front axle (0..1). */
+    double awd_front_share;
+} kerb_driveline_def;
+
+/** Which formula gives tyre force from slip. */
+typedef enum kerb_tyre_model {
+    /** The seed's curve: rises to a peak at peak_slip_ratio / peak_slip_angle,
+     *  then falls to slide_friction_ratio of the peak. */
+    KERB_TYRE_SIMPLE = 0,
+    /** Pacejka's magic formula D*sin(C*atan(B*x - E*(B*x - atan(B*x)))). */
+    KERB_TYRE_PACEJKA = 1
+} kerb_tyre_model;
+
+/** Pacejka coefficients for one direction (dimensionless; B per unit slip
+ *  ratio or per radian of slip angle). D is friction * load. */
+typedef struct kerb_pacejka_coefficients {
+    double b, c, e;
+} kerb_pacejka_coefficients;
+
+/** One axle's tyres (seed 2.2, 2.5). */
+typedef struct kerb_tyre_def {
+    kerb_tyre_model model;
+    /** Peak friction coefficient on the reference surface (> 0). */
+    double friction;
+    /** Simple curve: slip ratio of peak traction (> 0, about 0.06). */
+    double peak_slip_ratio;
+    /** Simple curve: slip angle of peak cornering force (rad, > 0, about 3 deg). */
+    double peak_slip_angle;
+    /** Simple curve: force when fully sliding as a share of the peak (0..1). */
+    double slide_friction_ratio;
+    /** Pacejka, longitudinal (slip ratio). */
+    kerb_pacejka_coefficients pacejka_longitudinal;
+    /** Pacejka, lateral (slip angle in radians). */
+    kerb_pacejka_coefficients pacejka_lateral;
+    /** Load sensitivity: friction falls by this share per nominal load of
+     *  extra load (0 = none, typical 0.1). */
+    double load_sensitivity;
+    /** Load at which friction is exactly `friction` (N, > 0). */
+    double nominal_load;
+    /** Rolling radius (m, > 0). */
+    double radius;
+    /** Inertia of one wheel with tyre, hub and brake disc (kg*m^2, > 0). */
+    double wheel_inertia;
+} kerb_tyre_def;
+
+/** Brakes (seed 1.8). */
+typedef struct kerb_brakes_def {
+    /** Brake torque of all four wheels together at full pedal (N*m, >= 0). */
+    double max_torque_nm;
+    /** Share of brake torque on the front axle (0..1). */
+    double front_bias;
+    /** Handbrake torque on each rear wheel at full lever (N*m, >= 0). */
+    double handbrake_torque_nm;
+} kerb_brakes_def;
+
+/** Steering (seed 2.4). */
+typedef struct kerb_steering_def {
+    /** Road-wheel angle at full lock, at standstill (rad, 0 < lock < pi/2). */
+    double max_angle;
+    /** Fastest change of road-wheel angle (rad/s, > 0). */
+    double rate;
+    /** Speed-sensitive lock: lock = max_angle / (1 + speed_sensitivity * speed)
+     *  (s/m, >= 0; 0 = off). */
+    double speed_sensitivity;
+    /** Ackermann geometry on the front wheels: 0 = parallel, 1 = full. */
+    double ackermann;
+} kerb_steering_def;
+
+/** The body (seed 1.5, 1.9, 2.5). */
+typedef struct kerb_body_def {
+    /** Mass with driver and fuel (kg, > 0). */
+    double mass;
+    /** Yaw moment of inertia about the centre of mass (kg*m^2, > 0). */
+    double yaw_inertia;
+    /** Distance from the centre of mass forward to the front axle (m, > 0). */
+    double cg_to_front_axle;
+    /** Distance from the centre of mass back to the rear axle (m, > 0). */
+    double cg_to_rear_axle;
+    /** Height of the centre of mass above the ground (m, >= 0). */
+    double cg_height;
+    /** Front and rear track widths (m, > 0). */
+    double track_front, track_rear;
+    /** Share of the lateral load transfer taken by the front axle (0..1);
+     *  more front share makes a car understeer. */
+    double roll_stiffness_front_share;
+    /** Overall length and width, for the collision box (m, > 0). */
+    double length, width;
+    /** Time constant of the load transfer (suspension pitch and roll) (s, > 0). */
+    double load_transfer_time;
+    /** Gravity (m/s^2, > 0). */
+    double gravity;
+} kerb_body_def;
+
+/** Resistance (seed 1.2, 1.3). */
+typedef struct kerb_resistance_def {
+    /** Drag coefficient Cd (>= 0). */
+    double drag_coefficient;
+    /** Frontal area A (m^2, >= 0). */
+    double frontal_area;
+    /** Air density rho (kg/m^3, >= 0). */
+    double air_density;
+    /** Rolling resistance C_rr in F = -C_rr * v (N per m/s, >= 0). */
+    double rolling_resistance;
+} kerb_resistance_def;
+
+/** Assists: the seed's "difficulty through physics". Each is 0 (off) to 1 (full). */
+typedef struct kerb_assists_def {
+    /** Anti-lock brakes: releases a wheel's brake past peak slip. */
+    double abs;
+    /** Traction control: cuts drive torque past peak slip. */
+    double traction_control;
+    /** Stability assist: damps yaw rate that departs from the steered path. */
+    double stability;
+    /** Multiplies every tyre's friction (> 0; 1 = as defined). */
+    double grip_multiplier;
+} kerb_assists_def;
+
+/** Everything that defines a car. Start from kerb_default_car_def(). */
+typedef struct kerb_car_def {
+    kerb_body_def body;
+    kerb_resistance_def resistance;
+    kerb_engine_def engine;
+    kerb_gearbox_def gearbox;
+    kerb_driveline_def driveline;
+    kerb_tyre_def front_tyre, rear_tyre;
+    kerb_brakes_def brakes;
+    kerb_steering_def steering;
+    kerb_assists_def assists;
+    /** Longest internal step (s, > 0): kerb_car_step() splits a longer dt into
+     *  equal sub-steps no longer than this. */
+    double max_substep;
+} kerb_car_def;
+
+/** A complete, valid def: the seed's Corvette C5. */
+KERB_API kerb_car_def kerb_default_car_def(void);
+
+/** The seed's Chevrolet Corvette C5 (LS1, 6-speed manual): seed gear table
+ *  and differential, published torque figures, mass with driver. */
+KERB_API kerb_car_def kerb_corvette_c5_def(void);
+
+/** Checks every field. On failure fills *error (may be NULL) with the first
+ *  bad field and returns KERB_ERROR_INVALID_DEF. */
+KERB_API kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error);
+
+/* ------------------------------------------------------------------------ */
+/* Model: a validated def plus derived constants, shared by many cars       */
+/* ------------------------------------------------------------------------ */
+
+/** Immutable after kerb_car_model_init(). Treat the fields as read-only. */
+typedef struct kerb_car_model {
+    kerb_car_def def;
+    /** 0.5 * Cd * A * rho (kg/m). */
+    double drag_constant;
+    /** Static load on the front and rear axle (N). */
+    double static_axle_load_front, static_axle_load_rear;
+    /** Wheelbase (m). */
+    double wheelbase;
+    /** Peak slip of each axle's pure curves (slip ratio, and slip angle in rad). */
+    double peak_slip_ratio[2], peak_slip_angle[2];
+    /** Driven axles: torque share of front [0] and rear [1]. */
+    double axle_drive_share[2];
+    uint32_t magic; /**< set by kerb_car_model_init() */
+} kerb_car_model;
+
+/** Validates *def and builds *model. On failure *model is left untouched. */
+KERB_API kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def,
+                                         kerb_error *error);
+
+/* ------------------------------------------------------------------------ */
+/* Input                                                                    */
+/* ------------------------------------------------------------------------ */
+
+/** Gear request meaning "automatic gearbox". */
+#define KERB_GEAR_AUTOMATIC 127
+/** Gear numbers: -1 reverse, 0 neutral, 1..gear_count forward. */
+#define KERB_GEAR_REVERSE (-1)
+#define KERB_GEAR_NEUTRAL 0
+
+/** The driver's controls for one step. Values outside their range are
+ *  clamped; NaN or infinity is an error. */
+typedef struct kerb_car_input {
+    double throttle;  /**< 0..1 */
+    double brake;     /**< 0..1 */
+    double steer;     /**< -1..1, positive turns left */
+    double handbrake; /**< 0..1 */
+    /** Requested gear (-1..gear_count) or KERB_GEAR_AUTOMATIC. A change starts
+     *  a shift that takes gearbox.shift_time. Out-of-range gears are clamped. */
+    int gear;
+} kerb_car_input;
+
+/** No throttle, no brake, straight, automatic gearbox. */
+KERB_API kerb_car_input kerb_default_input(void);
+
+/* ------------------------------------------------------------------------ */
+/* Car state                                                                */
+/* ------------------------------------------------------------------------ */
+
+/** Rigid-body state in the plane. */
+typedef struct kerb_body_state {
+    kerb_vec2 position; /**< centre of mass, world (m) */
+    double heading;     /**< angle of the car's x axis from world +x (rad) */
+    kerb_vec2 velocity; /**< of the centre of mass, world (m/s) */
+    double yaw_rate;    /**< (rad/s), counter-clockwise positive */
+} kerb_body_state;
+
+/** What one wheel did during the last step (telemetry). */
+typedef struct kerb_wheel_state {
+    double spin;          /**< angular velocity (rad/s), positive rolls forward */
+    double rotation;      /**< accumulated rotation angle, wrapped to [0, 2pi) (rad), for drawing */
+    double steer_angle;   /**< road-wheel angle (rad), positive left */
+    double load;          /**< vertical load (N) */
+    double slip_ratio;    /**< (w*R - v_long) / |v_long| (seed 2.2), bounded at standstill */
+    double slip_angle;    /**< atan(v_lat / |v_long|) (rad) */
+    double force_long;    /**< tyre force along the wheel (N) */
+    double force_lat;     /**< tyre force across the wheel, positive left (N) */
+    double drive_torque;  /**< from the engine (N*m) */
+    double brake_torque;  /**< applied by brake and handbrake (N*m, >= 0) */
+    double surface_grip;  /**< grip factor of the surface under it (1 = asphalt) */
+    double surface_rolling; /**< rolling-resistance factor of the surface under it */
+    int locked;           /**< the brake held the wheel still */
+} kerb_wheel_state;
+
+/** One car. Caller-owned; initialise with kerb_car_init(). */
+typedef struct kerb_car {
+    const kerb_car_model *model;
+    kerb_body_state body;
+    kerb_wheel_state wheels[KERB_WHEEL_COUNT];
+    double engine_rpm;      /**< engine speed (rpm) */
+    double engine_torque;   /**< net engine torque last step (N*m) */
+    double clutch_slip;     /**< 1 = clutch fully slipping, 0 = locked */
+    int gear;               /**< current gear: -1, 0, 1..gear_count */
+    int target_gear;        /**< gear being shifted into */
+    double shift_timer;     /**< time left in the current shift (s) */
+    double steer_angle;     /**< steering's road-wheel angle (rad), before Ackermann */
+    kerb_vec2 acceleration_local; /**< filtered body acceleration, car axes (m/s^2) */
+    double time;            /**< simulated time (s) */
+    uint32_t magic;         /**< set by kerb_car_init() */
+} kerb_car;
+
+/** Places a car at rest with the given pose, in first gear, engine idling.
+ *  The model must outlive the car. */
+KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model,
+                                   kerb_vec2 position, double heading);
+
+/** Advances the car by dt (0 < dt <= KERB_MAX_DT) on kerb's own integrator,
+ *  on uniform asphalt. On error nothing in *car changes. */
+KERB_API kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt);
+
+/* ------------------------------------------------------------------------ */
+/* Force computation (for external rigid-body engines)                      */
+/* ------------------------------------------------------------------------ */
+
+/** Grip and rolling-resistance factors under each wheel (1 = asphalt). */
+typedef struct kerb_surface_contact {
+    double grip[KERB_WHEEL_COUNT];
+    double rolling[KERB_WHEEL_COUNT];
+} kerb_surface_contact;
+
+/** Forces to apply over the next step of length dt. */
+typedef struct kerb_car_forces {
+    kerb_vec2 wheel_point[KERB_WHEEL_COUNT]; /**< contact patch, world (m) */
+    kerb_vec2 wheel_force[KERB_WHEEL_COUNT]; /**< tyre force there, world (N) */
+    kerb_vec2 resistance_force;              /**< drag and rolling, at the centre of mass (N) */
+    double yaw_torque;                       /**< extra yaw torque from assists (N*m) */
+    kerb_vec2 total_force;                   /**< sum of the above forces (N) */
+    double total_torque;                     /**< about the centre of mass, incl. yaw_torque (N*m) */
+} kerb_car_forces;
+
+/** Reads the body state in *body (normally copied from the physics engine),
+ *  advances the car's internal states (steering, gearbox, engine, wheel spin)
+ *  by dt and writes the forces to apply during that step. Use one call per
+ *  physics step with the same dt as the step. surfaces may be NULL (asphalt).
+ *  Sets car->body = *body. On error nothing in *car or *out changes. */
+KERB_API kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
+                                             const kerb_car_input *input,
+                                             const kerb_surface_contact *surfaces, double dt,
+                                             kerb_car_forces *out);
+
+/** Like kerb_car_step() with surfaces (may be NULL). */
+KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
+                                      const kerb_surface_contact *surfaces, double dt);
+
+/** Contact-patch position of wheel `wheel` in world coordinates (m). */
+KERB_API kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel);
+
+/** Wheel position relative to the centre of mass, in car axes (m). */
+KERB_API kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel);
+
+/** Speed of the centre of mass (m/s, >= 0). */
+KERB_API double kerb_car_speed(const kerb_car *car);
+
+/** Velocity of the centre of mass in car axes: x forward, y left (m/s). */
+KERB_API kerb_vec2 kerb_car_local_velocity(const kerb_car *car);
+
+/** Side-slip angle beta = atan2(v_y, v_x) in car axes (rad), 0 at rest (seed 2.5). */
+KERB_API double kerb_car_sideslip(const kerb_car *car);
+
+/** 64-bit FNV-1a hash of the car's whole dynamic state, for checking that two
+ *  runs are bit-identical. */
+KERB_API uint64_t kerb_car_checksum(const kerb_car *car);
+
+/* ------------------------------------------------------------------------ */
+/* The model's parts as pure functions (each seed formula, testable alone)  */
+/* ------------------------------------------------------------------------ */
+
+/** Full-throttle torque at rpm by linear interpolation of the curve, clamped
+ *  to the end points outside it (seed 2.1) (N*m). */
+KERB_API double kerb_engine_max_torque(const kerb_engine_def *engine, double rpm);
+
+/** Net engine torque: throttle * curve, faded by the limiter, minus engine
+ *  braking as the throttle closes (N*m). */
+KERB_API double kerb_engine_torque(const kerb_engine_def *engine, double rpm, double throttle);
+
+/** Horsepower from torque in lb-ft and rpm: HP = T * rpm / 5252 (seed 1.1). */
+KERB_API double kerb_horsepower(double torque_lbft, double rpm);
+
+/** Power in kilowatts from torque (N*m) and rpm. */
+KERB_API double kerb_power_kw(double torque_nm, double rpm);
+
+/** Newton-metres to pound-feet. */
+KERB_API double kerb_nm_to_lbft(double torque_nm);
+
+/** Engine rpm for a wheel spin: rpm = w * gear * diff * 60/(2 pi) (seed 2.1). */
+KERB_API double kerb_rpm_from_wheel_spin(double wheel_spin, double gear_ratio,
+                                         double final_drive_ratio);
+
+/** Drive force at the contact patch: T * x_g * x_d * n / R_w (seed 1.1) (N). */
+KERB_API double kerb_drive_force(double engine_torque, double gear_ratio,
+                                 double final_drive_ratio, double efficiency,
+                                 double wheel_radius);
+
+/** Signed ratio of gear (-1..gear_count) without final drive; 0 in neutral. */
+KERB_API double kerb_gearbox_ratio(const kerb_gearbox_def *gearbox, int gear);
+
+/** The automatic gearbox's choice of gear at an engine speed (from `gear`). */
+KERB_API int kerb_gearbox_automatic_gear(const kerb_gearbox_def *gearbox, int gear, double rpm);
+
+/** Drag constant 0.5 * Cd * A * rho (seed 1.2) (kg/m). */
+KERB_API double kerb_drag_constant(double drag_coefficient, double frontal_area,
+                                   double air_density);
+
+/** Drag force -C_drag * |v| * v (seed 1.2) (N). */
+KERB_API kerb_vec2 kerb_drag_force(double drag_constant, kerb_vec2 velocity);
+
+/** Rolling resistance -C_rr * v (seed 1.3) (N). */
+KERB_API kerb_vec2 kerb_rolling_resistance_force(double rolling_resistance, kerb_vec2 velocity);
+
+/** Static axle loads (seed 1.9): front = b/L * m * g, rear = a/L * m * g where
+ *  a, b are the CG's distances to the front and rear axle (N). */
+KERB_API void kerb_load_static_axles(double mass, double gravity, double cg_to_front,
+                                     double cg_to_rear, double *front, double *rear);
+
+/** Longitudinal load transfer to the rear axle: m * a * h / L (seed 1.9) (N). */
+KERB_API double kerb_load_longitudinal_transfer(double mass, double acceleration,
+                                                double cg_height, double wheelbase);
+
+/** Slip ratio (w*R - v)/|v| (seed 2.2), with |v| floored at a small speed so
+ *  it stays finite at standstill. */
+KERB_API double kerb_tyre_slip_ratio(double wheel_spin, double radius, double v_long);
+
+/** Slip angle atan(v_lat / |v_long|) (rad), 0 at standstill. */
+KERB_API double kerb_tyre_slip_angle(double v_long, double v_lat);
+
+/** Pure-slip forces (N): one direction at a time, for a load (N) and a
+ *  friction factor (tyre friction * surface * grip assist). Signs follow the
+ *  slip: positive slip ratio drives forward; positive slip angle (the patch
+ *  moving left) gives a force to the right (negative). */
+KERB_API double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load,
+                                     double friction_scale);
+KERB_API double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load,
+                                    double friction_scale);
+
+/** Combined slip: the friction ellipse. Returns both forces for a slip ratio
+ *  and slip angle together (a locked or spinning wheel loses lateral grip). */
+KERB_API kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio,
+                                            double slip_angle, double load,
+                                            double friction_scale);
+
+/** Low-speed kinematic turning radius R = L / sin(delta) (seed 2.4) (m);
+ *  infinite for delta = 0. */
+KERB_API double kerb_cornering_radius(double wheelbase, double steer_angle);
+
+/** Low-speed yaw rate omega = v / R (seed 2.4) (rad/s). */
+KERB_API double kerb_cornering_yaw_rate(double speed, double wheelbase, double steer_angle);
+
+/** Steering lock available at a speed (rad). */
+KERB_API double kerb_steering_lock(const kerb_steering_def *steering, double speed);
+
+/** Ackermann split of a mid-axle angle into left and right road-wheel angles. */
+KERB_API void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase,
+                                      double track, double angle, double *left, double *right);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* KERB_KERB_H */

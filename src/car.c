@@ -1,0 +1,374 @@
+/* The car: one step of the whole model, in the order of the data flow
+ * (steering -> contact velocities -> loads -> drivetrain and brakes -> tyres
+ * -> resistance -> forces), and kerb's own integrator loop. */
+#include <string.h>
+
+#include "kerb_internal.h"
+
+kerb_car_input kerb_default_input(void) {
+    kerb_car_input in;
+    in.throttle = 0.0;
+    in.brake = 0.0;
+    in.steer = 0.0;
+    in.handbrake = 0.0;
+    in.gear = KERB_GEAR_AUTOMATIC;
+    return in;
+}
+
+kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel) {
+    const kerb_body_def *b = &model->def.body;
+    const int front = wheel < 2;
+    const int left = (wheel & 1) == 0;
+    const double x = front ? b->cg_to_front_axle : -b->cg_to_rear_axle;
+    const double half = 0.5 * (front ? b->track_front : b->track_rear);
+    return kerb_v2(x, left ? half : -half);
+}
+
+kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position,
+                          double heading) {
+    if (!car || !model) return KERB_ERROR_NULL_ARGUMENT;
+    if (model->magic != KERB_MODEL_MAGIC) return KERB_ERROR_UNINITIALIZED;
+    if (!kerb_is_finite(position.x) || !kerb_is_finite(position.y) || !kerb_is_finite(heading))
+        return KERB_ERROR_INVALID_STATE;
+    memset(car, 0, sizeof *car);
+    car->model = model;
+    car->body.position = position;
+    car->body.heading = heading;
+    car->engine_rpm = model->def.engine.idle_rpm;
+    car->gear = 1;
+    car->target_gear = 1;
+    car->clutch_slip = 1.0;
+    double load[2] = {0.5 * model->static_axle_load_front, 0.5 * model->static_axle_load_rear};
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        car->wheels[i].load = load[i / 2];
+        car->wheels[i].surface_grip = 1.0;
+        car->wheels[i].surface_rolling = 1.0;
+    }
+    car->magic = KERB_CAR_MAGIC;
+    return KERB_OK;
+}
+
+static kerb_result check_input(const kerb_car_input *in) {
+    if (!kerb_is_finite(in->throttle) || !kerb_is_finite(in->brake) || !kerb_is_finite(in->steer) ||
+        !kerb_is_finite(in->handbrake))
+        return KERB_ERROR_INVALID_INPUT;
+    return KERB_OK;
+}
+
+static kerb_result check_body(const kerb_body_state *b) {
+    if (!kerb_is_finite(b->position.x) || !kerb_is_finite(b->position.y) ||
+        !kerb_is_finite(b->heading) || !kerb_is_finite(b->velocity.x) ||
+        !kerb_is_finite(b->velocity.y) || !kerb_is_finite(b->yaw_rate))
+        return KERB_ERROR_INVALID_STATE;
+    return KERB_OK;
+}
+
+static kerb_result check_common(const kerb_car *car, const kerb_car_input *input, double dt) {
+    if (!car || !input) return KERB_ERROR_NULL_ARGUMENT;
+    if (car->magic != KERB_CAR_MAGIC || !car->model || car->model->magic != KERB_MODEL_MAGIC)
+        return KERB_ERROR_UNINITIALIZED;
+    if (!kerb_is_finite(dt) || dt <= 0.0 || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
+    return check_input(input);
+}
+
+static kerb_result check_surfaces(const kerb_surface_contact *s) {
+    if (!s) return KERB_OK;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        if (!kerb_is_finite(s->grip[i]) || s->grip[i] < 0.0 || !kerb_is_finite(s->rolling[i]) ||
+            s->rolling[i] < 0.0)
+            return KERB_ERROR_INVALID_INPUT;
+    return KERB_OK;
+}
+
+/* Gear requests, the automatic box and the shift timer. */
+static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
+    const kerb_gearbox_def *g = &car->model->def.gearbox;
+    if (car->shift_timer > 0.0) {
+        car->shift_timer -= h;
+        if (car->shift_timer <= 0.0) {
+            car->shift_timer = 0.0;
+            car->gear = car->target_gear;
+        }
+        return;
+    }
+    int want;
+    if (in->gear == KERB_GEAR_AUTOMATIC) {
+        const double ratio = kerb_gearbox_ratio(g, car->gear) * g->final_drive_ratio;
+        const kerb_car_model *m = car->model;
+        const double spin = m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
+                            m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
+        want = kerb_gearbox_automatic_gear(g, car->gear, spin * ratio * KERB_RPM_PER_RAD_S);
+    } else {
+        want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE
+                                            : (in->gear > g->gear_count ? g->gear_count : in->gear);
+    }
+    if (want != car->gear) {
+        car->target_gear = want;
+        if (g->shift_time > 0.0) {
+            car->shift_timer = g->shift_time;
+        } else {
+            car->gear = want;
+        }
+    }
+}
+
+/* One step of the force model over h; advances the car's internal states and
+ * writes the forces for the body (which the caller integrates). */
+static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
+                        double h, kerb_car_forces *out) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+
+    kerb_car_input in = *raw;
+    in.throttle = kerb_clamp(in.throttle, 0.0, 1.0);
+    in.brake = kerb_clamp(in.brake, 0.0, 1.0);
+    in.steer = kerb_clamp(in.steer, -1.0, 1.0);
+    in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
+
+    const double c = cos(car->body.heading), s = sin(car->body.heading);
+    const kerb_vec2 v_local = kerb_v2_unrotate(car->body.velocity, c, s);
+    const double speed = kerb_v2_length(v_local);
+
+    /* Steering: rate-limited toward the speed-dependent lock (seed 2.4). */
+    const double target = in.steer * kerb_steering_lock(&d->steering, speed);
+    const double max_change = d->steering.rate * h;
+    car->steer_angle += kerb_clamp(target - car->steer_angle, -max_change, max_change);
+    double steer[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
+    kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, car->steer_angle,
+                            &steer[KERB_WHEEL_FRONT_LEFT], &steer[KERB_WHEEL_FRONT_RIGHT]);
+
+    /* Resistance (seed 1.2, 1.3) first: it is applied at the CG and limited so
+     * that it can stop the car but never push it backwards. */
+    kerb_vec2 rolling_v = v_local;
+    double rolling_scale = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        rolling_scale += 0.25 * (surf ? surf->rolling[i] : 1.0);
+    kerb_vec2 res_local = kerb_v2_add(kerb_drag_force(m->drag_constant, v_local),
+                                      kerb_rolling_resistance_force(d->resistance.rolling_resistance *
+                                                                        rolling_scale, rolling_v));
+    const double res_mag = kerb_v2_length(res_local);
+    if (res_mag * h > bd->mass * speed && res_mag > 0.0)
+        res_local = kerb_v2_scale(res_local, bd->mass * speed / (res_mag * h));
+    const kerb_vec2 v_pred = kerb_v2_add(v_local, kerb_v2_scale(res_local, h / bd->mass));
+
+    /* Loads (seed 1.9): static axle loads plus longitudinal and lateral
+     * transfer from the filtered acceleration. */
+    const double ax = car->acceleration_local.x, ay = car->acceleration_local.y;
+    const double transfer_long = kerb_load_longitudinal_transfer(bd->mass, ax, bd->cg_height, m->wheelbase);
+    const double axle_front = m->static_axle_load_front - transfer_long;
+    const double axle_rear = m->static_axle_load_rear + transfer_long;
+    const double roll = bd->mass * ay * bd->cg_height;
+    const double lat_front = roll * bd->roll_stiffness_front_share / bd->track_front;
+    const double lat_rear = roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear;
+    double load[KERB_WHEEL_COUNT];
+    /* A left (positive) acceleration loads the right-hand wheels. */
+    load[KERB_WHEEL_FRONT_LEFT] = 0.5 * axle_front - lat_front;
+    load[KERB_WHEEL_FRONT_RIGHT] = 0.5 * axle_front + lat_front;
+    load[KERB_WHEEL_REAR_LEFT] = 0.5 * axle_rear - lat_rear;
+    load[KERB_WHEEL_REAR_RIGHT] = 0.5 * axle_rear + lat_rear;
+    double total_load = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
+        total_load += load[i];
+    }
+
+    /* Gearbox and engine. */
+    update_gearbox(car, &in, h);
+    const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
+    const double driven_spin =
+        m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
+        m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
+    double tc = 1.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        if (m->axle_drive_share[i / 2] > 0.0)
+            tc = kerb_min(tc, kerb_assist_traction_factor(d->assists.traction_control,
+                                                          car->wheels[i].slip_ratio,
+                                                          m->peak_slip_ratio[i / 2]));
+    kerb_engine_coupling eng;
+    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle * tc, car->engine_rpm, h, &eng);
+    car->engine_rpm = eng.rpm;
+    car->engine_torque = eng.engine_torque;
+    car->clutch_slip = eng.clutch_slip;
+
+    double brake[KERB_WHEEL_COUNT];
+    kerb_brakes_wheel_torques(&d->brakes, in.brake, in.handbrake, brake);
+
+    /* Tyres and wheel spin, wheel by wheel. */
+    kerb_vec2 total_force = kerb_v2(0.0, 0.0);
+    double total_torque = 0.0;
+    const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int axle = i / 2;
+        kerb_wheel_state *w = &car->wheels[i];
+        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+        const kerb_vec2 r = kerb_model_wheel_offset(m, i);
+        /* Contact-patch velocity: v + omega x r, in car axes, then wheel axes. */
+        const kerb_vec2 vp = kerb_v2(v_pred.x - car->body.yaw_rate * r.y, v_pred.y + car->body.yaw_rate * r.x);
+        const double cw = cos(steer[i]), sw = sin(steer[i]);
+        const kerb_vec2 vw = kerb_v2_unrotate(vp, cw, sw);
+
+        const double share = m->axle_drive_share[axle];
+        kerb_wheel_solve_in wi;
+        wi.tyre = tyre;
+        wi.peak_ratio = m->peak_slip_ratio[axle];
+        wi.peak_angle = m->peak_slip_angle[axle];
+        wi.spin = w->spin;
+        wi.inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
+        wi.drive_torque = eng.axle_torque * 0.5 * share;
+        wi.brake_torque = brake[i] * kerb_assist_abs_factor(d->assists.abs, w->slip_ratio,
+                                                            m->peak_slip_ratio[axle], fabs(vw.x));
+        wi.v_long = vw.x;
+        wi.v_lat = vw.y;
+        wi.load = load[i];
+        w->surface_grip = surf ? surf->grip[i] : 1.0;
+        w->surface_rolling = surf ? surf->rolling[i] : 1.0;
+        wi.friction_scale = d->assists.grip_multiplier * w->surface_grip;
+        /* The mass this wheel's force moves: its share of the load. Summed
+         * over the wheels this is the car's mass, so the four implicit solves
+         * together bring the car exactly to rest and never past it. */
+        wi.mass_share = total_load > 0.0 ? bd->mass * load[i] / total_load : 0.25 * bd->mass;
+        if (wi.mass_share < 1e-3 * bd->mass) wi.mass_share = 1e-3 * bd->mass;
+        wi.h = h;
+
+        kerb_wheel_solve_out wo;
+        kerb_wheel_solve(&wi, &wo);
+        w->spin = wo.spin;
+        w->force_long = wo.force_long;
+        w->force_lat = wo.force_lat;
+        w->slip_ratio = wo.slip_ratio;
+        w->slip_angle = wo.slip_angle;
+        w->locked = wo.locked;
+        w->load = load[i];
+        w->steer_angle = steer[i];
+        w->drive_torque = wi.drive_torque;
+        w->brake_torque = wi.brake_torque;
+        w->rotation = fmod(w->rotation + h * w->spin, 2.0 * KERB_PI);
+        if (w->rotation < 0.0) w->rotation += 2.0 * KERB_PI;
+
+        /* Force in car axes, its moment about the CG, then world axes. */
+        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo.force_long, wo.force_lat), cw, sw);
+        total_torque += r.x * f_local.y - r.y * f_local.x;
+        const kerb_vec2 f_world = kerb_v2_rotate(f_local, c, s);
+        out->wheel_force[i] = f_world;
+        out->wheel_point[i] = kerb_v2_add(car->body.position, kerb_v2_rotate(r, c, s));
+        total_force = kerb_v2_add(total_force, f_local);
+    }
+
+    /* Differentials on the driven axles. */
+    for (int axle = 0; axle < 2; ++axle) {
+        if (m->axle_drive_share[axle] <= 0.0) continue;
+        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+        kerb_differential_couple(d->driveline.differential, d->driveline.lsd_max_torque_nm,
+                                 tyre->wheel_inertia, h, &car->wheels[2 * axle].spin,
+                                 &car->wheels[2 * axle + 1].spin);
+    }
+
+    /* Stability assist: a yaw torque toward the steered path. */
+    const double yaw_assist = kerb_assist_stability_torque(m, d->assists.stability, v_local.x,
+                                                           car->body.yaw_rate, car->steer_angle,
+                                                           friction_avg * d->assists.grip_multiplier, h);
+    total_torque += yaw_assist;
+
+    total_force = kerb_v2_add(total_force, res_local);
+    /* Filtered acceleration drives the load transfer (suspension lag). */
+    const kerb_vec2 acc = kerb_v2_scale(total_force, 1.0 / bd->mass);
+    const double blend = kerb_min(1.0, h / bd->load_transfer_time);
+    car->acceleration_local.x += blend * (acc.x - car->acceleration_local.x);
+    car->acceleration_local.y += blend * (acc.y - car->acceleration_local.y);
+
+    out->resistance_force = kerb_v2_rotate(res_local, c, s);
+    out->yaw_torque = yaw_assist;
+    out->total_force = kerb_v2_rotate(total_force, c, s);
+    out->total_torque = total_torque;
+    car->time += h;
+}
+
+kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
+                                    const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                                    double dt, kerb_car_forces *out) {
+    kerb_result r = check_common(car, input, dt);
+    if (r != KERB_OK) return r;
+    if (!body || !out) return KERB_ERROR_NULL_ARGUMENT;
+    if ((r = check_body(body)) != KERB_OK) return r;
+    if ((r = check_surfaces(surfaces)) != KERB_OK) return r;
+    kerb_car next = *car;
+    next.body = *body;
+    kerb_car_forces f;
+    car_substep(&next, input, surfaces, dt, &f);
+    *car = next;
+    *out = f;
+    return KERB_OK;
+}
+
+kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
+                             const kerb_surface_contact *surfaces, double dt) {
+    kerb_result r = check_common(car, input, dt);
+    if (r != KERB_OK) return r;
+    if ((r = check_surfaces(surfaces)) != KERB_OK) return r;
+    const kerb_car_def *d = &car->model->def;
+    /* Equal sub-steps no longer than max_substep: the same dt always splits
+     * the same way, so runs stay bit-identical. */
+    int n = (int)ceil(dt / d->max_substep - 1e-9);
+    if (n < 1) n = 1;
+    const double h = dt / n;
+    kerb_car next = *car;
+    for (int i = 0; i < n; ++i) {
+        kerb_car_forces f;
+        car_substep(&next, input, surfaces, h, &f);
+        kerb_body_integrate(&next.body, d->body.mass, d->body.yaw_inertia, f.total_force,
+                            f.total_torque, h);
+    }
+    if (check_body(&next.body) != KERB_OK) return KERB_ERROR_INVALID_STATE;
+    *car = next;
+    return KERB_OK;
+}
+
+kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt) {
+    return kerb_car_step_on(car, input, NULL, dt);
+}
+
+kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel) {
+    const kerb_vec2 r = kerb_model_wheel_offset(car->model, wheel);
+    return kerb_v2_add(car->body.position,
+                       kerb_v2_rotate(r, cos(car->body.heading), sin(car->body.heading)));
+}
+
+double kerb_car_speed(const kerb_car *car) { return kerb_v2_length(car->body.velocity); }
+
+kerb_vec2 kerb_car_local_velocity(const kerb_car *car) {
+    return kerb_v2_unrotate(car->body.velocity, cos(car->body.heading), sin(car->body.heading));
+}
+
+double kerb_car_sideslip(const kerb_car *car) {
+    const kerb_vec2 v = kerb_car_local_velocity(car);
+    if (v.x == 0.0 && v.y == 0.0) return 0.0;
+    return atan2(v.y, v.x);
+}
+
+static uint64_t fnv(uint64_t h, const void *data, size_t n) {
+    const unsigned char *p = (const unsigned char *)data;
+    for (size_t i = 0; i < n; ++i) {
+        h ^= p[i];
+        h *= 1099511628211ull;
+    }
+    return h;
+}
+
+uint64_t kerb_car_checksum(const kerb_car *car) {
+    uint64_t h = 14695981039346656037ull;
+    if (!car) return h;
+    h = fnv(h, &car->body, sizeof car->body);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        h = fnv(h, &car->wheels[i].spin, sizeof(double));
+        h = fnv(h, &car->wheels[i].rotation, sizeof(double));
+        h = fnv(h, &car->wheels[i].steer_angle, sizeof(double));
+    }
+    h = fnv(h, &car->engine_rpm, sizeof car->engine_rpm);
+    h = fnv(h, &car->gear, sizeof car->gear);
+    h = fnv(h, &car->target_gear, sizeof car->target_gear);
+    h = fnv(h, &car->shift_timer, sizeof car->shift_timer);
+    h = fnv(h, &car->steer_angle, sizeof car->steer_angle);
+    h = fnv(h, &car->acceleration_local, sizeof car->acceleration_local);
+    return h;
+}

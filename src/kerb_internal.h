@@ -1,0 +1,115 @@
+/* Private helpers shared by kerb's source files. Not installed. */
+#ifndef KERB_INTERNAL_H
+#define KERB_INTERNAL_H
+
+#include <math.h>
+
+#include "kerb/kerb.h"
+
+#define KERB_PI 3.14159265358979323846
+#define KERB_RPM_PER_RAD_S (60.0 / (2.0 * KERB_PI))
+#define KERB_MODEL_MAGIC 0x6b65726du /* "kerm" */
+#define KERB_CAR_MAGIC 0x6b657263u   /* "kerc" */
+
+/* Speed below which slip ratios and slip angles use this floor for |v_long|,
+ * so they stay finite at standstill (m/s). The implicit tyre solve makes the
+ * result insensitive to its exact value. */
+#define KERB_SLIP_SPEED_FLOOR 0.5
+
+static inline double kerb_clamp(double x, double lo, double hi) {
+    return x < lo ? lo : (x > hi ? hi : x);
+}
+static inline double kerb_min(double a, double b) { return a < b ? a : b; }
+static inline double kerb_max(double a, double b) { return a > b ? a : b; }
+static inline double kerb_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
+static inline int kerb_is_finite(double x) { return isfinite(x) != 0; }
+
+static inline kerb_vec2 kerb_v2(double x, double y) {
+    kerb_vec2 v;
+    v.x = x;
+    v.y = y;
+    return v;
+}
+static inline kerb_vec2 kerb_v2_add(kerb_vec2 a, kerb_vec2 b) { return kerb_v2(a.x + b.x, a.y + b.y); }
+static inline kerb_vec2 kerb_v2_scale(kerb_vec2 a, double s) { return kerb_v2(a.x * s, a.y * s); }
+static inline double kerb_v2_length(kerb_vec2 a) { return sqrt(a.x * a.x + a.y * a.y); }
+/* Rotates a by angle (rad) counter-clockwise. */
+static inline kerb_vec2 kerb_v2_rotate(kerb_vec2 a, double c, double s) {
+    return kerb_v2(c * a.x - s * a.y, s * a.x + c * a.y);
+}
+/* Rotates a by -angle, i.e. expresses a world vector in a frame at angle. */
+static inline kerb_vec2 kerb_v2_unrotate(kerb_vec2 a, double c, double s) {
+    return kerb_v2(c * a.x + s * a.y, -s * a.x + c * a.y);
+}
+
+/* Normalised slip curve shape for the simple tyre: 0 at 0, 1 at the peak
+ * (x = 1), falling smoothly toward slide_ratio in a full slide. */
+double kerb_tyre_simple_shape(double x, double slide_ratio);
+
+/* Peak of a Pacejka curve: slip at which sin(C atan(Bx - E(Bx - atan Bx))) is
+ * largest, searched over (0, x_max]. */
+double kerb_tyre_pacejka_peak_slip(const kerb_pacejka_coefficients *p, double x_max);
+
+/* Friction coefficient after load sensitivity, for a load (N). */
+double kerb_tyre_effective_friction(const kerb_tyre_def *tyre, double load, double scale);
+
+/* The tyre's combined force for normalised slips, used by the step. peak_ratio
+ * and peak_angle come from the model. */
+kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
+                                         double slip_angle, double load, double friction_scale,
+                                         double peak_ratio, double peak_angle);
+
+/* Integrates the rigid body over h with semi-implicit Euler (body.c). */
+void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
+                         kerb_vec2 force, double torque, double h);
+
+/* Brakes (brakes.c): torque on each wheel from pedal and handbrake (N*m). */
+void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, double handbrake,
+                               double torque[KERB_WHEEL_COUNT]);
+
+/* Assists (assists.c). Each returns a factor in [0, 1] or a torque. */
+double kerb_assist_abs_factor(double strength, double slip_ratio, double peak_slip_ratio,
+                              double speed);
+double kerb_assist_traction_factor(double strength, double slip_ratio, double peak_slip_ratio);
+double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,
+                                    double yaw_rate, double steer_angle, double friction, double h);
+
+/* Driveline (driveline.c). */
+typedef struct kerb_engine_coupling {
+    double rpm;               /* engine speed after this step (rpm) */
+    double engine_torque;     /* net engine torque (N*m) */
+    double axle_torque;       /* total torque at the driven wheels (N*m), signed */
+    double clutch_slip;       /* 1 slipping, 0 locked */
+    double reflected_inertia; /* engine inertia seen at the driven wheels (kg*m^2), 0 if slipping */
+} kerb_engine_coupling;
+
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
+
+typedef struct kerb_wheel_solve_in {
+    const kerb_tyre_def *tyre;
+    double peak_ratio, peak_angle; /* from the model */
+    double spin;          /* rad/s at the start of the step */
+    double inertia;       /* effective, incl. reflected engine inertia (kg*m^2) */
+    double drive_torque;  /* N*m */
+    double brake_torque;  /* N*m, >= 0 */
+    double v_long, v_lat; /* contact-patch velocity in wheel axes (m/s) */
+    double load;          /* N */
+    double friction_scale;
+    double mass_share;    /* share of the car's mass this wheel's force moves (kg) */
+    double h;             /* s */
+} kerb_wheel_solve_in;
+
+typedef struct kerb_wheel_solve_out {
+    double spin, force_long, force_lat, slip_ratio, slip_angle;
+    int locked;
+} kerb_wheel_solve_out;
+
+/* Wheel spin and tyre force over one step, implicitly (see driveline.c). */
+void kerb_wheel_solve(const kerb_wheel_solve_in *in, kerb_wheel_solve_out *out);
+
+/* Differential coupling of one axle's two spins after the tyre solve. */
+void kerb_differential_couple(kerb_differential_type type, double lsd_max_torque, double inertia,
+                              double h, double *spin_left, double *spin_right);
+
+#endif

@@ -1,0 +1,15 @@
+/* Resistance: aerodynamic drag and rolling resistance (seed 1.2, 1.3). */
+#include "kerb_internal.h"
+
+double kerb_drag_constant(double drag_coefficient, double frontal_area, double air_density) {
+    return 0.5 * drag_coefficient * frontal_area * air_density;
+}
+
+kerb_vec2 kerb_drag_force(double drag_constant, kerb_vec2 velocity) {
+    const double speed = kerb_v2_length(velocity);
+    return kerb_v2_scale(velocity, -drag_constant * speed);
+}
+
+kerb_vec2 kerb_rolling_resistance_force(double rolling_resistance, kerb_vec2 velocity) {
+    return kerb_v2_scale(velocity, -rolling_resistance);
+}

@@ -1,0 +1,41 @@
+/* Steering: lock, speed sensitivity, Ackermann; low-speed turning geometry (seed 2.4). */
+#include "kerb_internal.h"
+
+double kerb_steering_lock(const kerb_steering_def *steering, double speed) {
+    return steering->max_angle / (1.0 + steering->speed_sensitivity * fabs(speed));
+}
+
+void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase, double track,
+                             double angle, double *left, double *right) {
+    double l = angle, r = angle;
+    if (angle != 0.0 && steering->ackermann > 0.0) {
+        /* Both wheels point at one turn centre on the rear axle line:
+         * tan(inner) = L / (R - t/2), tan(outer) = L / (R + t/2), R = L / tan(angle). */
+        const double radius = wheelbase / tan(fabs(angle));
+        /* atan2 keeps the inner angle sensible even when the turn centre
+         * falls inside the track (extreme lock on a short car). */
+        const double inner = kerb_min(atan2(wheelbase, radius - 0.5 * track), 1.5);
+        const double outer = atan(wheelbase / (radius + 0.5 * track));
+        const double a = steering->ackermann;
+        const double in = (1.0 - a) * fabs(angle) + a * inner;
+        const double out = (1.0 - a) * fabs(angle) + a * outer;
+        if (angle > 0.0) { /* turning left: the left wheel is inside */
+            l = in;
+            r = out;
+        } else {
+            l = -out;
+            r = -in;
+        }
+    }
+    if (left) *left = l;
+    if (right) *right = r;
+}
+
+double kerb_cornering_radius(double wheelbase, double steer_angle) {
+    const double s = sin(steer_angle);
+    return s == 0.0 ? INFINITY : wheelbase / s;
+}
+
+double kerb_cornering_yaw_rate(double speed, double wheelbase, double steer_angle) {
+    return speed * sin(steer_angle) / wheelbase;
+}

@@ -1,0 +1,111 @@
+/* Tyre: slip ratio, slip angle and the forces they produce (seed 2.2, 2.5),
+ * the seed's simple curve and Pacejka's magic formula, combined slip. */
+#include "kerb_internal.h"
+
+double kerb_tyre_slip_ratio(double wheel_spin, double radius, double v_long) {
+    return (wheel_spin * radius - v_long) / kerb_max(fabs(v_long), KERB_SLIP_SPEED_FLOOR);
+}
+
+double kerb_tyre_slip_angle(double v_long, double v_lat) {
+    return atan(v_lat / kerb_max(fabs(v_long), KERB_SLIP_SPEED_FLOOR));
+}
+
+double kerb_tyre_simple_shape(double x, double slide_ratio) {
+    x = fabs(x);
+    if (x <= 1.0) return x * (2.0 - x); /* nearly linear at first, flat at the peak */
+    const double d = x - 1.0;
+    /* Past the peak: falls smoothly (zero slope at the peak) toward the
+     * sliding friction. */
+    return slide_ratio + (1.0 - slide_ratio) / (1.0 + 0.5 * d * d);
+}
+
+static double pacejka_shape(const kerb_pacejka_coefficients *p, double x) {
+    const double bx = p->b * x;
+    return sin(p->c * atan(bx - p->e * (bx - atan(bx))));
+}
+
+double kerb_tyre_pacejka_peak_slip(const kerb_pacejka_coefficients *p, double x_max) {
+    /* Coarse scan then golden-section refinement; done once per model. */
+    const int samples = 400;
+    double best_x = x_max, best = -2.0;
+    for (int i = 1; i <= samples; ++i) {
+        const double x = x_max * (double)i / samples;
+        const double f = pacejka_shape(p, x);
+        if (f > best) {
+            best = f;
+            best_x = x;
+        }
+    }
+    double lo = kerb_max(best_x - x_max / samples, 1e-9), hi = kerb_min(best_x + x_max / samples, x_max);
+    const double g = 0.6180339887498949;
+    for (int i = 0; i < 60; ++i) {
+        const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
+        if (pacejka_shape(p, a) > pacejka_shape(p, b)) hi = b;
+        else lo = a;
+    }
+    return 0.5 * (lo + hi);
+}
+
+double kerb_tyre_effective_friction(const kerb_tyre_def *tyre, double load, double scale) {
+    /* Load sensitivity: a heavier-loaded tyre grips a little less per newton,
+     * which is what makes lateral load transfer cost total grip. */
+    const double sens = 1.0 - tyre->load_sensitivity * (load - tyre->nominal_load) / tyre->nominal_load;
+    return tyre->friction * scale * kerb_clamp(sens, 0.2, 2.0);
+}
+
+/* Normalised force (0..1 of mu*N) at combined normalised slip s for one direction. */
+static double direction_shape(const kerb_tyre_def *tyre, int lateral, double s, double peak) {
+    if (tyre->model == KERB_TYRE_PACEJKA) {
+        const kerb_pacejka_coefficients *p = lateral ? &tyre->pacejka_lateral : &tyre->pacejka_longitudinal;
+        /* Scale so the curve's maximum is exactly mu*N whatever C and E are. */
+        const double top = pacejka_shape(p, peak);
+        return pacejka_shape(p, s * peak) / (top > 1e-9 ? top : 1.0);
+    }
+    return kerb_tyre_simple_shape(s, tyre->slide_friction_ratio);
+}
+
+kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
+                                         double slip_angle, double load, double friction_scale,
+                                         double peak_ratio, double peak_angle) {
+    kerb_vec2 f = {0.0, 0.0};
+    if (!(load > 0.0)) return f;
+    /* Normalised slips: 1 means "at this direction's peak". Their vector sum
+     * is the combined slip; its magnitude picks the force on the curve and its
+     * direction shares that force out: a friction ellipse in which a locked or
+     * spinning wheel has little left for cornering. */
+    const double sx = slip_ratio / peak_ratio;
+    const double sy = tan(kerb_clamp(slip_angle, -1.5, 1.5)) / tan(peak_angle);
+    const double s = sqrt(sx * sx + sy * sy);
+    if (s <= 0.0) return f;
+    const double mu_n = kerb_tyre_effective_friction(tyre, load, friction_scale) * load;
+    f.x = mu_n * direction_shape(tyre, 0, s, peak_ratio) * sx / s;
+    f.y = -mu_n * direction_shape(tyre, 1, s, peak_angle) * sy / s;
+    return f;
+}
+
+static void tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {
+    if (tyre->model == KERB_TYRE_PACEJKA) {
+        *ratio = kerb_tyre_pacejka_peak_slip(&tyre->pacejka_longitudinal, 1.0);
+        *angle = kerb_tyre_pacejka_peak_slip(&tyre->pacejka_lateral, 1.2);
+    } else {
+        *ratio = tyre->peak_slip_ratio;
+        *angle = tyre->peak_slip_angle;
+    }
+}
+
+kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle,
+                                   double load, double friction_scale) {
+    double pr, pa;
+    tyre_peaks(tyre, &pr, &pa);
+    return kerb_tyre_force_combined_peaks(tyre, slip_ratio, slip_angle, load, friction_scale, pr, pa);
+}
+
+double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load,
+                            double friction_scale) {
+    return kerb_tyre_force_combined(tyre, slip_ratio, 0.0, load, friction_scale).x;
+}
+
+double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load,
+                           double friction_scale) {
+    return kerb_tyre_force_combined(tyre, 0.0, slip_angle, load, friction_scale).y;
+}

@@ -1,0 +1,32 @@
+# cmocka from Debian ships no imported target; pkg-config provides one.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
+
+# kerb_add_test(NAME source.c [LIBS lib...]): one executable per part, one ctest.
+function(kerb_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT T_SOURCES)
+    set(T_SOURCES ${name}.c)
+  endif()
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} kerb::kerb PkgConfig::CMOCKA kerb_build_flags)
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout"
+                       LABELS "${T_LABELS}")
+endfunction()
+
+# Core (one per part of the car).
+foreach(part engine gearbox tyre load resistance brakes steering car body validation track)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${part}.c)
+    kerb_add_test(test_${part} SOURCES test_${part}.c LIBS m)
+  endif()
+endforeach()
+
+# Other areas keep their own lists.
+include(${CMAKE_CURRENT_SOURCE_DIR}/core.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/io.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/box2d.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)

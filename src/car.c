@@ -95,9 +95,12 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
     if (in->gear == KERB_GEAR_AUTOMATIC) {
         const double ratio = kerb_gearbox_ratio(g, car->gear) * g->final_drive_ratio;
         const kerb_car_model *m = car->model;
-        const double spin = m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
-                            m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
-        want = kerb_gearbox_automatic_gear(g, car->gear, spin * ratio * KERB_RPM_PER_RAD_S);
+        /* Decide on road speed, not wheel spin: a spinning wheel must not
+         * make the box shift up and then straight back down. */
+        const double radius = m->axle_drive_share[0] * m->def.front_tyre.radius +
+                              m->axle_drive_share[1] * m->def.rear_tyre.radius;
+        const double v_forward = kerb_car_local_velocity(car).x;
+        want = kerb_gearbox_automatic_gear(g, car->gear, v_forward / radius * ratio * KERB_RPM_PER_RAD_S);
     } else {
         want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE
                                             : (in->gear > g->gear_count ? g->gear_count : in->gear);
@@ -140,13 +143,14 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
 
     /* Resistance (seed 1.2, 1.3) first: it is applied at the CG and limited so
      * that it can stop the car but never push it backwards. */
-    kerb_vec2 rolling_v = v_local;
     double rolling_scale = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
         rolling_scale += 0.25 * (surf ? surf->rolling[i] : 1.0);
-    kerb_vec2 res_local = kerb_v2_add(kerb_drag_force(m->drag_constant, v_local),
-                                      kerb_rolling_resistance_force(d->resistance.rolling_resistance *
-                                                                        rolling_scale, rolling_v));
+    kerb_vec2 res_local = kerb_v2_add(
+        kerb_drag_force(m->drag_constant, v_local),
+        kerb_v2_add(kerb_rolling_resistance_force(d->resistance.rolling_resistance * rolling_scale, v_local),
+                    kerb_rolling_constant_force(d->resistance.rolling_coefficient * rolling_scale,
+                                                bd->mass * bd->gravity, v_local)));
     const double res_mag = kerb_v2_length(res_local);
     if (res_mag * h > bd->mass * speed && res_mag > 0.0)
         res_local = kerb_v2_scale(res_local, bd->mass * speed / (res_mag * h));

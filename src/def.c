@@ -84,6 +84,8 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     NON_NEGATIVE(r->frontal_area, "resistance.frontal_area");
     NON_NEGATIVE(r->air_density, "resistance.air_density");
     NON_NEGATIVE(r->rolling_resistance, "resistance.rolling_resistance");
+    CHECK(FINITE(r->rolling_coefficient) && r->rolling_coefficient >= 0.0 && r->rolling_coefficient < 1.0,
+          "resistance.rolling_coefficient", "must be between 0 and 1");
 
     const kerb_engine_def *e = &def->engine;
     CHECK(e->torque_point_count >= 1 && e->torque_point_count <= KERB_MAX_TORQUE_POINTS,

@@ -24,11 +24,13 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.body.gravity = KERB_STANDARD_GRAVITY;
 
     /* Resistance: Cd 0.29 (coupe), A 2.05 m^2, sea-level air. Rolling
-     * resistance ~1.3 % of weight at 30 m/s, as the seed's linear law. */
+     * resistance: 1 % of weight plus the seed's linear term, ~1.6 % of
+     * weight at 30 m/s (typical of performance tyres). */
     d.resistance.drag_coefficient = 0.29;
     d.resistance.frontal_area = 2.05;
     d.resistance.air_density = 1.225;
-    d.resistance.rolling_resistance = 6.6;
+    d.resistance.rolling_resistance = 3.0;
+    d.resistance.rolling_coefficient = 0.010;
 
     /* LS1 5.7 l V8: 448 N*m at 2,500, 475 N*m at 4,400, 345 hp at 5,600 rpm
      * (= 439 N*m), redline about 6,000 rpm. */
@@ -54,7 +56,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.gearbox.final_drive_ratio = 3.42;
     d.gearbox.efficiency = 0.85; /* real manual driveline; the seed guesses 0.7 */
     d.gearbox.shift_time = 0.25;
-    d.gearbox.upshift_rpm = 5950.0;
+    d.gearbox.upshift_rpm = 5800.0;
     d.gearbox.downshift_rpm = 2400.0;
     d.gearbox.auto_hysteresis_rpm = 500.0;
 
@@ -71,12 +73,14 @@ kerb_car_def kerb_corvette_c5_def(void) {
     t.peak_slip_ratio = 0.06;
     t.peak_slip_angle = 3.0 * KERB_PI / 180.0;
     t.slide_friction_ratio = 0.75;
-    t.pacejka_longitudinal.b = 11.0;
-    t.pacejka_longitudinal.c = 1.65;
-    t.pacejka_longitudinal.e = 0.2;
-    t.pacejka_lateral.b = 12.0;
-    t.pacejka_lateral.c = 1.4;
-    t.pacejka_lateral.e = -0.2;
+    /* Magic-formula defaults for a street tyre: peaks near 9 % slip and
+     * 3.5 degrees, about 70 % of peak grip when locked. */
+    t.pacejka_longitudinal.b = 22.0;
+    t.pacejka_longitudinal.c = 1.6;
+    t.pacejka_longitudinal.e = 0.5;
+    t.pacejka_lateral.b = 30.0;
+    t.pacejka_lateral.c = 1.35;
+    t.pacejka_lateral.e = -0.6;
     t.load_sensitivity = 0.08;
     t.nominal_load = 3800.0;
     d.front_tyre = t;

@@ -13,3 +13,9 @@ kerb_vec2 kerb_drag_force(double drag_constant, kerb_vec2 velocity) {
 kerb_vec2 kerb_rolling_resistance_force(double rolling_resistance, kerb_vec2 velocity) {
     return kerb_v2_scale(velocity, -rolling_resistance);
 }
+
+kerb_vec2 kerb_rolling_constant_force(double coefficient, double weight, kerb_vec2 velocity) {
+    const double speed = kerb_v2_length(velocity);
+    if (speed <= 0.0) return kerb_v2(0.0, 0.0); /* at rest it holds nothing: no direction */
+    return kerb_v2_scale(velocity, -coefficient * weight / speed);
+}

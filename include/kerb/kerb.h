@@ -278,8 +278,13 @@ typedef struct kerb_resistance_def {
     double frontal_area;
     /** Air density rho (kg/m^3, >= 0). */
     double air_density;
-    /** Rolling resistance C_rr in F = -C_rr * v (N per m/s, >= 0). */
+    /** Rolling resistance C_rr in F = -C_rr * v (N per m/s, >= 0): the seed's law. */
     double rolling_resistance;
+    /** Speed-independent rolling resistance as a share of the car's weight:
+     *  F = -c * m * g along v (dimensionless, >= 0; tyres on asphalt 0.01-0.015).
+     *  The seed's linear law alone vanishes at low speed and lets a coasting
+     *  car roll for minutes; this term brings it to rest. */
+    double rolling_coefficient;
 } kerb_resistance_def;
 
 /** Assists: the seed's "difficulty through physics". Each is 0 (off) to 1 (full). */
@@ -523,6 +528,10 @@ KERB_API kerb_vec2 kerb_drag_force(double drag_constant, kerb_vec2 velocity);
 
 /** Rolling resistance -C_rr * v (seed 1.3) (N). */
 KERB_API kerb_vec2 kerb_rolling_resistance_force(double rolling_resistance, kerb_vec2 velocity);
+
+/** Constant rolling resistance -c * W * v/|v| (N); zero at rest. The car's
+ *  step limits it so that it stops the car but never reverses it. */
+KERB_API kerb_vec2 kerb_rolling_constant_force(double coefficient, double weight, kerb_vec2 velocity);
 
 /** Static axle loads (seed 1.9): front = b/L * m * g, rear = a/L * m * g where
  *  a, b are the CG's distances to the front and rear axle (N). */

@@ -1,0 +1,237 @@
+/* Shared by the readers: errors, whole-file reads, numbers, and inih driven
+ * through a line-counting reader so every callback knows its line. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+#include "io_internal.h"
+
+const char *kerb_io_result_string(kerb_io_result result) {
+    switch (result) {
+    case KERB_IO_OK: return "ok";
+    case KERB_IO_ERROR_ARGUMENT: return "null argument";
+    case KERB_IO_ERROR_OPEN: return "cannot read file";
+    case KERB_IO_ERROR_PARSE: return "invalid file contents";
+    case KERB_IO_ERROR_MEMORY: return "out of memory";
+    }
+    return "unknown result";
+}
+
+char *kerb_io_error_format(const kerb_io_error *error, char *buf, size_t size) {
+    if (!buf || size == 0) return buf;
+    if (!error) {
+        snprintf(buf, size, "(no error)");
+    } else if (error->key[0]) {
+        snprintf(buf, size, "%s:%d: %s: %s", error->file, error->line, error->key, error->message);
+    } else {
+        snprintf(buf, size, "%s:%d: %s", error->file, error->line, error->message);
+    }
+    return buf;
+}
+
+static void fill_error(kerb_io_error *error, const char *file, int line, const char *key,
+                       const char *fmt, va_list args) {
+    if (!error) return;
+    snprintf(error->file, sizeof error->file, "%s", file ? file : "(memory)");
+    error->line = line;
+    snprintf(error->key, sizeof error->key, "%s", key ? key : "");
+    vsnprintf(error->message, sizeof error->message, fmt, args);
+}
+
+kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key,
+                            const char *fmt, ...) {
+    va_list args;
+    va_start(args, fmt);
+    fill_error(error, file, line, key, fmt, args);
+    va_end(args);
+    return KERB_IO_ERROR_PARSE;
+}
+
+kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
+                                 kerb_io_error *error) {
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        kerb_io_fail(error, path, 0, "", "cannot open: %s", strerror(errno));
+        return KERB_IO_ERROR_OPEN;
+    }
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(f);
+        kerb_io_fail(error, path, 0, "", "out of memory");
+        return KERB_IO_ERROR_MEMORY;
+    }
+    for (;;) {
+        if (len + 1 >= cap) {
+            if (cap >= (size_t)KERB_IO_MAX_FILE_SIZE) {
+                free(buf);
+                fclose(f);
+                kerb_io_fail(error, path, 0, "", "file larger than %ld bytes",
+                             (long)KERB_IO_MAX_FILE_SIZE);
+                return KERB_IO_ERROR_OPEN;
+            }
+            char *bigger = realloc(buf, cap * 2);
+            if (!bigger) {
+                free(buf);
+                fclose(f);
+                kerb_io_fail(error, path, 0, "", "out of memory");
+                return KERB_IO_ERROR_MEMORY;
+            }
+            buf = bigger;
+            cap *= 2;
+        }
+        const size_t got = fread(buf + len, 1, cap - 1 - len, f);
+        len += got;
+        if (got == 0) break;
+    }
+    const int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        kerb_io_fail(error, path, 0, "", "read error");
+        return KERB_IO_ERROR_OPEN;
+    }
+    buf[len] = '\0';
+    *text = buf;
+    *length = len;
+    return KERB_IO_OK;
+}
+
+static int is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+int kerb_io_parse_double(const char *s, double *out) {
+    while (is_blank(*s)) ++s;
+    if (!*s) return 0;
+    /* strtod also takes "nan", "inf" and hex floats: only plain decimals are numbers here. */
+    for (const char *p = s; *p && !is_blank(*p); ++p)
+        if (!(isdigit((unsigned char)*p) || *p == '.' || *p == '-' || *p == '+' || *p == 'e' ||
+              *p == 'E'))
+            return 0;
+    char *end = NULL;
+    errno = 0;
+    const double v = strtod(s, &end);
+    if (end == s || errno == ERANGE || !isfinite(v)) return 0;
+    while (is_blank(*end)) ++end;
+    if (*end) return 0;
+    *out = v;
+    return 1;
+}
+
+int kerb_io_parse_int(const char *s, int *out) {
+    while (is_blank(*s)) ++s;
+    if (!*s) return 0;
+    char *end = NULL;
+    errno = 0;
+    const long v = strtol(s, &end, 10);
+    if (end == s || errno == ERANGE || v < -1000000L || v > 1000000L) return 0;
+    while (is_blank(*end)) ++end;
+    if (*end) return 0;
+    *out = (int)v;
+    return 1;
+}
+
+void kerb_io_trim_copy(char *buf, size_t size, const char *s, size_t n) {
+    while (n > 0 && is_blank(*s)) {
+        ++s;
+        --n;
+    }
+    while (n > 0 && is_blank(s[n - 1])) --n;
+    if (size == 0) return;
+    if (n >= size) n = size - 1;
+    memcpy(buf, s, n);
+    buf[n] = '\0';
+}
+
+/* ---- inih with line numbers ---------------------------------------------- */
+
+/* Records an error unless one is already recorded. */
+static void ini_record(kerb_io_ini *ini, int line, const char *key, const char *fmt, ...) {
+    if (ini->failed) return;
+    va_list args;
+    va_start(args, fmt);
+    fill_error(ini->error, ini->file, line, key, fmt, args);
+    va_end(args);
+    ini->failed = 1;
+}
+
+/* inih's reader callback: hands over one line at a time, so ini->line is the
+ * line inih is about to parse, and looks at section headers itself (inih
+ * reports them to nobody). */
+static char *ini_reader(char *str, int num, void *stream) {
+    kerb_io_ini *ini = stream;
+    if (ini->failed || ini->pos >= ini->length) return NULL;
+    const char *start = ini->text + ini->pos;
+    size_t n = 0;
+    while (ini->pos + n < ini->length && start[n] != '\n') ++n;
+    ini->pos += n + (ini->pos + n < ini->length ? 1 : 0);
+    ini->line += 1;
+    size_t content = n;
+    if (content > 0 && start[content - 1] == '\r') --content;
+    if (memchr(start, '\0', content)) {
+        ini_record(ini, ini->line, "", "NUL character in text");
+        return NULL;
+    }
+    if (content > KERB_IO_MAX_LINE || (int)content + 2 > num) {
+        ini_record(ini, ini->line, "", "line longer than %d characters (continue a list on "
+                   "indented lines)", KERB_IO_MAX_LINE);
+        return NULL;
+    }
+    memcpy(str, start, content);
+    str[content] = '\n';
+    str[content + 1] = '\0';
+    ini->continuation = content > 0 && (start[0] == ' ' || start[0] == '\t');
+
+    size_t i = 0;
+    while (i < content && (start[i] == ' ' || start[i] == '\t')) ++i;
+    if (i < content && start[i] == '[') {
+        if (ini->continuation) {
+            ini_record(ini, ini->line, "", "a [section] header must start at the beginning of "
+                       "the line");
+            return NULL;
+        }
+        const char *close = memchr(start + i, ']', content - i);
+        if (!close) {
+            ini_record(ini, ini->line, "", "section header without ']'");
+            return NULL;
+        }
+        char name[64];
+        kerb_io_trim_copy(name, sizeof name, start + i + 1, (size_t)(close - (start + i + 1)));
+        if (ini->on_section && !ini->on_section(ini, name)) ini->failed = 1;
+        if (ini->failed) return NULL;
+    }
+    return str;
+}
+
+static int ini_handler(void *user, const char *section, const char *key, const char *value) {
+    kerb_io_ini *ini = user;
+    if (ini->failed) return 0;
+    if (!ini->on_value(ini, section, key, value)) {
+        ini->failed = 1;
+        return 0;
+    }
+    return 1;
+}
+
+kerb_io_result kerb_io_ini_run(kerb_io_ini *ini) {
+    ini->pos = 0;
+    ini->line = 0;
+    ini->failed = 0;
+    const int ret = ini_parse_stream(ini_reader, ini, ini_handler, ini);
+    if (ret < 0) {
+        kerb_io_fail(ini->error, ini->file, 0, "", "out of memory");
+        return KERB_IO_ERROR_MEMORY;
+    }
+    /* inih reports the first line it could not use (a line that is neither a
+     * comment, a section nor "key = value"), or the first callback failure. */
+    if (ret > 0 && (!ini->failed || (ini->error && ret < ini->error->line))) {
+        ini->failed = 0;
+        ini_record(ini, ret, "", "expected 'key = value', a [section] or a comment");
+    }
+    return ini->failed ? KERB_IO_ERROR_PARSE : KERB_IO_OK;
+}

@@ -1,0 +1,52 @@
+/* Private helpers shared by kerb_io's readers. Not installed. */
+#ifndef KERB_IO_INTERNAL_H
+#define KERB_IO_INTERNAL_H
+
+#include <stddef.h>
+
+#include "kerb/kerb_io.h"
+
+#define KERB_IO_PI 3.14159265358979323846
+
+/* Fills *error (if not NULL) and returns KERB_IO_ERROR_PARSE. */
+kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key,
+                            const char *fmt, ...);
+
+/* Reads a whole file into a malloc'd buffer (NUL-terminated; *length
+ * excludes the NUL). Fills *error on failure. */
+kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
+                                 kerb_io_error *error);
+
+/* Parses a whole string as a finite double (surrounding blanks allowed). */
+int kerb_io_parse_double(const char *s, double *out);
+
+/* Parses a whole string as an int (surrounding blanks allowed). */
+int kerb_io_parse_int(const char *s, int *out);
+
+/* Copies s without leading/trailing blanks into buf (truncates). */
+void kerb_io_trim_copy(char *buf, size_t size, const char *s, size_t n);
+
+/* An INI document read through inih with line numbers. The callback gets
+ * the section, key and value of each "key = value" line, whether the line
+ * is a continuation (an indented line extending the previous key), and the
+ * line number. on_section is called for each "[section]" header line.
+ * Either returns 0 to stop with an error it has recorded. */
+typedef struct kerb_io_ini {
+    const char *text;
+    size_t length;
+    size_t pos;
+    int line;
+    int continuation; /* the line being parsed started with blanks */
+    int failed;       /* a callback or the reader recorded an error */
+    const char *file;
+    kerb_io_error *error;
+    void *user;
+    int (*on_section)(struct kerb_io_ini *ini, const char *section);
+    int (*on_value)(struct kerb_io_ini *ini, const char *section, const char *key,
+                    const char *value);
+} kerb_io_ini;
+
+/* Runs inih over ini->text. Returns KERB_IO_OK or the error recorded. */
+kerb_io_result kerb_io_ini_run(kerb_io_ini *ini);
+
+#endif

@@ -1,0 +1,72 @@
+/* Shared by kerb's cmocka tests: includes in the order cmocka needs, and a
+ * few helpers to build a car and drive it. */
+#ifndef KERB_TEST_H
+#define KERB_TEST_H
+
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cmocka.h>
+
+#include "kerb/kerb.h"
+
+#define KT_PI 3.14159265358979323846
+
+/* Asserts |a - b| <= tol, printing both on failure. */
+#define assert_near(a, b, tol)                                                              \
+    do {                                                                                    \
+        const double kt_a_ = (a), kt_b_ = (b), kt_t_ = (tol);                               \
+        if (!(fabs(kt_a_ - kt_b_) <= kt_t_)) {                                              \
+            print_error("%s = %.9g, expected %s = %.9g within %.3g\n", #a, kt_a_, #b, kt_b_, \
+                        kt_t_);                                                             \
+            fail();                                                                         \
+        }                                                                                   \
+    } while (0)
+
+/* Asserts a relative difference of at most rel. */
+#define assert_rel(a, b, rel) assert_near((a), (b), fabs(rel) * fabs(b))
+
+static inline kerb_car_model kt_model(kerb_car_def def) {
+    kerb_car_model m;
+    kerb_error e;
+    const kerb_result r = kerb_car_model_init(&m, &def, &e);
+    if (r != KERB_OK) print_error("model: %s: %s\n", e.field, e.message);
+    assert_int_equal(r, KERB_OK);
+    return m;
+}
+
+static inline kerb_car kt_car(const kerb_car_model *m) {
+    kerb_car c;
+    kerb_vec2 origin = {0.0, 0.0};
+    assert_int_equal(kerb_car_init(&c, m, origin, 0.0), KERB_OK);
+    return c;
+}
+
+static inline kerb_car_input kt_input(double throttle, double brake, double steer) {
+    kerb_car_input in = kerb_default_input();
+    in.throttle = throttle;
+    in.brake = brake;
+    in.steer = steer;
+    return in;
+}
+
+/* Runs `seconds` of constant input at hz. */
+static inline void kt_run(kerb_car *car, const kerb_car_input *in, double hz, double seconds) {
+    const long steps = lround(seconds * hz);
+    for (long i = 0; i < steps; ++i) assert_int_equal(kerb_car_step(car, in, 1.0 / hz), KERB_OK);
+}
+
+static inline double kerb_v2_distance_sq_test(kerb_vec2 p) { return p.x * p.x + p.y * p.y; }
+
+static inline int kt_body_finite(const kerb_body_state *b) {
+    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) &&
+           isfinite(b->velocity.x) && isfinite(b->velocity.y) && isfinite(b->yaw_rate);
+}
+
+#endif

@@ -1,0 +1,109 @@
+/* Gearbox and final drive (seed 1.1, 2.1): drive force, rpm from wheel spin,
+ * the automatic's hysteresis, shifting in the car. */
+#include "kerb_test.h"
+
+static void seed_drive_force(void **state) {
+    (void)state;
+    /* Seed: 448 N*m in first at 2,500 rpm, x_g 2.66, x_d 3.42, n 0.7, R 0.34 m. */
+    assert_near(kerb_drive_force(448.0, 2.66, 3.42, 0.7, 0.34), 8391.0, 1.0);
+}
+
+static void rpm_from_wheel_spin(void **state) {
+    (void)state;
+    /* rpm = w * g * d * 60 / 2pi: 10 rad/s in first. */
+    assert_near(kerb_rpm_from_wheel_spin(10.0, 2.66, 3.42), 10.0 * 2.66 * 3.42 * 60.0 / (2.0 * KT_PI), 1e-9);
+    /* Inverse check: the wheel speed of 2,500 rpm in first. */
+    const double w = 2500.0 / (2.66 * 3.42) * 2.0 * KT_PI / 60.0;
+    assert_near(kerb_rpm_from_wheel_spin(w, 2.66, 3.42), 2500.0, 1e-9);
+}
+
+static void ratios_signed(void **state) {
+    (void)state;
+    const kerb_gearbox_def g = kerb_corvette_c5_def().gearbox;
+    assert_near(kerb_gearbox_ratio(&g, 1), 2.66, 0.0);
+    assert_near(kerb_gearbox_ratio(&g, 6), 0.50, 0.0);
+    assert_near(kerb_gearbox_ratio(&g, KERB_GEAR_REVERSE), -2.90, 0.0);
+    assert_near(kerb_gearbox_ratio(&g, KERB_GEAR_NEUTRAL), 0.0, 0.0);
+    assert_near(kerb_gearbox_ratio(&g, 7), 0.0, 0.0);
+}
+
+static void automatic_never_hunts(void **state) {
+    (void)state;
+    const kerb_gearbox_def g = kerb_corvette_c5_def().gearbox;
+    /* For every gear and road speed: after any shift the box makes, the new
+     * gear at the same road speed must want to stay. */
+    for (int gear = 1; gear <= g.gear_count; ++gear) {
+        for (double rpm = 0.0; rpm <= 7000.0; rpm += 10.0) {
+            const int next = kerb_gearbox_automatic_gear(&g, gear, rpm);
+            assert_true(next >= 1 && next <= g.gear_count);
+            assert_true(abs(next - gear) <= 1);
+            if (next != gear) {
+                const double new_rpm = rpm * g.gear_ratios[next - 1] / g.gear_ratios[gear - 1];
+                const int after = kerb_gearbox_automatic_gear(&g, next, new_rpm);
+                /* It may carry on in the same direction (several downshifts
+                 * when stopping) but never straight back. */
+                if (next > gear) assert_true(after >= next);
+                else assert_true(after <= next);
+            }
+        }
+    }
+}
+
+static void manual_shift_takes_time_without_torque(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    in.gear = 1;
+    kt_run(&c, &in, 120.0, 2.0);
+    assert_int_equal(c.gear, 1);
+    in.gear = 2;
+    assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
+    assert_true(c.shift_timer > 0.0);
+    /* During the shift no drive torque reaches the wheels. */
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) assert_near(c.wheels[i].drive_torque, 0.0, 0.0);
+    kt_run(&c, &in, 120.0, m.def.gearbox.shift_time + 0.05);
+    assert_int_equal(c.gear, 2);
+    assert_true(c.wheels[KERB_WHEEL_REAR_LEFT].drive_torque > 0.0);
+}
+
+static void automatic_shifts_up_through_the_box(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    int shifts_down = 0, last = c.gear;
+    for (int i = 0; i < 60 * 40; ++i) {
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+        if (c.gear < last) ++shifts_down;
+        last = c.gear;
+        assert_true(c.engine_rpm <= m.def.engine.limiter_rpm + 1.0);
+    }
+    assert_int_equal(shifts_down, 0); /* full throttle: up only, never hunting */
+    assert_true(c.gear >= 5);
+}
+
+static void reverse_drives_backwards(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.5, 0.0, 0.0);
+    in.gear = KERB_GEAR_REVERSE;
+    kt_run(&c, &in, 60.0, 3.0);
+    assert_int_equal(c.gear, KERB_GEAR_REVERSE);
+    assert_true(kerb_car_local_velocity(&c).x < -2.0);
+    assert_true(c.body.position.x < -2.0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(seed_drive_force),
+        cmocka_unit_test(rpm_from_wheel_spin),
+        cmocka_unit_test(ratios_signed),
+        cmocka_unit_test(automatic_never_hunts),
+        cmocka_unit_test(manual_shift_takes_time_without_torque),
+        cmocka_unit_test(automatic_shifts_up_through_the_box),
+        cmocka_unit_test(reverse_drives_backwards),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,74 @@
+/* Load: static axle loads and weight transfer (seed 1.9). */
+#include "kerb_test.h"
+
+static void seed_static_load(void **state) {
+    (void)state;
+    /* Seed: 1,500 kg, CG 1.25 m from each axle, g = 9.8: rear axle 7,350 N. */
+    double front, rear;
+    kerb_load_static_axles(1500.0, 9.8, 1.25, 1.25, &front, &rear);
+    assert_near(rear, 7350.0, 1e-9);
+    assert_near(front, 7350.0, 1e-9);
+}
+
+static void static_load_follows_cg(void **state) {
+    (void)state;
+    /* The axle nearer the CG carries more; the sum is the weight. */
+    double front, rear;
+    kerb_load_static_axles(1000.0, 10.0, 1.0, 2.0, &front, &rear);
+    assert_near(front + rear, 10000.0, 1e-9);
+    assert_near(front, 10000.0 * 2.0 / 3.0, 1e-9);
+    /* The C5 preset carries 51 % on the front axle. */
+    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const double w = m.def.body.mass * m.def.body.gravity;
+    assert_near(m.static_axle_load_front / w, 0.51, 1e-9);
+}
+
+static void seed_transfer(void **state) {
+    (void)state;
+    /* Seed: at 4.9 m/s^2 with h = 1.0 m and L = 2.5 m: 2,940 N moves rearward. */
+    assert_near(kerb_load_longitudinal_transfer(1500.0, 4.9, 1.0, 2.5), 2940.0, 1e-9);
+    assert_near(kerb_load_longitudinal_transfer(1500.0, -4.9, 1.0, 2.5), -2940.0, 1e-9);
+}
+
+static void car_loads_shift_under_acceleration_and_conserve(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    const double w = m.def.body.mass * m.def.body.gravity;
+    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    kt_run(&c, &in, 120.0, 3.0);
+    double sum = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) sum += c.wheels[i].load;
+    assert_near(sum, w, 1e-6 * w);
+    /* Accelerating: the rear carries more than its static share, by m a h / L. */
+    const double rear = c.wheels[2].load + c.wheels[3].load;
+    const double expected = m.static_axle_load_rear +
+                            kerb_load_longitudinal_transfer(m.def.body.mass, c.acceleration_local.x,
+                                                            m.def.body.cg_height, m.wheelbase);
+    assert_true(rear > m.static_axle_load_rear + 500.0);
+    assert_near(rear, expected, 1.0);
+}
+
+static void cornering_loads_outside_wheels(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.3, 0.0, 0.0);
+    kt_run(&c, &in, 120.0, 4.0);
+    in.steer = 0.3; /* turning left: the right-hand wheels are outside */
+    kt_run(&c, &in, 120.0, 2.0);
+    assert_true(c.acceleration_local.y > 2.0);
+    assert_true(c.wheels[KERB_WHEEL_FRONT_RIGHT].load > c.wheels[KERB_WHEEL_FRONT_LEFT].load + 500.0);
+    assert_true(c.wheels[KERB_WHEEL_REAR_RIGHT].load > c.wheels[KERB_WHEEL_REAR_LEFT].load + 300.0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(seed_static_load),
+        cmocka_unit_test(static_load_follows_cg),
+        cmocka_unit_test(seed_transfer),
+        cmocka_unit_test(car_loads_shift_under_acceleration_and_conserve),
+        cmocka_unit_test(cornering_loads_outside_wheels),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -323,7 +323,12 @@ kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
     in.brake = kerb_clamp(in.brake, 0.0, 1.0);
     in.steer = kerb_clamp(in.steer, -1.0, 1.0);
     in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
-    if (in.gear != KERB_GEAR_AUTOMATIC && in.gear < KERB_GEAR_REVERSE) in.gear = KERB_GEAR_REVERSE;
+    /* The car clamps a gear to -1..gear_count, and gear_count <= KERB_MAX_GEARS,
+     * so clamping to -1..KERB_MAX_GEARS first selects the same gear. */
+    if (in.gear != KERB_GEAR_AUTOMATIC) {
+        if (in.gear < KERB_GEAR_REVERSE) in.gear = KERB_GEAR_REVERSE;
+        if (in.gear > KERB_MAX_GEARS) in.gear = KERB_MAX_GEARS;
+    }
 
     if (!(recorder->compact && recorder->rows > 0 && input_equal(&in, &recorder->last))) {
         /* t = i / hz exactly as kerb-replay computes a step's start time. */

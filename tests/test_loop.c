@@ -503,16 +503,20 @@ static void test_record_format(void **state) {
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
     in.steer = NAN;
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_INVALID_INPUT);
-    assert_int_equal(rec.steps, 4);
-    assert_int_equal(rec.rows, 2);
+    in.steer = -1.0;
+    in.gear = 99; /* clamped to KERB_MAX_GEARS */
+    assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
+    assert_int_equal(rec.steps, 5);
+    assert_int_equal(rec.rows, 3);
     assert_string_equal(buf,
                         "# kerb input script\n"
                         "# hz = 60\n"
                         "t,throttle,brake,steer,handbrake,gear\n"
                         "0,0.10000000000000001,0,0,0,\n"
-                        "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n");
+                        "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n"
+                        "0.066666666666666666,0.10000000000000001,0,-1,0,10\n");
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
-    assert_non_null(strstr(buf, "# steps = 4, duration = 0.066666666666666666\n"));
+    assert_non_null(strstr(buf, "# steps = 5, duration = 0.083333333333333329\n"));
     assert_int_equal(rec.length, strlen(buf));
 
     assert_int_equal(kerb_input_recorder_init(&rec, 0.0, buf, sizeof buf, NULL, 1),

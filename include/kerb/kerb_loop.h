@@ -270,8 +270,10 @@ KERB_API const char *kerb_record_result_string(kerb_record_result result);
  * written for it. Every number is printed with %.17g so each double reads
  * back to the same bits; gear is an integer, or an empty cell for
  * KERB_GEAR_AUTOMATIC. Values are clamped to the script's ranges (throttle,
- * brake, handbrake 0..1, steer -1..1, gear >= -1) exactly as kerb_car_step()
- * clamps them, so the recorded run and its replay see the same inputs.
+ * brake, handbrake 0..1, steer -1..1, gear -1..KERB_MAX_GEARS) the way
+ * kerb_car_step() clamps them, so the recorded run and its replay see the
+ * same inputs (a gear above the car's gear_count is clamped by the car in
+ * both runs).
  * With `compact` set, a row equal to the previous row is skipped (it would
  * change nothing).
  *

@@ -120,6 +120,10 @@ typedef struct kerb_b2_world_def {
     /** Capacity of the hit buffer per kerb_b2_world_step() (>= 1; default
      *  256). Hits beyond it are counted in kerb_b2_world_hits_dropped(). */
     int max_hits;
+    /** Contacts that begin with a closing speed below this are not reported
+     *  as hits: a car scraping along a wall touches edge after edge at about
+     *  zero speed (m/s, >= 0; default 0.25). */
+    double min_hit_speed;
 } kerb_b2_world_def;
 
 /** Opaque: a Box2D world with kerb cars and a track. */
@@ -265,8 +269,9 @@ KERB_API void *kerb_b2_car_b2body(const kerb_b2_car *car);
 }
 #endif
 
-/* Typed accessors for C++ code that includes <box2d/box2d.h> first. */
-#if defined(__cplusplus) && defined(BOX2D_H)
+/* Typed accessors for C++ code that includes <box2d/box2d.h> (or
+ * b2_world.h and b2_body.h) before this header. */
+#if defined(__cplusplus) && defined(B2_WORLD_H) && defined(B2_BODY_H)
 inline b2World *kerb_b2_world_get_b2world(const kerb_b2_world *world) {
     return static_cast<b2World *>(kerb_b2_world_b2world(world));
 }

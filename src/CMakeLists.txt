@@ -14,6 +14,7 @@ add_library(kerb
   car.c
   body.c
   track.c
+  report.c
   loop.c
 )
 add_library(kerb::kerb ALIAS kerb)
@@ -43,6 +44,7 @@ if(KERB_INSTALL)
   install(FILES ${PROJECT_SOURCE_DIR}/include/kerb/kerb.h
                 ${PROJECT_SOURCE_DIR}/include/kerb/kerb_export.h
                 ${PROJECT_SOURCE_DIR}/include/kerb/kerb_track.h
+                ${PROJECT_SOURCE_DIR}/include/kerb/kerb_report.h
                 ${PROJECT_SOURCE_DIR}/include/kerb/kerb_loop.h
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kerb)
 endif()

@@ -62,6 +62,9 @@ static inline void kt_run(kerb_car *car, const kerb_car_input *in, double hz, do
     for (long i = 0; i < steps; ++i) assert_int_equal(kerb_car_step(car, in, 1.0 / hz), KERB_OK);
 }
 
+static inline double kerb_clamp_test(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
+static inline double kerb_max_test(double a, double b) { return a > b ? a : b; }
+
 static inline double kerb_v2_distance_sq_test(kerb_vec2 p) { return p.x * p.x + p.y * p.y; }
 
 static inline int kt_body_finite(const kerb_body_state *b) {

@@ -14,6 +14,9 @@
 
 #include "kerb/kerb.h"
 #include "kerb/kerb_loop.h"
+#ifdef KERB_LOOP_TEST_WITH_IO
+#include "kerb/kerb_io.h"
+#endif
 
 #define PI 3.14159265358979323846
 
@@ -478,6 +481,41 @@ static void check_session(int hz, int compact) {
     assert_true(fabs(kerb_input_recorder_duration(&rec) - (double)played.steps / hz) < 1e-12);
 }
 
+#ifdef KERB_LOOP_TEST_WITH_IO
+/* The same check through kerb_io's reader, the one kerb-replay uses. */
+static void check_session_io(int hz) {
+    static char buffer[1 << 20];
+    kerb_input_recorder rec;
+    assert_int_equal(kerb_input_recorder_init(&rec, (double)hz, buffer, sizeof buffer, NULL, 1),
+                     KERB_RECORD_OK);
+    const session played = play_and_record(&rec, hz);
+    assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
+    kerb_input_script script;
+    memset(&script, 0, sizeof script);
+    kerb_io_error err;
+    assert_int_equal(kerb_input_script_parse(buffer, rec.length, "recorded", &script, &err),
+                     KERB_IO_OK);
+    assert_int_equal((int64_t)script.row_count, rec.rows);
+    kerb_car_model model = c5_model();
+    kerb_car car;
+    kerb_vec2 origin = {0.0, 0.0};
+    assert_int_equal(kerb_car_init(&car, &model, origin, 0.0), KERB_OK);
+    for (int64_t i = 0; i < played.steps; ++i) {
+        kerb_car_input in;
+        assert_true(kerb_input_script_sample(&script, (double)i / (double)hz, &in) >= 0);
+        assert_int_equal(kerb_car_step(&car, &in, 1.0 / (double)hz), KERB_OK);
+    }
+    kerb_input_script_free(&script);
+    assert_true(kerb_car_checksum(&car) == played.checksum);
+}
+
+static void test_record_replay_kerb_io(void **state) {
+    (void)state;
+    check_session_io(60);
+    check_session_io(144);
+}
+#endif
+
 static void test_record_replay_bit_for_bit(void **state) {
     (void)state;
     check_session(60, 1);
@@ -592,6 +630,9 @@ int main(void) {
         cmocka_unit_test(test_wheel_rotation),
         cmocka_unit_test(test_car_pose),
         cmocka_unit_test(test_record_replay_bit_for_bit),
+#ifdef KERB_LOOP_TEST_WITH_IO
+        cmocka_unit_test(test_record_replay_kerb_io),
+#endif
         cmocka_unit_test(test_record_format),
         cmocka_unit_test(test_record_buffer_full),
         cmocka_unit_test(test_record_file),

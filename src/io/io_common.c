@@ -163,7 +163,7 @@ static void ini_record(kerb_io_ini *ini, int line, const char *key, const char *
 /* inih's reader callback: hands over one line at a time, so ini->line is the
  * line inih is about to parse, and looks at section headers itself (inih
  * reports them to nobody). */
-static char *ini_reader(char *str, int num, void *stream) {
+static char *line_reader(char *str, int num, void *stream) {
     kerb_io_ini *ini = stream;
     if (ini->failed || ini->pos >= ini->length) return NULL;
     const char *start = ini->text + ini->pos;
@@ -186,6 +186,8 @@ static char *ini_reader(char *str, int num, void *stream) {
     str[content] = '\n';
     str[content + 1] = '\0';
     ini->continuation = content > 0 && (start[0] == ' ' || start[0] == '\t');
+    ini->raw = start;
+    ini->raw_length = content;
 
     size_t i = 0;
     while (i < content && (start[i] == ' ' || start[i] == '\t')) ++i;
@@ -208,7 +210,18 @@ static char *ini_reader(char *str, int num, void *stream) {
     return str;
 }
 
-static int ini_handler(void *user, const char *section, const char *key, const char *value) {
+int kerb_io_ini_is_continuation(const kerb_io_ini *ini, const char *key) {
+    if (!ini->continuation) return 0;
+    size_t i = 0;
+    while (i < ini->raw_length && (ini->raw[i] == ' ' || ini->raw[i] == '\t')) ++i;
+    const size_t k = strlen(key);
+    if (i + k > ini->raw_length || memcmp(ini->raw + i, key, k) != 0) return 1;
+    i += k;
+    while (i < ini->raw_length && (ini->raw[i] == ' ' || ini->raw[i] == '\t')) ++i;
+    return !(i < ini->raw_length && (ini->raw[i] == '=' || ini->raw[i] == ':'));
+}
+
+static int value_handler(void *user, const char *section, const char *key, const char *value) {
     kerb_io_ini *ini = user;
     if (ini->failed) return 0;
     if (!ini->on_value(ini, section, key, value)) {
@@ -222,7 +235,7 @@ kerb_io_result kerb_io_ini_run(kerb_io_ini *ini) {
     ini->pos = 0;
     ini->line = 0;
     ini->failed = 0;
-    const int ret = ini_parse_stream(ini_reader, ini, ini_handler, ini);
+    const int ret = ini_parse_stream(line_reader, ini, value_handler, ini);
     if (ret < 0) {
         kerb_io_fail(ini->error, ini->file, 0, "", "out of memory");
         return KERB_IO_ERROR_MEMORY;

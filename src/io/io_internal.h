@@ -37,6 +37,8 @@ typedef struct kerb_io_ini {
     size_t pos;
     int line;
     int continuation; /* the line being parsed started with blanks */
+    const char *raw;  /* the line being parsed, as in the text */
+    size_t raw_length;
     int failed;       /* a callback or the reader recorded an error */
     const char *file;
     kerb_io_error *error;
@@ -45,6 +47,10 @@ typedef struct kerb_io_ini {
     int (*on_value)(struct kerb_io_ini *ini, const char *section, const char *key,
                     const char *value);
 } kerb_io_ini;
+
+/* Whether the current callback comes from an indented line continuing the
+ * previous key's value (rather than a "key = value" line). */
+int kerb_io_ini_is_continuation(const kerb_io_ini *ini, const char *key);
 
 /* Runs inih over ini->text. Returns KERB_IO_OK or the error recorded. */
 kerb_io_result kerb_io_ini_run(kerb_io_ini *ini);

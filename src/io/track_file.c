@@ -1,0 +1,334 @@
+/* Track files: an INI file of walls, surface zones and start slots. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "io_internal.h"
+
+typedef enum section_kind { SEC_NONE, SEC_TRACK, SEC_WALL, SEC_ZONE, SEC_GRID } section_kind;
+
+typedef struct track_parse {
+    kerb_track track;
+    section_kind section;
+    int section_line;
+    /* Per current [wall]/[zone]: lines of its keys (0 = not given). */
+    int points_line, closed_line, surface_line;
+    int name_line, default_line, track_line, slots_line;
+    int points_first; /* index of the section's first point */
+    int in_points;    /* the previous key line was points/slots: indented lines continue it */
+    int slot_degrees;
+    kerb_io_error *error;
+    const char *file;
+} track_parse;
+
+static int surface_from_name(const char *s, kerb_surface_type *out) {
+    for (int i = 0; i < KERB_SURFACE_COUNT; ++i)
+        if (strcmp(s, kerb_surface_name((kerb_surface_type)i)) == 0) {
+            *out = (kerb_surface_type)i;
+            return 1;
+        }
+    return 0;
+}
+
+/* Checks that the section just ended is complete. */
+static int finish_section(kerb_io_ini *ini, track_parse *p) {
+    kerb_track *t = &p->track;
+    const char *what = p->section == SEC_WALL ? "wall" : "zone";
+    char key[64];
+    if (p->section == SEC_WALL || p->section == SEC_ZONE) {
+        snprintf(key, sizeof key, "%s.points", what);
+        if (!p->points_line) {
+            kerb_io_fail(ini->error, ini->file, p->section_line, key, "required key is missing");
+            return 0;
+        }
+        const int n = t->point_count - p->points_first;
+        const int need = p->section == SEC_WALL ? 2 : 3;
+        if (n < need) {
+            kerb_io_fail(ini->error, ini->file, p->points_line, key,
+                         "a %s needs at least %d points, this one has %d", what, need, n);
+            return 0;
+        }
+    }
+    if (p->section == SEC_WALL) {
+        if (!p->closed_line) {
+            kerb_io_fail(ini->error, ini->file, p->section_line, "wall.closed",
+                         "required key is missing");
+            return 0;
+        }
+        kerb_track_wall *w = &t->walls[t->wall_count - 1];
+        w->span.first = p->points_first;
+        w->span.count = t->point_count - p->points_first;
+    }
+    if (p->section == SEC_ZONE) {
+        if (!p->surface_line) {
+            kerb_io_fail(ini->error, ini->file, p->section_line, "zone.surface",
+                         "required key is missing");
+            return 0;
+        }
+        kerb_track_zone *z = &t->zones[t->zone_count - 1];
+        z->span.first = p->points_first;
+        z->span.count = t->point_count - p->points_first;
+    }
+    return 1;
+}
+
+static int on_section(kerb_io_ini *ini, const char *name) {
+    track_parse *p = ini->user;
+    if (!finish_section(ini, p)) return 0;
+    kerb_track *t = &p->track;
+    p->in_points = 0;
+    p->points_line = p->closed_line = p->surface_line = 0;
+    p->points_first = t->point_count;
+    p->section_line = ini->line;
+    if (strcmp(name, "track") == 0) {
+        if (p->track_line) {
+            kerb_io_fail(ini->error, ini->file, ini->line, name,
+                         "[track] given twice (first on line %d)", p->track_line);
+            return 0;
+        }
+        p->track_line = ini->line;
+        p->section = SEC_TRACK;
+    } else if (strcmp(name, "wall") == 0) {
+        if (t->wall_count >= KERB_TRACK_MAX_WALLS) {
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d walls",
+                         KERB_TRACK_MAX_WALLS);
+            return 0;
+        }
+        memset(&t->walls[t->wall_count++], 0, sizeof t->walls[0]);
+        p->section = SEC_WALL;
+    } else if (strcmp(name, "zone") == 0) {
+        if (t->zone_count >= KERB_TRACK_MAX_ZONES) {
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d zones",
+                         KERB_TRACK_MAX_ZONES);
+            return 0;
+        }
+        memset(&t->zones[t->zone_count++], 0, sizeof t->zones[0]);
+        p->section = SEC_ZONE;
+    } else if (strcmp(name, "grid") == 0) {
+        p->section = SEC_GRID;
+    } else {
+        kerb_io_fail(ini->error, ini->file, ini->line, name,
+                     "unknown section [%s] (expected track, wall, zone or grid)", name);
+        return 0;
+    }
+    return 1;
+}
+
+/* Parses "a b c, a b c, ..." into tuples of `arity` numbers. */
+static int parse_tuples(kerb_io_ini *ini, track_parse *p, const char *qkey, const char *value,
+                        int arity) {
+    kerb_track *t = &p->track;
+    const char *s = value;
+    for (;;) {
+        const char *comma = strchr(s, ',');
+        const size_t n = comma ? (size_t)(comma - s) : strlen(s);
+        char buf[128];
+        kerb_io_trim_copy(buf, sizeof buf, s, n);
+        if (buf[0]) {
+            double v[3];
+            int got = 0;
+            char *cursor = buf;
+            while (*cursor) {
+                while (*cursor == ' ' || *cursor == '\t') ++cursor;
+                if (!*cursor) break;
+                char *end = cursor;
+                while (*end && *end != ' ' && *end != '\t') ++end;
+                const char saved = *end;
+                *end = '\0';
+                if (got >= arity || !kerb_io_parse_double(cursor, &v[got])) {
+                    *end = saved;
+                    got = -1;
+                    break;
+                }
+                ++got;
+                *end = saved;
+                cursor = end;
+            }
+            if (got != arity) {
+                kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                             arity == 2 ? "'%s' is not a point 'x y' (two numbers, metres)"
+                                        : "'%s' is not a slot 'x y heading' (three numbers)",
+                             buf);
+                return 0;
+            }
+            if (arity == 2) {
+                if (t->point_count >= KERB_TRACK_MAX_POINTS) {
+                    kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                                 "more than %d points in the whole track", KERB_TRACK_MAX_POINTS);
+                    return 0;
+                }
+                t->points[t->point_count].x = v[0];
+                t->points[t->point_count].y = v[1];
+                t->point_count++;
+            } else {
+                if (t->grid_count >= KERB_TRACK_MAX_GRID) {
+                    kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d slots",
+                                 KERB_TRACK_MAX_GRID);
+                    return 0;
+                }
+                kerb_track_slot *slot = &t->grid[t->grid_count++];
+                slot->position.x = v[0];
+                slot->position.y = v[1];
+                slot->heading = p->slot_degrees ? v[2] * KERB_IO_PI / 180.0 : v[2];
+            }
+        } else if (s != value && comma) {
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "empty element in list");
+            return 0;
+        }
+        if (!comma) break;
+        s = comma + 1;
+    }
+    return 1;
+}
+
+static int once(kerb_io_ini *ini, int *line_slot, const char *qkey) {
+    if (*line_slot) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "given twice (first on line %d)",
+                     *line_slot);
+        return 0;
+    }
+    *line_slot = ini->line;
+    return 1;
+}
+
+static int on_value(kerb_io_ini *ini, const char *section, const char *key, const char *value) {
+    track_parse *p = ini->user;
+    kerb_track *t = &p->track;
+    char qkey[64];
+    snprintf(qkey, sizeof qkey, "%s%s%s", section, section[0] ? "." : "", key);
+    if (kerb_io_ini_is_continuation(ini, key)) {
+        if (!p->in_points) {
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                         "indented line: only points and slots continue on indented lines");
+            return 0;
+        }
+        return parse_tuples(ini, p, qkey, value, p->section == SEC_GRID ? 3 : 2);
+    }
+    p->in_points = 0;
+    switch (p->section) {
+    case SEC_NONE:
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "key before any section");
+        return 0;
+    case SEC_TRACK:
+        if (strcmp(key, "name") == 0) {
+            if (!once(ini, &p->name_line, qkey)) return 0;
+            snprintf(t->name, sizeof t->name, "%s", value);
+            return 1;
+        }
+        if (strcmp(key, "default_surface") == 0) {
+            if (!once(ini, &p->default_line, qkey)) return 0;
+            if (!surface_from_name(value, &t->default_surface)) {
+                kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                             "'%s' is not a surface (asphalt, kerb, grass, gravel, ice)", value);
+                return 0;
+            }
+            return 1;
+        }
+        break;
+    case SEC_WALL:
+        if (strcmp(key, "closed") == 0) {
+            if (!once(ini, &p->closed_line, qkey)) return 0;
+            int closed;
+            if (strcmp(value, "yes") == 0 || strcmp(value, "true") == 0 || strcmp(value, "1") == 0)
+                closed = 1;
+            else if (strcmp(value, "no") == 0 || strcmp(value, "false") == 0 ||
+                     strcmp(value, "0") == 0)
+                closed = 0;
+            else {
+                kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not yes or no", value);
+                return 0;
+            }
+            t->walls[t->wall_count - 1].closed = closed;
+            return 1;
+        }
+        /* A wall's points are read like a zone's. */
+        /* fall through */
+    case SEC_ZONE:
+        if (strcmp(key, "points") == 0) {
+            if (!once(ini, &p->points_line, qkey)) return 0;
+            p->in_points = 1;
+            return parse_tuples(ini, p, qkey, value, 2);
+        }
+        if (p->section == SEC_ZONE && strcmp(key, "surface") == 0) {
+            if (!once(ini, &p->surface_line, qkey)) return 0;
+            if (!surface_from_name(value, &t->zones[t->zone_count - 1].surface)) {
+                kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                             "'%s' is not a surface (asphalt, kerb, grass, gravel, ice)", value);
+                return 0;
+            }
+            return 1;
+        }
+        break;
+    case SEC_GRID:
+        if (strcmp(key, "slots") == 0 || strcmp(key, "slots_deg") == 0) {
+            if (!once(ini, &p->slots_line, "grid.slots")) return 0;
+            p->slot_degrees = strcmp(key, "slots_deg") == 0;
+            p->in_points = 1;
+            return parse_tuples(ini, p, qkey, value, 3);
+        }
+        break;
+    }
+    kerb_io_fail(ini->error, ini->file, ini->line, qkey, "unknown key in [%s]", section);
+    return 0;
+}
+
+kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name,
+                                   kerb_track *track, kerb_io_error *error) {
+    kerb_io_error err;
+    memset(&err, 0, sizeof err);
+    const char *file = name ? name : "(memory)";
+    if (!text || !track) {
+        kerb_io_fail(&err, file, 0, "", "null argument");
+        if (error) *error = err;
+        return KERB_IO_ERROR_ARGUMENT;
+    }
+    track_parse *p = calloc(1, sizeof *p);
+    if (!p) {
+        kerb_io_fail(&err, file, 0, "", "out of memory");
+        if (error) *error = err;
+        return KERB_IO_ERROR_MEMORY;
+    }
+    kerb_io_ini ini;
+    memset(&ini, 0, sizeof ini);
+    ini.text = text;
+    ini.length = length;
+    ini.file = file;
+    ini.error = &err;
+    ini.user = p;
+    ini.on_section = on_section;
+    ini.on_value = on_value;
+    kerb_io_result res = kerb_io_ini_run(&ini);
+    if (res == KERB_IO_OK) {
+        ini.line = 0;
+        if (!finish_section(&ini, p)) res = KERB_IO_ERROR_PARSE;
+    }
+    if (res == KERB_IO_OK) {
+        if (!p->track_line)
+            res = kerb_io_fail(&err, file, 0, "track", "the [track] section is missing");
+        else if (!p->name_line)
+            res = kerb_io_fail(&err, file, p->track_line, "track.name", "required key is missing");
+        else if (!p->default_line)
+            res = kerb_io_fail(&err, file, p->track_line, "track.default_surface",
+                               "required key is missing");
+    }
+    if (res == KERB_IO_OK)
+        *track = p->track;
+    else if (error)
+        *error = err;
+    free(p);
+    return res;
+}
+
+kerb_io_result kerb_io_track_load(const char *path, kerb_track *track, kerb_io_error *error) {
+    if (!path) {
+        if (error) kerb_io_fail(error, "(null)", 0, "", "null path");
+        return KERB_IO_ERROR_ARGUMENT;
+    }
+    char *text = NULL;
+    size_t length = 0;
+    kerb_io_result res = kerb_io_read_file(path, &text, &length, error);
+    if (res != KERB_IO_OK) return res;
+    res = kerb_io_track_parse(text, length, path, track, error);
+    free(text);
+    return res;
+}

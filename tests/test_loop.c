@@ -99,6 +99,24 @@ static void test_splits_give_same_steps_seconds(void **state) {
         assert_int_equal(split.total_steps, whole.total_steps);
         assert_int_equal(split.accumulator, whole.accumulator);
     }
+    /* Totals that land exactly on a step boundary, the case where a double
+     * accumulator (acc += frame; while (acc >= dt) ...) is most often a step
+     * short: whole-millisecond frames at 100 Hz padded to whole steps. */
+    for (int trial = 0; trial < 200; ++trial) {
+        kerb_stepper s;
+        kerb_stepper_frame fr;
+        kerb_stepper_init(&s, 0.01, 1000000);
+        int64_t total_ms = 0;
+        const int frames = (int)rng_range(1, 300);
+        for (int i = 0; i <= frames; ++i) {
+            int64_t ms = rng_range(0, 29);
+            if (i == frames) ms = (10 - total_ms % 10) % 10;
+            total_ms += ms;
+            assert_int_equal(kerb_stepper_advance(&s, (double)ms / 1000.0, &fr), KERB_OK);
+        }
+        assert_int_equal(s.total_steps, total_ms / 10);
+        assert_int_equal(s.accumulator, 0);
+    }
     /* The same total split in 0.1 s and 0.3 s pieces (not whole binary
      * fractions) gives exactly 3 s = 180 steps both ways. */
     kerb_stepper a, b;
@@ -423,10 +441,8 @@ static session play_and_record(kerb_input_recorder *rec, int hz) {
     assert_int_equal(kerb_car_init(&car, &model, origin, 0.0), KERB_OK);
     kerb_stepper s;
     assert_int_equal(kerb_stepper_init_hz(&s, hz, 6), KERB_OK);
-    double wall = 0.0;
     while (kerb_stepper_time(&s) < 14.0) {
         const double frame = (double)rng_range(2000, 40000) * 1e-6;
-        wall += frame;
         kerb_stepper_frame f;
         assert_int_equal(kerb_stepper_advance(&s, frame, &f), KERB_OK);
         const kerb_car_input in = driver(car.time);

@@ -1,0 +1,63 @@
+# Proves the three ways a game picks kerb up:
+#   MODE=find_package  install the build tree, find_package(kerb CONFIG)
+#   MODE=pkg-config    install the build tree, compile with `pkg-config kerb`
+#   MODE=subdirectory  add_subdirectory(kerb) from a game's own CMakeLists
+#   cmake -DMODE=... -DKERB_BUILD_DIR=<build> -DKERB_SOURCE_DIR=<src>
+#         -DWORK_DIR=<scratch> [-DC_COMPILER=<cc>] -P core_package.cmake
+foreach(var MODE KERB_BUILD_DIR KERB_SOURCE_DIR WORK_DIR)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "${var} is not set")
+  endif()
+endforeach()
+set(here ${CMAKE_CURRENT_LIST_DIR})
+set(prefix ${WORK_DIR}/prefix)
+set(build ${WORK_DIR}/build)
+file(REMOVE_RECURSE ${WORK_DIR})
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(run what)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
+  endif()
+  message(STATUS "${what}: ok ${out}")
+endfunction()
+
+set(cc_args "")
+if(DEFINED C_COMPILER AND NOT C_COMPILER STREQUAL "")
+  set(cc_args -DCMAKE_C_COMPILER=${C_COMPILER})
+endif()
+
+if(MODE STREQUAL "find_package")
+  run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
+  run("configure" ${CMAKE_COMMAND} -S ${here}/core_consumer -B ${build}
+      -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${cc_args})
+  run("build" ${CMAKE_COMMAND} --build ${build})
+  run("run" ${build}/core_consumer)
+elseif(MODE STREQUAL "pkg-config")
+  run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
+  file(GLOB_RECURSE pc_files ${prefix}/*/kerb.pc)
+  list(GET pc_files 0 pc)
+  get_filename_component(pc_dir ${pc} DIRECTORY)
+  set(ENV{PKG_CONFIG_PATH} ${pc_dir})
+  find_program(PKG_CONFIG pkg-config REQUIRED)
+  # The .pc is written for the configured prefix; relocate it to the scratch one.
+  execute_process(COMMAND ${PKG_CONFIG} --define-variable=prefix=${prefix} --cflags --libs kerb
+                  OUTPUT_VARIABLE flags RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "pkg-config kerb failed")
+  endif()
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  if(NOT DEFINED C_COMPILER OR C_COMPILER STREQUAL "")
+    set(C_COMPILER cc)
+  endif()
+  run("compile" ${C_COMPILER} -std=c99 ${here}/core_consumer/main.c ${flags} -o ${WORK_DIR}/pc_consumer)
+  run("run" ${WORK_DIR}/pc_consumer)
+elseif(MODE STREQUAL "subdirectory")
+  run("configure" ${CMAKE_COMMAND} -S ${here}/subdir_consumer -B ${build}
+      -DKERB_SOURCE_DIR=${KERB_SOURCE_DIR} -DKERB_BUILD_BOX2D=OFF -DKERB_BUILD_IO=OFF ${cc_args})
+  run("build" ${CMAKE_COMMAND} --build ${build} --target subdir_consumer)
+  run("run" ${build}/subdir_consumer)
+else()
+  message(FATAL_ERROR "unknown MODE ${MODE}")
+endif()

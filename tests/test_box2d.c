@@ -127,25 +127,33 @@ static void drive_at_wall(double direction, int substeps, int bullet) {
     const kerb_car_input in = kerb_default_input();
     const double half = 0.5 * g_c5.def.body.length;
     int hits = 0;
-    double approach = 0.0;
+    double approach = 0.0, impulse = 0.0, furthest = -1e9;
     for (int step = 0; step < 180; ++step) {
         assert_int_equal(kerb_b2_world_step(w, &in, DT, substeps), KERB_OK);
         assert_true(body_finite(&car.body));
         /* Never past the wall, at any step (1 cm of Box2D skin allowed). */
         assert_lt(direction * car.body.position.x + half, 60.0 + 0.05);
+        furthest = fmax(furthest, direction * car.body.position.x + half);
         for (int i = 0; i < kerb_b2_world_hit_count(w); ++i) {
             const kerb_b2_hit h = kerb_b2_world_hit(w, i);
             assert_int_equal(h.car, 0);
             assert_int_equal(h.other_car, -1);
-            if (h.approach_speed > approach) approach = h.approach_speed;
+            if (h.approach_speed > approach) {
+                approach = h.approach_speed;
+                impulse = h.normal_impulse;
+            }
             /* The wall pushes the car back. */
             assert_lt(0.9, -direction * h.normal.x);
             assert_true(h.normal_impulse >= 0.0);
             ++hits;
         }
     }
+    print_message("wall at %+.0f m: nose got to %.3f m of it, %d hit(s), approach %.1f m/s, "
+                  "impulse %.0f N*s, bounced back at %.1f m/s\n", wall_x, 60.0 - furthest, hits,
+                  approach, impulse, kerb_car_speed(&car));
     assert_true(hits >= 1);
     assert_lt(60.0, approach); /* the first contact saw the full speed */
+    assert_lt(0.5 * g_c5.def.body.mass * approach, impulse); /* and stopped a car at that speed */
     assert_lt(direction * car.body.position.x, 60.0 - half + 0.05);
     assert_lt(fabs(car.body.velocity.x), 75.0); /* it did bounce, not pass */
     kerb_b2_world_destroy(w);

@@ -77,7 +77,9 @@ struct kerb_b2_world {
     const kerb_track *track;
     std::vector<kerb_b2_car *> cars;
     std::vector<kerb_b2_hit> hits;
-    std::vector<const b2Contact *> hit_contacts; // the contact behind each hit
+    // The contact behind each hit (as void*: a vector of a Box2D type would
+    // be exported from a shared library along with the Box2D type).
+    std::vector<const void *> hit_contacts;
     int dropped;
     int last_substeps;
     double substep_time;
@@ -179,36 +181,35 @@ bool def_ok(const kerb_b2_world_def &d) {
            is_finite(d.min_hit_speed) && d.min_hit_speed >= 0.0;
 }
 
+double distance(kerb_vec2 a, kerb_vec2 b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
 // Distinct points of a wall (closer neighbours merged); false if a point is not finite.
-bool wall_points(const kerb_track *track, const kerb_track_wall &wall, std::vector<b2Vec2> *out) {
+bool wall_points(const kerb_track *track, const kerb_track_wall &wall, std::vector<kerb_vec2> *out) {
     out->clear();
     for (int i = 0; i < wall.span.count; ++i) {
         const kerb_vec2 p = track->points[wall.span.first + i];
         if (!is_finite(p.x) || !is_finite(p.y)) return false;
-        if (!out->empty()) {
-            const kerb_vec2 q = to_kerb(out->back());
-            if (std::hypot(p.x - q.x, p.y - q.y) < kMinWallEdge) continue;
-        }
-        out->push_back(to_b2(p));
+        if (!out->empty() && distance(p, out->back()) < kMinWallEdge) continue;
+        out->push_back(p);
     }
-    if (wall.closed && out->size() > 1) {
-        const b2Vec2 d = out->front() - out->back();
-        if (static_cast<double>(d.Length()) < kMinWallEdge) out->pop_back();
-    }
+    if (wall.closed && out->size() > 1 && distance(out->front(), out->back()) < kMinWallEdge)
+        out->pop_back();
     return true;
 }
 
-void add_chain(b2Body *body, const std::vector<b2Vec2> &v, bool closed, const kerb_b2_world_def &d) {
+// One chain through v[0..n-1] in order (reversed: v[n-1] first).
+void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, bool closed,
+               const kerb_b2_world_def &d, b2Vec2 *v) {
+    const int n = static_cast<int>(pts.size());
+    for (int i = 0; i < n; ++i) v[i] = to_b2(pts[static_cast<size_t>(reversed ? n - 1 - i : i)]);
     b2ChainShape chain;
-    const int n = static_cast<int>(v.size());
     if (closed) {
-        chain.CreateLoop(v.data(), n);
+        chain.CreateLoop(v, n);
     } else {
         // Ghost vertices straight on from the ends: smooth along the wall.
         const b2Vec2 prev = v[0] + (v[0] - v[1]);
-        const b2Vec2 next = v[static_cast<size_t>(n - 1)] +
-                            (v[static_cast<size_t>(n - 1)] - v[static_cast<size_t>(n - 2)]);
-        chain.CreateChain(v.data(), n, prev, next);
+        const b2Vec2 next = v[n - 1] + (v[n - 1] - v[n - 2]);
+        chain.CreateChain(v, n, prev, next);
     }
     b2FixtureDef fd;
     fd.shape = &chain;
@@ -302,29 +303,34 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
             if (s.first < 0 || s.count < 0 || s.first + s.count > track->point_count)
                 return KERB_ERROR_INVALID_INPUT;
         }
+        b2Vec2 *scratch = NULL;
         try {
-            std::vector<std::vector<b2Vec2> > walls(static_cast<size_t>(track->wall_count));
-            for (int i = 0; i < track->wall_count; ++i)
-                if (!wall_points(track, track->walls[i], &walls[static_cast<size_t>(i)]))
-                    return KERB_ERROR_INVALID_INPUT;
+            std::vector<std::vector<kerb_vec2> > walls(static_cast<size_t>(track->wall_count));
+            size_t longest = 0;
+            for (int i = 0; i < track->wall_count; ++i) {
+                std::vector<kerb_vec2> &v = walls[static_cast<size_t>(i)];
+                if (!wall_points(track, track->walls[i], &v)) return KERB_ERROR_INVALID_INPUT;
+                if (v.size() > longest) longest = v.size();
+            }
+            scratch = new b2Vec2[longest > 0 ? longest : 1];
             b2BodyDef bd;
             bd.type = b2_staticBody;
             body = world->world.CreateBody(&bd);
-            std::vector<b2Vec2> reversed;
             for (int i = 0; i < track->wall_count; ++i) {
-                const std::vector<b2Vec2> &v = walls[static_cast<size_t>(i)];
+                const std::vector<kerb_vec2> &v = walls[static_cast<size_t>(i)];
                 const bool closed = track->walls[i].closed != 0;
                 if (v.size() < (closed ? 3u : 2u)) continue;
                 // A 2.4 chain collides on its right-hand side only: add the
                 // reversed chain too so that the wall stops cars on both sides.
-                reversed.assign(v.rbegin(), v.rend());
-                add_chain(body, v, closed, world->def);
-                add_chain(body, reversed, closed, world->def);
+                add_chain(body, v, false, closed, world->def, scratch);
+                add_chain(body, v, true, closed, world->def, scratch);
             }
         } catch (...) {
+            delete[] scratch;
             if (body) world->world.DestroyBody(body);
             return KERB_ERROR_INVALID_INPUT;
         }
+        delete[] scratch;
     }
     if (world->track_body) world->world.DestroyBody(world->track_body);
     world->track_body = body;

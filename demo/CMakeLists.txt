@@ -1,0 +1,22 @@
+# kerb-replay: the headless demo. Needs kerb_io; uses the Box2D adapter for
+# walls when it is built.
+if(TARGET kerb_io)
+  add_executable(kerb-replay kerb_replay.c svg.c)
+  target_link_libraries(kerb-replay PRIVATE kerb::io kerb::kerb kerb_build_flags)
+  if(TARGET kerb_box2d)
+    target_link_libraries(kerb-replay PRIVATE kerb::box2d)
+    target_compile_definitions(kerb-replay PRIVATE KERB_REPLAY_HAVE_BOX2D)
+  endif()
+  find_library(KERB_REPLAY_LIBM m)
+  if(KERB_REPLAY_LIBM)
+    target_link_libraries(kerb-replay PRIVATE m)
+  endif()
+  set_target_properties(kerb-replay PROPERTIES
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  if(KERB_INSTALL)
+    install(TARGETS kerb-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)

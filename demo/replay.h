@@ -1,0 +1,26 @@
+/* kerb-replay's pieces shared between its source files. */
+#ifndef KERB_REPLAY_H
+#define KERB_REPLAY_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#include "kerb/kerb_track.h"
+
+/* What the plot needs from one step. */
+typedef struct replay_sample {
+    double t;        /* (s) */
+    double x, y;     /* centre of mass (m) */
+    double speed;    /* (m/s) */
+    double rpm;
+    int gear;
+    double slip_ratio[KERB_WHEEL_COUNT];
+} replay_sample;
+
+/* Writes an SVG picture: the track (walls, zones by surface) with the path
+ * coloured by speed, and telemetry charts over time. driven[i] marks the
+ * driven wheels. Returns 0 on success, -1 if writing failed. */
+int replay_svg_write(FILE *f, const kerb_track *track, const replay_sample *samples, size_t count,
+                     const int driven[KERB_WHEEL_COUNT], const char *title);
+
+#endif

@@ -52,7 +52,7 @@
  *     kerb_b2_max_speed() gives the figure. kerb_b2_world_step() keeps every
  *     car below KERB_B2_SPEED_MARGIN of the cap by raising the sub-step count
  *     for that step when needed (kerb_b2_world_last_substeps() reports the
- *     count used), so no car is ever clipped.
+ *     count used, at most KERB_B2_MAX_SUBSTEPS), so no car is ever clipped.
  *   - Sleeping. Car bodies are never allowed to sleep (a parked car with the
  *     engine idling must still respond to input on the next step); the track
  *     body is static.
@@ -158,8 +158,9 @@ KERB_API kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_tr
 /** The track set with kerb_b2_world_set_track() (NULL if none). */
 KERB_API const kerb_track *kerb_b2_world_track(const kerb_b2_world *world);
 
-/** Adds a car. *car must be initialised (kerb_car_init()) and stay valid and
- *  in place until the car is removed or the world destroyed. The body starts
+/** Adds a car. *car must be initialised (kerb_car_init()), be in no other
+ *  world, and stay valid and in place until the car is removed or the world
+ *  destroyed. Its model must outlive that too. The body starts
  *  at car->body: pose, velocity and yaw rate. Its fixture is a box of
  *  body.length x body.width centred on the centre of mass, and its mass data
  *  are set to exactly body.mass and body.yaw_inertia with the centre of mass

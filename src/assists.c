@@ -5,16 +5,16 @@
 double kerb_assist_abs_factor(double strength, double slip_ratio, double peak_slip_ratio,
                               double speed) {
     if (strength <= 0.0 || speed < 1.0) return 1.0;
-    /* Release the brake once the wheel is past peak slip; reapply as it
-     * recovers. The release deepens with the excess so the cycle is smooth. */
+    /* Release the brake as the wheel slips past its peak; reapply as it
+     * recovers. The release deepens with the excess (fully released at 1.5
+     * times the peak slip) so the cycle is smooth. */
     const double excess = (-slip_ratio - peak_slip_ratio) / peak_slip_ratio;
-    return 1.0 - strength * kerb_clamp(2.0 * excess + 1.0, 0.0, 1.0);
+    return 1.0 - strength * kerb_clamp(2.0 * excess, 0.0, 1.0);
 }
 
-double kerb_assist_traction_factor(double strength, double slip_ratio, double peak_slip_ratio) {
-    if (strength <= 0.0) return 1.0;
-    const double excess = (slip_ratio - 0.8 * peak_slip_ratio) / peak_slip_ratio;
-    return 1.0 - strength * kerb_clamp(excess, 0.0, 1.0);
+double kerb_assist_traction_factor(double strength, double wheel_torque, double grip_torque) {
+    if (strength <= 0.0 || wheel_torque <= grip_torque || wheel_torque <= 0.0) return 1.0;
+    return 1.0 - strength + strength * grip_torque / wheel_torque;
 }
 
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,

@@ -183,14 +183,38 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     const double driven_spin =
         m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
         m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
-    double tc = 1.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        if (m->axle_drive_share[i / 2] > 0.0)
-            tc = kerb_min(tc, kerb_assist_traction_factor(d->assists.traction_control,
-                                                          car->wheels[i].slip_ratio,
-                                                          m->peak_slip_ratio[i / 2]));
     kerb_engine_coupling eng;
-    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle * tc, car->engine_rpm, h, &eng);
+    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle, car->engine_rpm, h, &eng);
+    if (d->assists.traction_control > 0.0 && eng.axle_torque != 0.0) {
+        /* Traction control trims drive torque to what the most lightly loaded
+         * driven tyre can pass on (its peak force times radius, plus what its
+         * own spin-up takes), so the wheels stay near peak slip. */
+        double peak[KERB_WHEEL_COUNT], driven_peak = 0.0;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
+            const double grip = d->assists.grip_multiplier * (surf ? surf->grip[i] : 1.0);
+            peak[i] = kerb_tyre_effective_friction(tyre, load[i], grip) * load[i];
+            if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
+        }
+        const double accel = driven_peak / bd->mass; /* the best the car can do */
+        double cut = 1.0;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            const double share = m->axle_drive_share[i / 2];
+            if (share <= 0.0) continue;
+            const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
+            const double inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
+            /* Aim a little below the peak: past it the force falls and the
+             * wheel runs away, and at low speed the peak is a narrow target. */
+            double grip_torque = 0.95 * (peak[i] * tyre->radius + inertia * accel / tyre->radius);
+            /* A wheel already spinning past its peak gets less, so that it
+             * slows back onto the peak instead of spinning on. */
+            if (car->wheels[i].slip_ratio > 1.5 * m->peak_slip_ratio[i / 2]) grip_torque *= 0.6;
+            cut = kerb_min(cut, kerb_assist_traction_factor(d->assists.traction_control,
+                                                            fabs(eng.axle_torque) * 0.5 * share,
+                                                            grip_torque));
+        }
+        eng.axle_torque *= cut;
+    }
     car->engine_rpm = eng.rpm;
     car->engine_torque = eng.engine_torque;
     car->clutch_slip = eng.clutch_slip;
@@ -202,6 +226,8 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_vec2 total_force = kerb_v2(0.0, 0.0);
     double total_torque = 0.0;
     const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    double long_force_total = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) long_force_total += fabs(car->wheels[i].force_long);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int axle = i / 2;
         kerb_wheel_state *w = &car->wheels[i];
@@ -231,8 +257,17 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         /* The mass this wheel's force moves: its share of the load. Summed
          * over the wheels this is the car's mass, so the four implicit solves
          * together bring the car exactly to rest and never past it. */
-        wi.mass_share = total_load > 0.0 ? bd->mass * load[i] / total_load : 0.25 * bd->mass;
-        if (wi.mass_share < 1e-3 * bd->mass) wi.mass_share = 1e-3 * bd->mass;
+        /* The mass each wheel's force moves. The four solves run side by
+         * side, so each must assume its share of the body's response: across
+         * the car that is its share of the load, and along it its share of
+         * last step's longitudinal force (only driven wheels push when
+         * accelerating, all four when braking). Either way the shares sum to
+         * the car's mass, so together the solves bring the car exactly to
+         * rest and never past it. */
+        const double load_share = total_load > 0.0 ? load[i] / total_load : 0.25;
+        const double force_share = long_force_total > 1e-6 * bd->mass ? fabs(w->force_long) / long_force_total : load_share;
+        wi.mass_share = bd->mass * kerb_max(0.9 * force_share + 0.1 * load_share, 1e-3);
+        wi.mass_share_lat = bd->mass * kerb_max(load_share, 1e-3);
         wi.h = h;
 
         kerb_wheel_solve_out wo;

@@ -93,7 +93,7 @@ void kerb_wheel_solve(const kerb_wheel_solve_in *in, kerb_wheel_solve_out *out) 
     const double stiff_lat = -f0.y / (tan(ae) * vden);     /* N per m/s of side velocity, >= 0 */
 
     const double k_long = h * (1.0 / in->mass_share + (locked ? 0.0 : R * R / I));
-    const double k_lat = h / in->mass_share;
+    const double k_lat = h / in->mass_share_lat;
     double fx = stiff_long * slip_long / (1.0 + stiff_long * k_long);
     double fy = -stiff_lat * in->v_lat / (1.0 + stiff_lat * k_lat);
 

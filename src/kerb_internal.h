@@ -14,7 +14,7 @@
 /* Speed below which slip ratios and slip angles use this floor for |v_long|,
  * so they stay finite at standstill (m/s). The implicit tyre solve makes the
  * result insensitive to its exact value. */
-#define KERB_SLIP_SPEED_FLOOR 0.5
+#define KERB_SLIP_SPEED_FLOOR 2.0
 
 static inline double kerb_clamp(double x, double lo, double hi) {
     return x < lo ? lo : (x > hi ? hi : x);
@@ -70,7 +70,9 @@ void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, doub
 /* Assists (assists.c). Each returns a factor in [0, 1] or a torque. */
 double kerb_assist_abs_factor(double strength, double slip_ratio, double peak_slip_ratio,
                               double speed);
-double kerb_assist_traction_factor(double strength, double slip_ratio, double peak_slip_ratio);
+/* Share of drive torque traction control lets through: wheel_torque (N*m) is
+ * what the engine sends, grip_torque (N*m) what the tyre can pass on. */
+double kerb_assist_traction_factor(double strength, double wheel_torque, double grip_torque);
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,
                                     double yaw_rate, double steer_angle, double friction, double h);
 
@@ -96,7 +98,8 @@ typedef struct kerb_wheel_solve_in {
     double v_long, v_lat; /* contact-patch velocity in wheel axes (m/s) */
     double load;          /* N */
     double friction_scale;
-    double mass_share;    /* share of the car's mass this wheel's force moves (kg) */
+    double mass_share;    /* share of the car's mass its longitudinal force moves (kg) */
+    double mass_share_lat; /* the same for its lateral force (kg) */
     double h;             /* s */
 } kerb_wheel_solve_in;
 

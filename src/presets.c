@@ -100,7 +100,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.steering.speed_sensitivity = 0.0;
     d.steering.ackermann = 1.0;
 
-    d.assists.abs = 0.0;
+    d.assists.abs = 1.0; /* Bosch ABS 5.3, standard on the C5 */
     d.assists.traction_control = 0.0;
     d.assists.stability = 0.0;
     d.assists.grip_multiplier = 1.0;

@@ -43,18 +43,19 @@ static double stopping_distance(const kerb_car_model *m, double speed) {
 
 double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
     if (!model || model->magic != KERB_MODEL_MAGIC || !(radius > 0.0)) return -1.0;
-    kerb_car car;
-    kerb_car_init(&car, model, kerb_v2(0.0, 0.0), 0.0);
     const double L = model->wheelbase, g = model->def.body.gravity;
+    kerb_car car;
+    rolling_start(&car, model, sqrt(0.4 * g * radius));
+    car.body.yaw_rate = car.body.velocity.x / radius;
     const double hz = REPORT_HZ, dt = 1.0 / hz;
     /* A driver circles counter-clockwise around (0, radius): steering holds
      * the line (feed-forward L/R plus radial and course corrections), and
      * the target speed creeps up while the line holds, down when it doesn't. */
-    double target = 5.0, best = 0.0, window_sum = 0.0;
+    double target = sqrt(0.4 * g * radius), best = 0.0, window_sum = 0.0; /* start at 0.4 g */
     int window_n = 0;
     const int window = (int)(2.0 * hz);
     kerb_car_input in = kerb_default_input();
-    for (int i = 0; i < (int)(hz * 150.0); ++i) {
+    for (int i = 0; i < (int)(hz * 120.0); ++i) {
         const kerb_vec2 p = kerb_v2(car.body.position.x, car.body.position.y - radius);
         const double dist = kerb_v2_length(p);
         const double tangent = atan2(p.y, p.x) + 0.5 * KERB_PI;
@@ -64,7 +65,7 @@ double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
         const double course_error = wrap_angle(course - tangent);
         const double angle = atan(L / radius) + 0.08 * radial_error - 0.8 * course_error;
         in.steer = kerb_clamp(angle / model->def.steering.max_angle, -1.0, 1.0);
-        if (radial_error < 0.5) target += 0.1 * dt;
+        if (radial_error < 0.5) target += 0.15 * dt;
         else target -= 0.3 * dt;
         in.throttle = kerb_clamp(0.4 * (target - speed) + 0.2, 0.0, 1.0);
         in.brake = speed > target + 1.0 ? 0.3 : 0.0;
@@ -101,16 +102,21 @@ kerb_result kerb_spec_sheet_measure(const kerb_car_model *model, kerb_spec_sheet
     kerb_car_input in = kerb_default_input();
     in.throttle = 1.0;
     const double dt = 1.0 / REPORT_HZ;
-    double prev_v = 0.0, prev_x = 0.0, settled_for = 0.0;
+    double prev_v = 0.0, prev_x = 0.0, settled_for = 0.0, rollout = -1.0;
     for (int i = 0; i < (int)(REPORT_HZ * 300.0); ++i) {
         if (kerb_car_step(&car, &in, dt) != KERB_OK) return KERB_ERROR_INVALID_STATE;
         const double v = kerb_car_local_velocity(&car).x, x = car.body.position.x, t = car.time;
-        /* Crossings are interpolated within the step. */
-        if (s.zero_to_60mph < 0.0 && v >= 60.0 * MPH) s.zero_to_60mph = t - dt * (v - 60.0 * MPH) / (v - prev_v);
-        if (s.zero_to_100kmh < 0.0 && v >= 100.0 / 3.6) s.zero_to_100kmh = t - dt * (v - 100.0 / 3.6) / (v - prev_v);
-        if (s.quarter_mile_time < 0.0 && x >= 402.336) {
-            const double f = (x - 402.336) / (x - prev_x);
-            s.quarter_mile_time = t - dt * f;
+        /* Crossings are interpolated within the step. Like the magazines'
+         * and the drag strip's timing, the clock starts after the first foot
+         * (0.3048 m) of roll-out. */
+        if (rollout < 0.0 && x >= 0.3048) rollout = t - dt * (x - 0.3048) / (x - prev_x);
+        if (s.zero_to_60mph < 0.0 && v >= 60.0 * MPH)
+            s.zero_to_60mph = t - dt * (v - 60.0 * MPH) / (v - prev_v) - rollout;
+        if (s.zero_to_100kmh < 0.0 && v >= 100.0 / 3.6)
+            s.zero_to_100kmh = t - dt * (v - 100.0 / 3.6) / (v - prev_v) - rollout;
+        if (s.quarter_mile_time < 0.0 && x >= 402.336 + 0.3048) {
+            const double f = (x - 402.336 - 0.3048) / (x - prev_x);
+            s.quarter_mile_time = t - dt * f - rollout;
             s.quarter_mile_speed = v - f * (v - prev_v);
         }
         /* Top speed: settled when it gains under 1 mm/s per second. */

@@ -16,6 +16,8 @@ extern "C" {
 /** Results of kerb_spec_sheet_measure(). A figure the car never reaches
  *  (for example 0-60 mph for a slow kart) is negative. */
 typedef struct kerb_spec_sheet {
+    /* The standing-start figures are timed as road tests and drag strips
+     * time them: the clock starts after one foot (0.3048 m) of roll-out. */
     double zero_to_60mph;       /**< 0-60 mph (26.8224 m/s) (s) */
     double zero_to_100kmh;      /**< 0-100 km/h (s) */
     double quarter_mile_time;   /**< standing 402.336 m (s) */

@@ -48,6 +48,38 @@ kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 
     return KERB_OK;
 }
 
+kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
+    if (!car) return KERB_ERROR_NULL_ARGUMENT;
+    if (car->magic != KERB_CAR_MAGIC || !car->model || car->model->magic != KERB_MODEL_MAGIC)
+        return KERB_ERROR_UNINITIALIZED;
+    if (!kerb_is_finite(speed)) return KERB_ERROR_INVALID_STATE;
+    const kerb_car_model *m = car->model;
+    const double c = cos(car->body.heading), s = sin(car->body.heading);
+    car->body.velocity = kerb_v2(speed * c, speed * s);
+    car->body.yaw_rate = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const double r = i < 2 ? m->def.front_tyre.radius : m->def.rear_tyre.radius;
+        car->wheels[i].spin = speed / r;
+        car->wheels[i].slip_ratio = 0.0;
+        car->wheels[i].slip_angle = 0.0;
+    }
+    const kerb_gearbox_def *g = &m->def.gearbox;
+    const double radius = m->axle_drive_share[0] * m->def.front_tyre.radius +
+                          m->axle_drive_share[1] * m->def.rear_tyre.radius;
+    int gear = speed < 0.0 ? KERB_GEAR_REVERSE : 1;
+    if (gear == 1)
+        for (int k = 0; k < g->gear_count; ++k)
+            gear = kerb_gearbox_automatic_gear(
+                g, gear, kerb_rpm_from_wheel_spin(speed / radius, kerb_gearbox_ratio(g, gear), g->final_drive_ratio));
+    car->gear = car->target_gear = gear;
+    car->shift_timer = 0.0;
+    car->engine_rpm = kerb_clamp(
+        kerb_rpm_from_wheel_spin(speed / radius, kerb_gearbox_ratio(g, gear), g->final_drive_ratio),
+        m->def.engine.idle_rpm, m->def.engine.limiter_rpm);
+    car->acceleration_local = kerb_v2(0.0, 0.0);
+    return KERB_OK;
+}
+
 static kerb_result check_input(const kerb_car_input *in) {
     if (!kerb_is_finite(in->throttle) || !kerb_is_finite(in->brake) || !kerb_is_finite(in->steer) ||
         !kerb_is_finite(in->handbrake))
@@ -205,7 +237,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
             const double inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
             /* Aim a little below the peak: past it the force falls and the
              * wheel runs away, and at low speed the peak is a narrow target. */
-            double grip_torque = 0.95 * (peak[i] * tyre->radius + inertia * accel / tyre->radius);
+            double grip_torque = 0.97 * (peak[i] * tyre->radius + inertia * accel / tyre->radius);
             /* A wheel already spinning past its peak gets less, so that it
              * slows back onto the peak instead of spinning on. */
             if (car->wheels[i].slip_ratio > 1.5 * m->peak_slip_ratio[i / 2]) grip_torque *= 0.6;

@@ -13,7 +13,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.body.mass = 1560.0;
     d.body.cg_to_front_axle = 2.654 * 0.49; /* front axle carries 51 % */
     d.body.cg_to_rear_axle = 2.654 * 0.51;
-    d.body.cg_height = 0.46;
+    d.body.cg_height = 0.50; /* front-engined coupe on 17/18-inch wheels */
     d.body.yaw_inertia = 2750.0; /* ~ m*a*b: a dynamic index near 1 */
     d.body.track_front = 1.575;
     d.body.track_rear = 1.577;
@@ -23,11 +23,11 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.body.load_transfer_time = 0.08;
     d.body.gravity = KERB_STANDARD_GRAVITY;
 
-    /* Resistance: Cd 0.29 (coupe), A 2.05 m^2, sea-level air. Rolling
+    /* Resistance: Cd 0.29 (coupe), A 2.15 m^2 (published 2.0-2.2), sea-level air. Rolling
      * resistance: 1 % of weight plus the seed's linear term, ~1.6 % of
      * weight at 30 m/s (typical of performance tyres). */
     d.resistance.drag_coefficient = 0.29;
-    d.resistance.frontal_area = 2.05;
+    d.resistance.frontal_area = 2.15;
     d.resistance.air_density = 1.225;
     d.resistance.rolling_resistance = 3.0;
     d.resistance.rolling_coefficient = 0.010;
@@ -55,7 +55,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.gearbox.reverse_ratio = 2.90;
     d.gearbox.final_drive_ratio = 3.42;
     d.gearbox.efficiency = 0.85; /* real manual driveline; the seed guesses 0.7 */
-    d.gearbox.shift_time = 0.25;
+    d.gearbox.shift_time = 0.20; /* a road tester's full-throttle shift */
     d.gearbox.upshift_rpm = 5800.0;
     d.gearbox.downshift_rpm = 2400.0;
     d.gearbox.auto_hysteresis_rpm = 500.0;
@@ -69,7 +69,9 @@ kerb_car_def kerb_corvette_c5_def(void) {
     kerb_tyre_def t;
     memset(&t, 0, sizeof t);
     t.model = KERB_TYRE_SIMPLE;
-    t.friction = 1.05;
+    /* Goodyear Eagle F1 GS EMT: calibrated against the road tests' 0.90 g
+     * skidpad and 35.4 m 60-0 mph stop together. */
+    t.friction = 1.07;
     t.peak_slip_ratio = 0.06;
     t.peak_slip_angle = 3.0 * KERB_PI / 180.0;
     t.slide_friction_ratio = 0.75;

@@ -16,17 +16,7 @@ static double wrap_angle(double a) {
 /* A car already rolling at `speed` in the gear the automatic would pick. */
 static void rolling_start(kerb_car *car, const kerb_car_model *m, double speed) {
     kerb_car_init(car, m, kerb_v2(0.0, 0.0), 0.0);
-    car->body.velocity.x = speed;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        car->wheels[i].spin = speed / (i < 2 ? m->def.front_tyre.radius : m->def.rear_tyre.radius);
-    const kerb_gearbox_def *g = &m->def.gearbox;
-    const double r = m->axle_drive_share[0] * m->def.front_tyre.radius + m->axle_drive_share[1] * m->def.rear_tyre.radius;
-    int gear = 1;
-    for (int k = 0; k < 2 * g->gear_count; ++k) {
-        const double rpm = kerb_rpm_from_wheel_spin(speed / r, kerb_gearbox_ratio(g, gear), g->final_drive_ratio);
-        gear = kerb_gearbox_automatic_gear(g, gear, rpm);
-    }
-    car->gear = car->target_gear = gear;
+    kerb_car_set_rolling(car, speed);
 }
 
 static double stopping_distance(const kerb_car_model *m, double speed) {

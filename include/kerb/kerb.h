@@ -426,6 +426,13 @@ typedef struct kerb_car {
 KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model,
                                    kerb_vec2 position, double heading);
 
+/** Sets an initialised car rolling straight ahead at `speed` (m/s, may be
+ *  negative for reversing): body velocity along its heading, no yaw, every
+ *  wheel rolling without slip, in the gear the automatic would choose
+ *  (reverse if speed < 0) and the engine at the matching speed. For starting
+ *  a manoeuvre or a race at speed. */
+KERB_API kerb_result kerb_car_set_rolling(kerb_car *car, double speed);
+
 /** Advances the car by dt (0 < dt <= KERB_MAX_DT) on kerb's own integrator,
  *  on uniform asphalt. On error nothing in *car changes. */
 KERB_API kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt);

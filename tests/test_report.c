@@ -1,0 +1,86 @@
+/* The spec sheet and the calibration of the Corvette C5 preset against its
+ * published road tests (shared reference data): each within 5 %. A change to
+ * the physics that breaks the calibration fails here. */
+#include "kerb_test.h"
+#include "kerb/kerb_report.h"
+
+#define MPH 0.44704
+
+static kerb_spec_sheet sheet;
+
+static int measure(void **state) {
+    (void)state;
+    kerb_car_def d = kerb_corvette_c5_def();
+    kerb_car_model m;
+    if (kerb_car_model_init(&m, &d, NULL) != KERB_OK) return -1;
+    return kerb_spec_sheet_measure(&m, &sheet) == KERB_OK ? 0 : -1;
+}
+
+static void c5_matches_road_tests(void **state) {
+    (void)state;
+    print_message("0-60 mph %.2f s (4.8), quarter %.2f s (13.3) at %.1f mph (108), top %.1f mph in %d (172-175 in 5th),"
+                  " 60-0 %.1f m (35.4), skidpad %.3f g (0.90)\n",
+                  sheet.zero_to_60mph, sheet.quarter_mile_time, sheet.quarter_mile_speed / MPH,
+                  sheet.top_speed / MPH, sheet.top_speed_gear, sheet.braking_60mph, sheet.skidpad_g);
+    assert_rel(sheet.zero_to_60mph, 4.8, 0.05);
+    assert_rel(sheet.quarter_mile_time, 13.3, 0.05);
+    assert_rel(sheet.quarter_mile_speed, 108.0 * MPH, 0.05);
+    /* Published 172-175 mph: within 5 % of that range. */
+    assert_true(sheet.top_speed > 0.95 * 172.0 * MPH && sheet.top_speed < 1.05 * 175.0 * MPH);
+    assert_int_equal(sheet.top_speed_gear, 5); /* sixth is an overdrive */
+    assert_rel(sheet.braking_60mph, 35.4, 0.05);
+    assert_rel(sheet.skidpad_g, 0.90, 0.05);
+}
+
+static void figures_are_consistent(void **state) {
+    (void)state;
+    /* 0-100 km/h (27.8 m/s) comes just after 0-60 mph (26.8 m/s). */
+    assert_true(sheet.zero_to_100kmh > sheet.zero_to_60mph);
+    assert_true(sheet.zero_to_100kmh < sheet.zero_to_60mph + 0.6);
+    /* Stopping distance scales with v^2: 100 km/h vs 60 mph. */
+    const double ratio = (100.0 / 3.6) * (100.0 / 3.6) / (60.0 * MPH * 60.0 * MPH);
+    assert_rel(sheet.braking_100kmh / sheet.braking_60mph, ratio, 0.05);
+    /* Braking deceleration cannot beat the tyres' friction. */
+    const kerb_car_def d = kerb_corvette_c5_def();
+    const double decel = 60.0 * MPH * 60.0 * MPH / (2.0 * sheet.braking_60mph);
+    assert_true(decel < d.rear_tyre.friction * d.body.gravity);
+    assert_true(sheet.skidpad_g < d.rear_tyre.friction);
+}
+
+static void wheel_torque_table(void **state) {
+    (void)state;
+    const kerb_car_def d = kerb_corvette_c5_def();
+    assert_int_equal(sheet.gear_count, 6);
+    for (int k = 0; k < KERB_SPEC_RPM_SAMPLES; ++k) {
+        const double engine = kerb_engine_torque(&d.engine, sheet.rpm[k], 1.0);
+        for (int g = 0; g < 6; ++g)
+            assert_near(sheet.wheel_torque_nm[g][k],
+                        engine * d.gearbox.gear_ratios[g] * d.gearbox.final_drive_ratio * d.gearbox.efficiency, 1e-9);
+        /* Power at the wheels is the same in every gear. */
+        assert_near(sheet.wheel_power_kw[0][k], sheet.wheel_power_kw[5][k], 1e-9);
+    }
+    /* Peak power near the published 257 kW (345 hp) at 5,600 rpm, less the driveline. */
+    double best = 0.0;
+    for (int k = 0; k < KERB_SPEC_RPM_SAMPLES; ++k) best = kerb_max_test(best, sheet.wheel_power_kw[0][k]);
+    assert_rel(best, 257.0 * d.gearbox.efficiency, 0.04);
+}
+
+static void bad_arguments(void **state) {
+    (void)state;
+    kerb_spec_sheet s;
+    assert_int_equal(kerb_spec_sheet_measure(NULL, &s), KERB_ERROR_NULL_ARGUMENT);
+    kerb_car_model zero;
+    memset(&zero, 0, sizeof zero);
+    assert_int_equal(kerb_spec_sheet_measure(&zero, &s), KERB_ERROR_UNINITIALIZED);
+    assert_true(kerb_spec_skidpad_g(&zero, 50.0) < 0.0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(c5_matches_road_tests),
+        cmocka_unit_test(figures_are_consistent),
+        cmocka_unit_test(wheel_torque_table),
+        cmocka_unit_test(bad_arguments),
+    };
+    return cmocka_run_group_tests(tests, measure, NULL);
+}

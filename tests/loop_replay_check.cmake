@@ -38,6 +38,8 @@ string(TOLOWER "${loop_sum}" loop_sum)
 string(TOLOWER "${replay_sum}" replay_sum)
 if(NOT loop_sum STREQUAL replay_sum)
   message(FATAL_ERROR "replay differs after ${steps} steps at ${HZ} Hz: "
-                      "game loop ${loop_sum}, kerb-replay ${replay_sum}\n${replay_out}")
+                      "game loop ${loop_sum}, kerb-replay ${replay_sum} "
+                      "(the game loop uses kerb_corvette_c5_def(); the runs also differ "
+                      "if ${CAR} does not hold exactly the same values)\n${replay_out}")
 endif()
 message(STATUS "${steps} steps at ${HZ} Hz: game loop and kerb-replay agree, ${loop_sum}")

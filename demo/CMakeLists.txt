@@ -13,6 +13,19 @@ if(TARGET kerb_io)
   endif()
   set_target_properties(kerb-replay PROPERTIES
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  # The recorder that made assets/inputs/lap_kerb_ring.csv (not installed).
+  add_executable(kerb-lap-driver kerb_lap_driver.c)
+  target_link_libraries(kerb-lap-driver PRIVATE kerb::io kerb::kerb kerb_build_flags)
+  if(TARGET kerb_box2d)
+    target_link_libraries(kerb-lap-driver PRIVATE kerb::box2d)
+    target_compile_definitions(kerb-lap-driver PRIVATE KERB_REPLAY_HAVE_BOX2D)
+  endif()
+  if(KERB_REPLAY_LIBM)
+    target_link_libraries(kerb-lap-driver PRIVATE m)
+  endif()
+  set_target_properties(kerb-lap-driver PROPERTIES
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+
   if(KERB_INSTALL)
     install(TARGETS kerb-replay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
   endif()

@@ -1,0 +1,164 @@
+/* Driveline (seed 2.1-2.3): clutch launch, engine speed from wheel spin,
+ * drive layouts, differentials, and the assists that act on torque. */
+#include "kerb_test.h"
+
+static kerb_car_def c5(void) { return kerb_corvette_c5_def(); }
+
+static void launch_from_rest_without_stalling(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(c5());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.3, 0.0, 0.0);
+    for (int i = 0; i < 120 * 5; ++i) {
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
+        assert_true(c.engine_rpm >= m.def.engine.idle_rpm);
+    }
+    assert_true(kerb_car_speed(&c) > 5.0);
+    assert_near(c.clutch_slip, 0.0, 0.0); /* clutch closed once rolling */
+}
+
+static void engine_speed_follows_wheels_when_clutch_closed(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(c5());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.5, 0.0, 0.0);
+    in.gear = 2;
+    /* A second-gear start slips the clutch (at 2,000 rpm for half throttle)
+     * until the wheels catch up with the engine, near 12 m/s. */
+    kt_run(&c, &in, 120.0, 10.0);
+    assert_int_equal(c.gear, 2);
+    assert_near(c.clutch_slip, 0.0, 0.0);
+    /* rpm = w * gear * diff * 60/2pi (seed 2.1), w from the driven wheels of
+     * the step before (the engine couples at the step's start). */
+    const double w = 0.5 * (c.wheels[2].spin + c.wheels[3].spin);
+    assert_rel(c.engine_rpm, kerb_rpm_from_wheel_spin(w, 1.78, 3.42), 0.01);
+}
+
+static void neutral_passes_no_torque(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(c5());
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    in.gear = KERB_GEAR_NEUTRAL;
+    kt_run(&c, &in, 60.0, 3.0);
+    assert_near(kerb_car_speed(&c), 0.0, 1e-12);
+    /* The free engine revs up against its own inertia, to the limiter at most. */
+    assert_true(c.engine_rpm > 3000.0 && c.engine_rpm <= m.def.engine.limiter_rpm);
+}
+
+static double speed_after(kerb_drive_layout layout, double seconds) {
+    kerb_car_def d = c5();
+    d.driveline.layout = layout;
+    const kerb_car_model m = kt_model(d);
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.4, 0.0, 0.0);
+    kt_run(&c, &in, 60.0, seconds);
+    /* Only the driven axle's wheels carry drive torque. */
+    const int front_driven = layout != KERB_DRIVE_REAR, rear_driven = layout != KERB_DRIVE_FRONT;
+    assert_true((c.wheels[0].drive_torque > 0.0) == front_driven);
+    assert_true((c.wheels[2].drive_torque > 0.0) == rear_driven);
+    return kerb_car_speed(&c);
+}
+
+static void every_layout_drives(void **state) {
+    (void)state;
+    const double rear = speed_after(KERB_DRIVE_REAR, 4.0);
+    const double front = speed_after(KERB_DRIVE_FRONT, 4.0);
+    const double all = speed_after(KERB_DRIVE_ALL, 4.0);
+    assert_true(rear > 5.0 && front > 5.0 && all > 5.0);
+    /* Part throttle: no axle is traction-limited, so all three agree closely. */
+    assert_rel(front, rear, 0.05);
+    assert_rel(all, rear, 0.05);
+}
+
+/* One driven rear wheel on ice, the other on asphalt. */
+static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap) {
+    kerb_car_def d = c5();
+    d.driveline.differential = diff;
+    const kerb_car_model m = kt_model(d);
+    kerb_car c = kt_car(&m);
+    kerb_surface_contact s;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) s.grip[i] = s.rolling[i] = 1.0;
+    s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
+    /* Enough torque to spin a wheel on ice but not one on asphalt. */
+    kerb_car_input in = kt_input(0.35, 0.0, 0.0);
+    for (int i = 0; i < 120 * 3; ++i) assert_int_equal(kerb_car_step_on(&c, &in, &s, 1.0 / 120.0), KERB_OK);
+    *speed = kerb_car_speed(&c);
+    *spin_gap = fabs(c.wheels[2].spin - c.wheels[3].spin);
+}
+
+static void differentials_on_split_friction(void **state) {
+    (void)state;
+    double v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked;
+    split_friction_launch(KERB_DIFF_OPEN, &v_open, &gap_open);
+    split_friction_launch(KERB_DIFF_LIMITED_SLIP, &v_lsd, &gap_lsd);
+    split_friction_launch(KERB_DIFF_LOCKED, &v_locked, &gap_locked);
+    print_message("split-mu launch, 3 s: open %.2f m/s (gap %.1f rad/s), LSD %.2f (%.1f), locked %.2f (%.1f)\n",
+                  v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked);
+    /* Open: the icy wheel spins away and limits both (equal torque). */
+    assert_true(gap_open > 20.0);
+    /* Locked: both turn together. */
+    assert_true(gap_locked < 1e-6);
+    /* More locking, more drive from the grippy side. */
+    assert_true(v_lsd > v_open * 1.2);
+    assert_true(v_locked >= v_lsd * 0.99);
+    assert_true(gap_lsd < gap_open);
+}
+
+static void traction_control_limits_wheelspin(void **state) {
+    (void)state;
+    kerb_car_def d = c5();
+    d.assists.traction_control = 0.0;
+    const kerb_car_model off = kt_model(d);
+    d.assists.traction_control = 1.0;
+    const kerb_car_model on = kt_model(d);
+    kerb_car a = kt_car(&off), b = kt_car(&on);
+    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    double worst_off = 0.0, worst_on = 0.0;
+    for (int i = 0; i < 120 * 3; ++i) {
+        assert_int_equal(kerb_car_step(&a, &in, 1.0 / 120.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&b, &in, 1.0 / 120.0), KERB_OK);
+        if (i > 12) {
+            worst_off = kerb_max_test(worst_off, a.wheels[2].slip_ratio);
+            worst_on = kerb_max_test(worst_on, b.wheels[2].slip_ratio);
+        }
+    }
+    print_message("full-throttle launch: peak rear slip ratio %.2f without TC, %.3f with\n", worst_off, worst_on);
+    assert_true(worst_off > 0.5);                    /* the C5 lights its tyres */
+    assert_true(worst_on < 2.0 * off.peak_slip_ratio[1]); /* TC holds it near the peak */
+    assert_true(kerb_car_speed(&b) > kerb_car_speed(&a)); /* and gets away faster */
+}
+
+static void grip_multiplier_scales_cornering(void **state) {
+    (void)state;
+    kerb_car_def d = c5();
+    d.assists.grip_multiplier = 0.5;
+    const kerb_car_model low = kt_model(d);
+    const kerb_car_model normal = kt_model(c5());
+    kerb_car a = kt_car(&normal), b = kt_car(&low);
+    kerb_car_set_rolling(&a, 20.0);
+    kerb_car_set_rolling(&b, 20.0);
+    kerb_car_input in = kt_input(0.2, 0.0, 1.0);
+    double ay_a = 0.0, ay_b = 0.0;
+    for (int i = 0; i < 120 * 2; ++i) {
+        assert_int_equal(kerb_car_step(&a, &in, 1.0 / 120.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&b, &in, 1.0 / 120.0), KERB_OK);
+        ay_a = kerb_max_test(ay_a, fabs(a.acceleration_local.y));
+        ay_b = kerb_max_test(ay_b, fabs(b.acceleration_local.y));
+    }
+    assert_true(ay_b < 0.65 * ay_a);
+    assert_true(ay_b < 0.6 * d.rear_tyre.friction * 9.81);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(launch_from_rest_without_stalling),
+        cmocka_unit_test(engine_speed_follows_wheels_when_clutch_closed),
+        cmocka_unit_test(neutral_passes_no_torque),
+        cmocka_unit_test(every_layout_drives),
+        cmocka_unit_test(differentials_on_split_friction),
+        cmocka_unit_test(traction_control_limits_wheelspin),
+        cmocka_unit_test(grip_multiplier_scales_cornering),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -301,6 +301,53 @@ static void random_inputs_never_blow_up(void **state) {
     }
 }
 
+static void steering_rate_and_speed_sensitive_lock(void **state) {
+    (void)state;
+    kerb_car_def d = kerb_corvette_c5_def();
+    d.steering.speed_sensitivity = 0.02;
+    const kerb_car_model m = kt_model(d);
+    kerb_car c = kt_car(&m);
+    kerb_car_input in = kt_input(0.0, 0.0, 1.0);
+    /* The wheels turn no faster than the steering rate. */
+    assert_int_equal(kerb_car_step(&c, &in, 0.05), KERB_OK);
+    assert_near(c.steer_angle, d.steering.rate * 0.05, 1e-12);
+    kt_run(&c, &in, 60.0, 1.0);
+    assert_near(c.steer_angle, d.steering.max_angle, 1e-12); /* full lock at rest */
+    /* At 30 m/s the lock shrinks to max / (1 + k v). */
+    kerb_car f = kt_car(&m);
+    kerb_car_set_rolling(&f, 30.0);
+    kerb_car_input steer = kt_input(0.4, 0.0, 1.0);
+    kt_run(&f, &steer, 120.0, 0.5);
+    const double v = kerb_car_speed(&f);
+    assert_rel(f.steer_angle, kerb_steering_lock(&d.steering, v), 0.03);
+    assert_true(f.steer_angle < 0.7 * d.steering.max_angle);
+}
+
+static void stability_assist_catches_a_slide(void **state) {
+    (void)state;
+    /* A flick at speed on a tail-happy car: without the assist it spins. */
+    kerb_car_def d = kerb_corvette_c5_def();
+    d.front_tyre.friction = 1.2;
+    d.rear_tyre.friction = 0.9;
+    double spin[2];
+    for (int k = 0; k < 2; ++k) {
+        d.assists.stability = k == 0 ? 0.0 : 1.0;
+        const kerb_car_model m = kt_model(d);
+        kerb_car c = kt_car(&m);
+        kerb_car_set_rolling(&c, 25.0);
+        double worst = 0.0;
+        for (int i = 0; i < 120 * 4; ++i) {
+            kerb_car_input in = kt_input(0.3, 0.0, i < 60 ? 0.6 : (i < 120 ? -0.6 : 0.0));
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
+            worst = kerb_max_test(worst, fabs(kerb_car_sideslip(&c)));
+        }
+        spin[k] = worst;
+    }
+    print_message("flick at 25 m/s: peak side-slip %.2f rad without stability assist, %.2f with\n", spin[0], spin[1]);
+    assert_true(spin[0] > 0.3);
+    assert_true(spin[1] < 0.5 * spin[0]);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(ackermann_points_wheels_at_one_centre),
@@ -315,6 +362,8 @@ int main(void) {
         cmocka_unit_test(abs_keeps_steering_when_braking_in_a_turn),
         cmocka_unit_test(slalom_converges_60_vs_1000_hz),
         cmocka_unit_test(random_inputs_never_blow_up),
+        cmocka_unit_test(steering_rate_and_speed_sensitive_lock),
+        cmocka_unit_test(stability_assist_catches_a_slide),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

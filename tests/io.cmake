@@ -1,0 +1,97 @@
+# kerb_io and kerb-replay. Every test name contains "io".
+if(TARGET kerb_io)
+  kerb_add_test(test_io SOURCES test_io.c LIBS kerb_io m LABELS io)
+  target_compile_definitions(test_io PRIVATE KERB_IO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+  # The malformed-file corpus: each file states the error it must give.
+  add_executable(test_io_corpus test_io_corpus.c)
+  target_link_libraries(test_io_corpus PRIVATE kerb_io kerb::kerb PkgConfig::CMOCKA kerb_build_flags m)
+  set_target_properties(test_io_corpus PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_include_directories(test_io_corpus PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  file(GLOB kerb_io_corpus ${CMAKE_CURRENT_SOURCE_DIR}/data/io/*)
+  foreach(f ${kerb_io_corpus})
+    get_filename_component(n ${f} NAME_WE)
+    add_test(NAME io_corpus_${n} COMMAND test_io_corpus ${f})
+    set_tests_properties(io_corpus_${n} PROPERTIES LABELS io ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+  endforeach()
+endif()
+
+if(TARGET kerb-replay)
+  set(kerb_io_check ${CMAKE_CURRENT_SOURCE_DIR}/io_replay_check.cmake)
+  set(kerb_io_work ${CMAKE_CURRENT_BINARY_DIR}/io_replay)
+  set(kerb_io_c5 ${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini)
+  set(kerb_io_ring ${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini)
+  file(GLOB kerb_io_cars ${PROJECT_SOURCE_DIR}/assets/cars/*.ini)
+  file(GLOB kerb_io_scripts ${PROJECT_SOURCE_DIR}/assets/inputs/*.csv)
+
+  # Every bundled script replays on the C5; every car replays the launch and
+  # prints a spec sheet.
+  foreach(s ${kerb_io_scripts})
+    get_filename_component(n ${s} NAME_WE)
+    add_test(NAME io_replay_c5_${n}
+             COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=run
+                     -DCAR=${kerb_io_c5} -DINPUTS=${s} -DWORK=${kerb_io_work}/c5_${n}
+                     -P ${kerb_io_check})
+  endforeach()
+  foreach(c ${kerb_io_cars})
+    get_filename_component(n ${c} NAME_WE)
+    add_test(NAME io_replay_${n}_launch
+             COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=run
+                     -DCAR=${c} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv
+                     -DHZ=120 -DDURATION=10 -DWORK=${kerb_io_work}/${n}_launch
+                     -P ${kerb_io_check})
+    add_test(NAME io_report_${n}
+             COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=report
+                     -DCAR=${c} -DWORK=${kerb_io_work}/${n}_report -P ${kerb_io_check})
+  endforeach()
+
+  # The lap on the track: with the default integrator and with kerb's own.
+  add_test(NAME io_replay_lap_track
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=run
+                   -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/lap_kerb_ring.csv
+                   -DTRACK=${kerb_io_ring} -DWORK=${kerb_io_work}/lap -P ${kerb_io_check})
+  # The recorded lap stays on the asphalt and ends past the start line, on
+  # the start straight (pole at x = 60 m, the straight along y = 0).
+  add_test(NAME io_replay_lap_stays_on_track
+           COMMAND kerb-replay --car ${kerb_io_c5}
+                   --inputs ${PROJECT_SOURCE_DIR}/assets/inputs/lap_kerb_ring.csv
+                   --track ${kerb_io_ring})
+  set_tests_properties(io_replay_lap_stays_on_track PROPERTIES
+    PASS_REGULAR_EXPRESSION "on asphalt (9[5-9]|100)\\.[0-9] %"
+    FAIL_REGULAR_EXPRESSION "wall hits  [1-9]")
+
+  add_test(NAME io_replay_same_checksum
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=same
+                   -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/slalom.csv
+                   -DOTHER_INPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/skidpad.csv
+                   -DDURATION=20 -DWORK=${kerb_io_work}/same -P ${kerb_io_check})
+  add_test(NAME io_replay_same_checksum_track
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=same
+                   -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/lap_kerb_ring.csv
+                   -DOTHER_INPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv
+                   -DTRACK=${kerb_io_ring} -DWORK=${kerb_io_work}/same_track -P ${kerb_io_check})
+
+  # Malformed files make kerb-replay fail and leave nothing behind.
+  foreach(f ${kerb_io_corpus})
+    get_filename_component(n ${f} NAME_WE)
+    set(car ${kerb_io_c5})
+    set(inputs ${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv)
+    set(track_arg "")
+    if(n MATCHES "^car_")
+      set(car ${f})
+    elseif(n MATCHES "^script_")
+      set(inputs ${f})
+    else()
+      set(track_arg -DTRACK=${f})
+    endif()
+    add_test(NAME io_replay_rejects_${n}
+             COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=fail
+                     -DCAR=${car} -DINPUTS=${inputs} ${track_arg}
+                     -DWORK=${kerb_io_work}/reject_${n} -P ${kerb_io_check})
+  endforeach()
+
+  add_test(NAME io_replay_help COMMAND kerb-replay --help)
+  set_tests_properties(io_replay_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kerb-replay")
+  add_test(NAME io_replay_bad_option COMMAND kerb-replay --car ${kerb_io_c5} --bogus)
+  set_tests_properties(io_replay_bad_option PROPERTIES WILL_FAIL TRUE)
+endif()

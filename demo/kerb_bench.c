@@ -1,0 +1,491 @@
+/*
+ * kerb-bench: how fast kerb steps cars, alone and inside Box2D.
+ *
+ *   kerb-bench [--quick] [--csv | --json] [--track FILE]
+ *
+ * Standalone: N cars (1; 1,000; 100,000) share one kerb_car_model and each
+ * drives its own phase-shifted throttle / brake / steer / handbrake pattern
+ * through kerb_car_step() at 60 Hz, once with the car's max_substep (the C5
+ * preset: 1/240 s, four sub-steps per 60 Hz step) and once with
+ * max_substep = 1/60 s (one sub-step). Only the stepping loop is timed; the
+ * inputs for a step are computed before its clock starts.
+ *
+ * Box2D (when built with the adapter): N cars (1; 100; 1,000) spread along
+ * the bundled Kerb Ring track, stepped by kerb_b2_world_step() at 60 Hz. The
+ * adapter computes kerb's forces and steps Box2D inside that one call, so the
+ * two are separated like this: each step, the whole kerb_b2_world_step() is
+ * timed (total); then, outside that timing, copies of every car are made with
+ * their current states and the same number of kerb_car_compute_forces()
+ * calls the adapter made (one per car per sub-step, with the same sub-step
+ * length and inputs) are timed on the copies (force time), as are the
+ * kerb_track_surface_contact() lookups the adapter makes (surface time).
+ * Box2D's share is total - force - surface; it includes the adapter's own
+ * glue (reading and writing body states, applying forces, hit reports).
+ *
+ * Output: an aligned table; --csv writes CSV (a header and one line per
+ * run), --json one JSON object per line. --quick is a sub-second run with
+ * small counts (for the test suite): it checks that every figure is finite
+ * and positive and that every car is still finite, and exits 1 otherwise.
+ * Timings are never checked.
+ */
+#define _POSIX_C_SOURCE 199309L
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "kerb/kerb.h"
+#include "kerb/kerb_track.h"
+#ifdef KERB_BENCH_HAVE_IO
+#include "kerb/kerb_io.h"
+#endif
+#ifdef KERB_BENCH_HAVE_BOX2D
+#include "kerb/kerb_box2d.h"
+#endif
+
+#define BENCH_HZ 60
+#define BENCH_PI 3.14159265358979323846
+
+typedef enum output_format { OUT_TABLE, OUT_CSV, OUT_JSON } output_format;
+
+/* One measured configuration. */
+typedef struct bench_result {
+    const char *mode;       /* "standalone" or "box2d" */
+    long cars;
+    long steps;             /* 60 Hz steps timed */
+    double substeps;        /* internal sub-steps per 60 Hz step (mean) */
+    double max_substep;     /* the def's max_substep (s) */
+    double ns_per_car_step; /* whole step, per car */
+    double car_steps_per_s;
+    double ns_per_substep;  /* per car and sub-step */
+    /* Box2D runs only (ns per 60 Hz step, all cars together). */
+    double total_ns;
+    double force_ns;
+    double surface_ns;
+    double box2d_ns;
+    double force_share; /* force_ns / box2d_ns */
+    long errors;        /* steps that returned an error */
+} bench_result;
+
+static double now_seconds(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* A cheap deterministic hash to [0, 1): gives each car its own phases. */
+static double unit_hash(unsigned long i, unsigned salt) {
+    unsigned long long x = (unsigned long long)i * 0x9e3779b97f4a7c15ULL + salt * 0xbf58476d1ce4e5b9ULL;
+    x ^= x >> 31;
+    x *= 0x94d049bb133111ebULL;
+    x ^= x >> 29;
+    return (double)(x >> 11) * (1.0 / 9007199254740992.0);
+}
+
+/* Per-car driving pattern: throttle, brake and steer waves with the car's own
+ * phases and periods, an occasional handbrake pull, automatic gearbox. */
+typedef struct car_pattern {
+    double phase[3];
+    double period[3];
+} car_pattern;
+
+static car_pattern pattern_for(unsigned long i) {
+    car_pattern p;
+    for (unsigned k = 0; k < 3; ++k) {
+        p.phase[k] = 2.0 * BENCH_PI * unit_hash(i, k + 1u);
+        p.period[k] = 2.0 + 6.0 * unit_hash(i, k + 11u);
+    }
+    return p;
+}
+
+static kerb_car_input input_at(const car_pattern *p, double t) {
+    kerb_car_input in = kerb_default_input();
+    const double w0 = sin(2.0 * BENCH_PI * t / p->period[0] + p->phase[0]);
+    const double w1 = sin(2.0 * BENCH_PI * t / p->period[1] + p->phase[1]);
+    const double w2 = sin(2.0 * BENCH_PI * t / p->period[2] + p->phase[2]);
+    in.throttle = w0 > -0.2 ? 0.6 + 0.4 * w0 : 0.0;
+    in.brake = w1 > 0.7 ? (w1 - 0.7) / 0.3 : 0.0;
+    in.steer = 0.9 * w2;
+    in.handbrake = w1 < -0.97 ? 1.0 : 0.0;
+    return in;
+}
+
+static int finite_car(const kerb_car *car) {
+    const kerb_body_state *b = &car->body;
+    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) &&
+           isfinite(b->velocity.x) && isfinite(b->velocity.y) && isfinite(b->yaw_rate) &&
+           isfinite(car->engine_rpm);
+}
+
+/* ---- standalone ---------------------------------------------------------- */
+
+static int bench_standalone(const kerb_car_def *base, double max_substep, long n, double budget,
+                            long min_steps, long max_steps, bench_result *res) {
+    kerb_car_def def = *base;
+    if (max_substep > 0.0) def.max_substep = max_substep;
+    kerb_car_model model;
+    kerb_error err;
+    if (kerb_car_model_init(&model, &def, &err) != KERB_OK) {
+        fprintf(stderr, "kerb-bench: model: %s %s\n", err.field, err.message);
+        return 0;
+    }
+    kerb_car *cars = malloc((size_t)n * sizeof *cars);
+    car_pattern *pats = malloc((size_t)n * sizeof *pats);
+    kerb_car_input *inputs = malloc((size_t)n * sizeof *inputs);
+    if (!cars || !pats || !inputs) {
+        fprintf(stderr, "kerb-bench: out of memory for %ld cars\n", n);
+        free(cars);
+        free(pats);
+        free(inputs);
+        return 0;
+    }
+    for (long i = 0; i < n; ++i) {
+        const kerb_vec2 pos = {(double)(i % 1000) * 10.0, (double)(i / 1000) * 10.0};
+        kerb_car_init(&cars[i], &model, pos, 2.0 * BENCH_PI * unit_hash((unsigned long)i, 7u) - BENCH_PI);
+        /* Start at a spread of speeds so that the timed steps see cars
+         * cruising, braking and turning, not only launching. */
+        kerb_car_set_rolling(&cars[i], 60.0 * unit_hash((unsigned long)i, 9u));
+        pats[i] = pattern_for((unsigned long)i);
+    }
+    const double dt = 1.0 / BENCH_HZ;
+    double timed = 0.0;
+    long steps = 0, errors = 0;
+    /* Two untimed warm-up steps, then timed steps until the budget is spent. */
+    for (long k = 0;; ++k) {
+        const double t = (double)k * dt;
+        for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
+        const double t0 = now_seconds();
+        for (long i = 0; i < n; ++i)
+            if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
+        const double t1 = now_seconds();
+        if (k < 2) continue;
+        timed += t1 - t0;
+        ++steps;
+        if (steps >= max_steps || (steps >= min_steps && timed >= budget)) break;
+    }
+    int ok = errors == 0;
+    for (long i = 0; i < n; ++i)
+        if (!finite_car(&cars[i])) ok = 0;
+    const int sub = (int)ceil(dt / def.max_substep - 1e-9);
+    memset(res, 0, sizeof *res);
+    res->mode = "standalone";
+    res->cars = n;
+    res->steps = steps;
+    res->substeps = sub < 1 ? 1 : sub;
+    res->max_substep = def.max_substep;
+    res->ns_per_car_step = timed * 1e9 / ((double)steps * (double)n);
+    res->car_steps_per_s = 1e9 / res->ns_per_car_step;
+    res->ns_per_substep = res->ns_per_car_step / res->substeps;
+    res->errors = errors;
+    free(cars);
+    free(pats);
+    free(inputs);
+    return ok;
+}
+
+/* ---- Box2D --------------------------------------------------------------- */
+
+#ifdef KERB_BENCH_HAVE_BOX2D
+
+/* Start poses spread along the track: rows every `row_gap` metres along the
+ * centreline polyline, up to `across` cars side by side 3 m apart. */
+static long spread_along(const kerb_vec2 *line, int points, long n, kerb_track_slot *out) {
+    const int across = 5;
+    const double row_gap = 7.0;
+    double length = 0.0;
+    for (int i = 0; i < points; ++i) {
+        const kerb_vec2 a = line[i], b = line[(i + 1) % points];
+        length += hypot(b.x - a.x, b.y - a.y);
+    }
+    const long rows = (long)(length / row_gap);
+    if (rows < 1) return 0;
+    long placed = 0;
+    for (long r = 0; r < rows && placed < n; ++r) {
+        double s = (double)r * row_gap;
+        int seg = 0;
+        for (;;) {
+            const kerb_vec2 a = line[seg], b = line[(seg + 1) % points];
+            const double l = hypot(b.x - a.x, b.y - a.y);
+            if (s <= l || seg == points - 1) {
+                const double u = l > 0.0 ? s / l : 0.0;
+                const double hx = l > 0.0 ? (b.x - a.x) / l : 1.0, hy = l > 0.0 ? (b.y - a.y) / l : 0.0;
+                for (int c = 0; c < across && placed < n; ++c) {
+                    const double off = 3.0 * ((double)c - 0.5 * (across - 1));
+                    out[placed].position.x = a.x + u * (b.x - a.x) - hy * off;
+                    out[placed].position.y = a.y + u * (b.y - a.y) + hx * off;
+                    out[placed].heading = atan2(hy, hx);
+                    ++placed;
+                }
+                break;
+            }
+            s -= l;
+            ++seg;
+        }
+    }
+    return placed;
+}
+
+/* The Kerb Ring's centreline, read from its CSV (x,y per line). */
+static int read_centreline(const char *path, kerb_vec2 *pts, int cap) {
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    char line[256];
+    int n = 0;
+    while (n < cap && fgets(line, sizeof line, f)) {
+        double x, y;
+        if (line[0] == '#') continue;
+        if (sscanf(line, "%lf,%lf", &x, &y) == 2) {
+            pts[n].x = x;
+            pts[n].y = y;
+            ++n;
+        }
+    }
+    fclose(f);
+    return n;
+}
+
+static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const kerb_vec2 *line,
+                       int line_points, long n, double budget, long min_steps, long max_steps,
+                       bench_result *res) {
+    kerb_car_model model;
+    kerb_error err;
+    if (kerb_car_model_init(&model, def, &err) != KERB_OK) return 0;
+    kerb_car *cars = malloc((size_t)n * sizeof *cars);
+    kerb_car *copies = malloc((size_t)n * sizeof *copies);
+    car_pattern *pats = malloc((size_t)n * sizeof *pats);
+    kerb_car_input *inputs = malloc((size_t)n * sizeof *inputs);
+    kerb_track_slot *slots = malloc((size_t)n * sizeof *slots);
+    kerb_b2_world *world = NULL;
+    int ok = 0;
+    if (!cars || !copies || !pats || !inputs || !slots) goto done;
+    long placed = 0;
+    if (line_points >= 2) placed = spread_along(line, line_points, n, slots);
+    if (placed < n) {
+        /* No centreline: a lattice behind the first grid slot. */
+        const kerb_track_slot g = track->grid_count > 0 ? track->grid[0] : slots[0];
+        for (long i = placed; i < n; ++i) {
+            slots[i].position.x = g.position.x - 7.0 * (double)(i / 4);
+            slots[i].position.y = g.position.y + 3.0 * ((double)(i % 4) - 1.5);
+            slots[i].heading = g.heading;
+        }
+    }
+    const kerb_b2_world_def wd = kerb_b2_default_world_def();
+    world = kerb_b2_world_create(&wd);
+    if (!world || kerb_b2_world_set_track(world, track) != KERB_OK) goto done;
+    for (long i = 0; i < n; ++i) {
+        kerb_car_init(&cars[i], &model, slots[i].position, slots[i].heading);
+        kerb_car_set_rolling(&cars[i], 5.0 + 25.0 * unit_hash((unsigned long)i, 9u));
+        pats[i] = pattern_for((unsigned long)i);
+        if (!kerb_b2_car_add(world, &cars[i])) goto done;
+    }
+    const double dt = 1.0 / BENCH_HZ;
+    double t_total = 0.0, t_force = 0.0, t_surface = 0.0, substeps_sum = 0.0;
+    long steps = 0, errors = 0;
+    for (long k = 0;; ++k) {
+        const double t = (double)k * dt;
+        for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
+        memcpy(copies, cars, (size_t)n * sizeof *cars);
+        const double t0 = now_seconds();
+        if (kerb_b2_world_step(world, inputs, dt, KERB_B2_WORLD_SUBSTEPS) != KERB_OK) ++errors;
+        const double t1 = now_seconds();
+        const int sub = kerb_b2_world_last_substeps(world);
+        const double h = dt / sub;
+        /* The same kerb work again, on copies of the cars as they were. */
+        kerb_surface_contact contact;
+        kerb_car_forces forces;
+        double ts = 0.0, tf = 0.0;
+        for (int j = 0; j < sub; ++j) {
+            const double a0 = now_seconds();
+            for (long i = 0; i < n; ++i) kerb_track_surface_contact(track, &copies[i], &contact, NULL);
+            const double a1 = now_seconds();
+            for (long i = 0; i < n; ++i)
+                kerb_car_compute_forces(&copies[i], &copies[i].body, &inputs[i], &contact, h, &forces);
+            const double a2 = now_seconds();
+            ts += a1 - a0;
+            tf += a2 - a1;
+        }
+        if (k < 2) continue;
+        t_total += t1 - t0;
+        t_surface += ts;
+        t_force += tf;
+        substeps_sum += sub;
+        ++steps;
+        if (steps >= max_steps || (steps >= min_steps && t_total >= budget)) break;
+    }
+    ok = 1;
+    for (long i = 0; i < n; ++i)
+        if (!finite_car(&cars[i])) ok = 0;
+    memset(res, 0, sizeof *res);
+    res->mode = "box2d";
+    res->cars = n;
+    res->steps = steps;
+    res->substeps = substeps_sum / (double)steps;
+    res->max_substep = def->max_substep;
+    res->total_ns = t_total * 1e9 / (double)steps;
+    res->force_ns = t_force * 1e9 / (double)steps;
+    res->surface_ns = t_surface * 1e9 / (double)steps;
+    res->box2d_ns = res->total_ns - res->force_ns - res->surface_ns;
+    res->force_share = res->box2d_ns > 0.0 ? res->force_ns / res->box2d_ns : 0.0;
+    res->ns_per_car_step = res->total_ns / (double)n;
+    res->car_steps_per_s = 1e9 / res->ns_per_car_step;
+    res->ns_per_substep = res->ns_per_car_step / res->substeps;
+    res->errors = errors;
+done:
+    kerb_b2_world_destroy(world);
+    free(cars);
+    free(copies);
+    free(pats);
+    free(inputs);
+    free(slots);
+    return ok;
+}
+#endif
+
+/* ---- output -------------------------------------------------------------- */
+
+static void print_result(output_format fmt, const bench_result *r, size_t state_bytes,
+                         size_t model_bytes) {
+    if (fmt == OUT_CSV) {
+        printf("%s,%ld,%ld,%.3f,%.9g,%.2f,%.0f,%.2f,%.0f,%.0f,%.0f,%.0f,%.4f,%zu,%zu,%ld\n", r->mode,
+               r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step,
+               r->car_steps_per_s, r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns,
+               r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
+    } else if (fmt == OUT_JSON) {
+        printf("{\"mode\":\"%s\",\"cars\":%ld,\"steps\":%ld,\"substeps\":%.3f,\"max_substep\":%.9g,"
+               "\"ns_per_car_step\":%.2f,\"car_steps_per_s\":%.0f,\"ns_per_substep\":%.2f,"
+               "\"total_ns_per_step\":%.0f,\"force_ns_per_step\":%.0f,"
+               "\"surface_ns_per_step\":%.0f,\"box2d_ns_per_step\":%.0f,"
+               "\"force_share_of_box2d\":%.4f,\"state_bytes\":%zu,\"model_bytes\":%zu,"
+               "\"errors\":%ld}\n",
+               r->mode, r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step,
+               r->car_steps_per_s, r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns,
+               r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
+    } else if (strcmp(r->mode, "standalone") == 0) {
+        printf("%-10s %8ld %7ld %4.0f  1/%-4.0f %12.1f %14.0f %11.1f\n", r->mode, r->cars, r->steps,
+               r->substeps, 1.0 / r->max_substep, r->ns_per_car_step, r->car_steps_per_s,
+               r->ns_per_substep);
+    } else {
+        printf("%-10s %8ld %7ld %4.1f  1/%-4.0f %12.1f %14.0f %11.1f   total %9.3f ms  "
+               "kerb forces %8.3f ms  surfaces %8.3f ms  Box2D %9.3f ms  forces/Box2D %5.1f %%\n",
+               r->mode, r->cars, r->steps, r->substeps, 1.0 / r->max_substep, r->ns_per_car_step,
+               r->car_steps_per_s, r->ns_per_substep, r->total_ns * 1e-6, r->force_ns * 1e-6,
+               r->surface_ns * 1e-6, r->box2d_ns * 1e-6, 100.0 * r->force_share);
+    }
+}
+
+static int sane(const bench_result *r) {
+    int ok = r->steps > 0 && isfinite(r->ns_per_car_step) && r->ns_per_car_step > 0.0 &&
+             isfinite(r->car_steps_per_s) && r->car_steps_per_s > 0.0 && r->errors == 0;
+    if (strcmp(r->mode, "box2d") == 0)
+        ok = ok && isfinite(r->total_ns) && r->total_ns > 0.0 && isfinite(r->force_ns) &&
+             r->force_ns > 0.0 && isfinite(r->surface_ns) && r->surface_ns >= 0.0;
+    return ok;
+}
+
+static const char *const usage_text =
+    "usage: kerb-bench [--quick] [--csv | --json] [--track FILE]\n"
+    "  --quick       sub-second run with small counts; checks the figures are sane\n"
+    "  --csv         CSV output (header and one line per run)\n"
+    "  --json        one JSON object per run and line\n"
+    "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n";
+
+int main(int argc, char **argv) {
+    output_format fmt = OUT_TABLE;
+    int quick = 0;
+    const char *track_path = KERB_BENCH_TRACK;
+    for (int i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--quick") == 0) quick = 1;
+        else if (strcmp(argv[i], "--csv") == 0) fmt = OUT_CSV;
+        else if (strcmp(argv[i], "--json") == 0) fmt = OUT_JSON;
+        else if (strcmp(argv[i], "--track") == 0 && i + 1 < argc) track_path = argv[++i];
+        else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else {
+            fprintf(stderr, "kerb-bench: unknown option '%s'\n%s", argv[i], usage_text);
+            return 2;
+        }
+    }
+    (void)track_path;
+
+    const kerb_car_def def = kerb_corvette_c5_def();
+    const size_t state_bytes = sizeof(kerb_car), model_bytes = sizeof(kerb_car_model);
+    int ok = 1;
+    bench_result r;
+
+    if (fmt == OUT_TABLE) {
+        printf("kerb-bench: kerb %s, Corvette C5 preset, %d Hz steps, %s run\n",
+               kerb_version_string(), BENCH_HZ, quick ? "quick" : "full");
+        printf("state per car: %zu bytes (sizeof(kerb_car)); shared model: %zu bytes "
+               "(sizeof(kerb_car_model), once)\n\n",
+               state_bytes, model_bytes);
+        printf("%-10s %8s %7s %4s  %-6s %12s %14s %11s\n", "mode", "cars", "steps", "sub",
+               "max_h", "ns/car-step", "car-steps/s", "ns/substep");
+    } else if (fmt == OUT_CSV) {
+        printf("mode,cars,steps,substeps,max_substep,ns_per_car_step,car_steps_per_s,"
+               "ns_per_substep,total_ns_per_step,force_ns_per_step,surface_ns_per_step,"
+               "box2d_ns_per_step,force_share_of_box2d,state_bytes,model_bytes,errors\n");
+    }
+
+    /* Standalone: car counts, and step counts bounded by a time budget. */
+    static const long counts[3] = {1, 1000, 100000};
+    const double budget = quick ? 0.02 : 0.5;
+    const double substeps[2] = {0.0, 1.0 / 60.0};
+    for (int s = 0; s < 2; ++s) {
+        for (int c = 0; c < 3; ++c) {
+            long n = counts[c];
+            if (quick && n > 1000) n = 2000;
+            const long min_steps = n >= 100000 ? 3 : 10;
+            const long max_steps = quick ? 200 : (n == 1 ? 200000 : 20000);
+            if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &r)) ok = 0;
+            if (!sane(&r)) ok = 0;
+            print_result(fmt, &r, state_bytes, model_bytes);
+        }
+    }
+
+#ifdef KERB_BENCH_HAVE_BOX2D
+    {
+        kerb_track *track = calloc(1, sizeof *track);
+        kerb_vec2 line[512];
+        int line_points = 0;
+        kerb_io_error ierr;
+        if (!track || kerb_io_track_load(track_path, track, &ierr) != KERB_IO_OK) {
+            char buf[600];
+            if (track) fprintf(stderr, "kerb-bench: %s\n", kerb_io_error_format(&ierr, buf, sizeof buf));
+            free(track);
+            return 1;
+        }
+        /* The centreline CSV next to the bundled track, if there is one. */
+        {
+            char path[1024];
+            const size_t len = strlen(track_path);
+            if (len > 4 && len + 16 < sizeof path && strcmp(track_path + len - 4, ".ini") == 0) {
+                memcpy(path, track_path, len - 4);
+                strcpy(path + len - 4, "_centreline.csv");
+                line_points = read_centreline(path, line, 512);
+            }
+        }
+        static const long b2_counts[3] = {1, 100, 1000};
+        if (fmt == OUT_TABLE) printf("\n");
+        for (int c = 0; c < 3; ++c) {
+            long n = b2_counts[c];
+            if (quick && n > 100) n = 100;
+            const long max_steps = quick ? 20 : 5000;
+            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.7, 5, max_steps, &r))
+                ok = 0;
+            if (!sane(&r)) ok = 0;
+            print_result(fmt, &r, state_bytes, model_bytes);
+        }
+        free(track);
+        if (fmt == OUT_TABLE)
+            printf("\nBox2D runs: total = kerb_b2_world_step(); kerb forces = the same number of\n"
+                   "kerb_car_compute_forces() calls (cars x sub-steps) timed on copies of the\n"
+                   "cars; surfaces = the adapter's kerb_track_surface_contact() lookups, timed\n"
+                   "the same way; Box2D = total - forces - surfaces (includes the adapter).\n");
+    }
+#endif
+    if (fmt == OUT_TABLE) printf("%s\n", ok ? "result ok" : "result FAILED (non-finite figure or car)");
+    return ok ? 0 : 1;
+}

@@ -2,19 +2,18 @@
  * from 0 (off) to 1 (full): the seed's difficulty set through physics. */
 #include "kerb_internal.h"
 
-double kerb_assist_abs_factor(double strength, double slip_ratio, double peak_slip_ratio,
-                              double speed) {
-    if (strength <= 0.0 || speed < 1.0) return 1.0;
-    /* Release the brake as the wheel slips past its peak; reapply as it
-     * recovers. The release deepens with the excess (fully released at 1.5
-     * times the peak slip) so the cycle is smooth. */
-    const double excess = (-slip_ratio - peak_slip_ratio) / peak_slip_ratio;
-    return 1.0 - strength * kerb_clamp(2.0 * excess, 0.0, 1.0);
+double kerb_assist_grip_torque(double peak_force, double radius, double inertia, double accel,
+                               int past_peak) {
+    /* Aim a little below the peak: past it the force falls and the wheel runs
+     * away (spins or locks), and at low speed the peak is a narrow target. A
+     * wheel already past its peak gets less, so that it comes back onto it. */
+    const double torque = 0.97 * (peak_force * radius + inertia * accel / radius);
+    return past_peak ? 0.6 * torque : torque;
 }
 
-double kerb_assist_traction_factor(double strength, double wheel_torque, double grip_torque) {
-    if (strength <= 0.0 || wheel_torque <= grip_torque || wheel_torque <= 0.0) return 1.0;
-    return 1.0 - strength + strength * grip_torque / wheel_torque;
+double kerb_assist_torque_factor(double strength, double torque, double grip_torque) {
+    if (strength <= 0.0 || torque <= grip_torque || torque <= 0.0) return 1.0;
+    return 1.0 - strength + strength * grip_torque / torque;
 }
 
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,

@@ -150,7 +150,7 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
 /* One step of the force model over h; advances the car's internal states and
  * writes the forces for the body (which the caller integrates). */
 static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
-                        double h, kerb_car_forces *out) {
+                        double h, int telemetry, kerb_car_forces *out) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
@@ -168,10 +168,14 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     /* Steering: rate-limited toward the speed-dependent lock (seed 2.4). */
     const double target = in.steer * kerb_steering_lock(&d->steering, speed);
     const double max_change = d->steering.rate * h;
+    const double previous_angle = car->steer_angle;
     car->steer_angle += kerb_clamp(target - car->steer_angle, -max_change, max_change);
-    double steer[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
-    kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, car->steer_angle,
-                            &steer[KERB_WHEEL_FRONT_LEFT], &steer[KERB_WHEEL_FRONT_RIGHT]);
+    double steer[KERB_WHEEL_COUNT] = {car->wheels[0].steer_angle, car->wheels[1].steer_angle, 0.0, 0.0};
+    /* The Ackermann split costs three trigonometric calls: only redo it when
+     * the steering moved. */
+    if (car->steer_angle != previous_angle || car->time == 0.0)
+        kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, car->steer_angle,
+                                &steer[KERB_WHEEL_FRONT_LEFT], &steer[KERB_WHEEL_FRONT_RIGHT]);
 
     /* Resistance (seed 1.2, 1.3) first: it is applied at the CG and limited so
      * that it can stop the car but never push it backwards. */
@@ -217,36 +221,38 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
     kerb_engine_coupling eng;
     kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle, car->engine_rpm, h, &eng);
+    /* Peak force of each tyre now, for the assists. */
+    double peak[KERB_WHEEL_COUNT], driven_peak = 0.0, all_peak = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
+        const double grip = d->assists.grip_multiplier * (surf ? surf->grip[i] : 1.0);
+        const double mu_n = kerb_tyre_effective_friction(tyre, load[i], grip) * load[i];
+        /* What the friction circle leaves for braking or driving once the
+         * cornering force of the last step is served: assists that keep a
+         * cornering car on its line. */
+        const double fy = car->wheels[i].force_lat;
+        peak[i] = sqrt(kerb_max(mu_n * mu_n - fy * fy, 0.1 * mu_n * mu_n));
+        all_peak += peak[i];
+        if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
+    }
     if (d->assists.traction_control > 0.0 && eng.axle_torque != 0.0) {
-        /* Traction control trims drive torque to what the most lightly loaded
-         * driven tyre can pass on (its peak force times radius, plus what its
-         * own spin-up takes), so the wheels stay near peak slip. */
-        double peak[KERB_WHEEL_COUNT], driven_peak = 0.0;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-            const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
-            const double grip = d->assists.grip_multiplier * (surf ? surf->grip[i] : 1.0);
-            peak[i] = kerb_tyre_effective_friction(tyre, load[i], grip) * load[i];
-            if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
-        }
-        const double accel = driven_peak / bd->mass; /* the best the car can do */
+        /* Traction control trims engine torque to what the most lightly
+         * loaded driven tyre can pass on. */
         double cut = 1.0;
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
             const double share = m->axle_drive_share[i / 2];
             if (share <= 0.0) continue;
             const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
             const double inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
-            /* Aim a little below the peak: past it the force falls and the
-             * wheel runs away, and at low speed the peak is a narrow target. */
-            double grip_torque = 0.97 * (peak[i] * tyre->radius + inertia * accel / tyre->radius);
-            /* A wheel already spinning past its peak gets less, so that it
-             * slows back onto the peak instead of spinning on. */
-            if (car->wheels[i].slip_ratio > 1.5 * m->peak_slip_ratio[i / 2]) grip_torque *= 0.6;
-            cut = kerb_min(cut, kerb_assist_traction_factor(d->assists.traction_control,
-                                                            fabs(eng.axle_torque) * 0.5 * share,
-                                                            grip_torque));
+            const int past = fabs(car->wheels[i].slip_ratio) > 1.5 * m->peak_slip_ratio[i / 2];
+            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, inertia,
+                                                        driven_peak / bd->mass, past);
+            cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
+                                                          fabs(eng.axle_torque) * 0.5 * share, grip));
         }
         eng.axle_torque *= cut;
     }
+
     car->engine_rpm = eng.rpm;
     car->engine_torque = eng.engine_torque;
     car->clutch_slip = eng.clutch_slip;
@@ -267,28 +273,33 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         const kerb_vec2 r = kerb_model_wheel_offset(m, i);
         /* Contact-patch velocity: v + omega x r, in car axes, then wheel axes. */
         const kerb_vec2 vp = kerb_v2(v_pred.x - car->body.yaw_rate * r.y, v_pred.y + car->body.yaw_rate * r.x);
-        const double cw = cos(steer[i]), sw = sin(steer[i]);
+        const double cw = steer[i] == 0.0 ? 1.0 : cos(steer[i]);
+        const double sw = steer[i] == 0.0 ? 0.0 : sin(steer[i]);
         const kerb_vec2 vw = kerb_v2_unrotate(vp, cw, sw);
 
         const double share = m->axle_drive_share[axle];
         kerb_wheel_solve_in wi;
         wi.tyre = tyre;
         wi.peak_ratio = m->peak_slip_ratio[axle];
-        wi.peak_angle = m->peak_slip_angle[axle];
+        wi.tan_peak_angle = m->tan_peak_slip_angle[axle];
+        wi.telemetry = telemetry;
         wi.spin = w->spin;
         wi.inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
         wi.drive_torque = eng.axle_torque * 0.5 * share;
-        wi.brake_torque = brake[i] * kerb_assist_abs_factor(d->assists.abs, w->slip_ratio,
-                                                            m->peak_slip_ratio[axle], fabs(vw.x));
+        wi.brake_torque = brake[i];
+        if (d->assists.abs > 0.0 && brake[i] > 0.0) {
+            /* ABS holds each wheel's brake to what its tyre can take. */
+            const int past = w->slip_ratio < -1.5 * m->peak_slip_ratio[axle];
+            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, wi.inertia,
+                                                        all_peak / bd->mass, past);
+            wi.brake_torque *= kerb_assist_torque_factor(d->assists.abs, brake[i], grip);
+        }
         wi.v_long = vw.x;
         wi.v_lat = vw.y;
         wi.load = load[i];
         w->surface_grip = surf ? surf->grip[i] : 1.0;
         w->surface_rolling = surf ? surf->rolling[i] : 1.0;
         wi.friction_scale = d->assists.grip_multiplier * w->surface_grip;
-        /* The mass this wheel's force moves: its share of the load. Summed
-         * over the wheels this is the car's mass, so the four implicit solves
-         * together bring the car exactly to rest and never past it. */
         /* The mass each wheel's force moves. The four solves run side by
          * side, so each must assume its share of the body's response: across
          * the car that is its share of the load, and along it its share of
@@ -314,8 +325,11 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         w->steer_angle = steer[i];
         w->drive_torque = wi.drive_torque;
         w->brake_torque = wi.brake_torque;
-        w->rotation = fmod(w->rotation + h * w->spin, 2.0 * KERB_PI);
-        if (w->rotation < 0.0) w->rotation += 2.0 * KERB_PI;
+        w->rotation += h * w->spin;
+        if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
+            w->rotation = fmod(w->rotation, 2.0 * KERB_PI);
+            if (w->rotation < 0.0) w->rotation += 2.0 * KERB_PI;
+        }
 
         /* Force in car axes, its moment about the CG, then world axes. */
         const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo.force_long, wo.force_lat), cw, sw);
@@ -366,7 +380,7 @@ kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
     kerb_car next = *car;
     next.body = *body;
     kerb_car_forces f;
-    car_substep(&next, input, surfaces, dt, &f);
+    car_substep(&next, input, surfaces, dt, 1, &f);
     *car = next;
     *out = f;
     return KERB_OK;
@@ -386,7 +400,7 @@ kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
     kerb_car next = *car;
     for (int i = 0; i < n; ++i) {
         kerb_car_forces f;
-        car_substep(&next, input, surfaces, h, &f);
+        car_substep(&next, input, surfaces, h, i == n - 1, &f);
         kerb_body_integrate(&next.body, d->body.mass, d->body.yaw_inertia, f.total_force,
                             f.total_torque, h);
     }

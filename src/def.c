@@ -202,6 +202,7 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
             m.peak_slip_angle[a] = tyres[a]->peak_slip_angle;
         }
     }
+    for (int a = 0; a < 2; ++a) m.tan_peak_slip_angle[a] = tan(m.peak_slip_angle[a]);
     switch (def->driveline.layout) {
     case KERB_DRIVE_FRONT: m.axle_drive_share[0] = 1.0; m.axle_drive_share[1] = 0.0; break;
     case KERB_DRIVE_ALL:

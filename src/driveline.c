@@ -79,18 +79,17 @@ void kerb_wheel_solve(const kerb_wheel_solve_in *in, kerb_wheel_solve_out *out) 
     const double slip_long0 = in->spin * R - in->v_long;
     const double slip_long = spin * R - in->v_long;
     const double kappa0 = slip_long0 / vden;
-    const double alpha0 = atan(in->v_lat / vden);
+    const double tan_alpha0 = in->v_lat / vden;
 
     /* Evaluate the curve a hair away from zero so the secant is the curve's
      * initial slope there. */
-    const double eps_k = 1e-4 * in->peak_ratio, eps_a = 1e-4 * in->peak_angle;
+    const double eps_k = 1e-4 * in->peak_ratio, eps_a = 1e-4 * in->tan_peak_angle;
     const double ke = fabs(kappa0) > eps_k ? kappa0 : (kappa0 < 0.0 ? -eps_k : eps_k);
-    const double ae = fabs(alpha0) > eps_a ? alpha0 : (alpha0 < 0.0 ? -eps_a : eps_a);
-    const kerb_vec2 f0 = kerb_tyre_force_combined_peaks(in->tyre, ke, ae, in->load,
-                                                        in->friction_scale, in->peak_ratio,
-                                                        in->peak_angle);
-    const double stiff_long = f0.x / (ke * vden);          /* N per m/s of slip, >= 0 */
-    const double stiff_lat = -f0.y / (tan(ae) * vden);     /* N per m/s of side velocity, >= 0 */
+    const double ae = fabs(tan_alpha0) > eps_a ? tan_alpha0 : (tan_alpha0 < 0.0 ? -eps_a : eps_a);
+    const kerb_vec2 f0 = kerb_tyre_force_combined_tan(in->tyre, ke, ae, in->load, in->friction_scale,
+                                                      in->peak_ratio, in->tan_peak_angle);
+    const double stiff_long = f0.x / (ke * vden);  /* N per m/s of slip, >= 0 */
+    const double stiff_lat = -f0.y / (ae * vden);  /* N per m/s of side velocity, >= 0 */
 
     const double k_long = h * (1.0 / in->mass_share + (locked ? 0.0 : R * R / I));
     const double k_lat = h / in->mass_share_lat;
@@ -123,9 +122,8 @@ void kerb_wheel_solve(const kerb_wheel_solve_in *in, kerb_wheel_solve_out *out) 
     out->force_lat = fy;
     /* Slip after the step, for telemetry and the assists. */
     out->slip_ratio = (slip_long - k_long * fx) / vden;
-    out->slip_angle = alpha0;
+    out->slip_angle = in->telemetry ? atan(tan_alpha0) : 0.0;
     out->locked = locked;
-    (void)kappa0;
 }
 
 void kerb_differential_couple(kerb_differential_type type, double lsd_max_torque, double inertia,

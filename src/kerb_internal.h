@@ -59,6 +59,12 @@ kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_
                                          double slip_angle, double load, double friction_scale,
                                          double peak_ratio, double peak_angle);
 
+/* The same with the slip angle given as its tangent (v_lat / |v_long|) and
+ * the peak angle's tangent: the form the step uses, free of atan/tan pairs. */
+kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle,
+                                       double load, double friction_scale, double peak_ratio,
+                                       double tan_peak_angle);
+
 /* Integrates the rigid body over h with semi-implicit Euler (body.c). */
 void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
                          kerb_vec2 force, double torque, double h);
@@ -67,12 +73,13 @@ void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
 void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, double handbrake,
                                double torque[KERB_WHEEL_COUNT]);
 
-/* Assists (assists.c). Each returns a factor in [0, 1] or a torque. */
-double kerb_assist_abs_factor(double strength, double slip_ratio, double peak_slip_ratio,
-                              double speed);
-/* Share of drive torque traction control lets through: wheel_torque (N*m) is
- * what the engine sends, grip_torque (N*m) what the tyre can pass on. */
-double kerb_assist_traction_factor(double strength, double wheel_torque, double grip_torque);
+/* Assists (assists.c). ABS and traction control share one idea: limit a
+ * wheel's brake or drive torque to what its tyre can pass on at its peak
+ * (grip torque), plus what the wheel's own spin change takes while the car
+ * accelerates at `accel` (m/s^2). The factor blends by strength 0..1. */
+double kerb_assist_grip_torque(double peak_force, double radius, double inertia, double accel,
+                               int past_peak);
+double kerb_assist_torque_factor(double strength, double torque, double grip_torque);
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,
                                     double yaw_rate, double steer_angle, double friction, double h);
 
@@ -90,7 +97,8 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
 
 typedef struct kerb_wheel_solve_in {
     const kerb_tyre_def *tyre;
-    double peak_ratio, peak_angle; /* from the model */
+    double peak_ratio, tan_peak_angle; /* from the model */
+    int telemetry;        /* also compute the slip angle in radians */
     double spin;          /* rad/s at the start of the step */
     double inertia;       /* effective, incl. reflected engine inertia (kg*m^2) */
     double drive_torque;  /* N*m */

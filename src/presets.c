@@ -107,7 +107,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.assists.stability = 0.0;
     d.assists.grip_multiplier = 1.0;
 
-    d.max_substep = 1.0 / 240.0;
+    d.max_substep = 1.0 / 120.0;
     return d;
 }
 

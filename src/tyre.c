@@ -64,9 +64,9 @@ static double direction_shape(const kerb_tyre_def *tyre, int lateral, double s, 
     return kerb_tyre_simple_shape(s, tyre->slide_friction_ratio);
 }
 
-kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
-                                         double slip_angle, double load, double friction_scale,
-                                         double peak_ratio, double peak_angle) {
+kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle,
+                                       double load, double friction_scale, double peak_ratio,
+                                       double tan_peak_angle) {
     kerb_vec2 f = {0.0, 0.0};
     if (!(load > 0.0)) return f;
     /* Normalised slips: 1 means "at this direction's peak". Their vector sum
@@ -74,13 +74,21 @@ kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_
      * direction shares that force out: a friction ellipse in which a locked or
      * spinning wheel has little left for cornering. */
     const double sx = slip_ratio / peak_ratio;
-    const double sy = tan(kerb_clamp(slip_angle, -1.5, 1.5)) / tan(peak_angle);
+    const double sy = tan_slip_angle / tan_peak_angle;
     const double s = sqrt(sx * sx + sy * sy);
     if (s <= 0.0) return f;
     const double mu_n = kerb_tyre_effective_friction(tyre, load, friction_scale) * load;
+    const double peak_angle = tyre->model == KERB_TYRE_PACEJKA ? atan(tan_peak_angle) : 0.0;
     f.x = mu_n * direction_shape(tyre, 0, s, peak_ratio) * sx / s;
     f.y = -mu_n * direction_shape(tyre, 1, s, peak_angle) * sy / s;
     return f;
+}
+
+kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
+                                         double slip_angle, double load, double friction_scale,
+                                         double peak_ratio, double peak_angle) {
+    return kerb_tyre_force_combined_tan(tyre, slip_ratio, tan(kerb_clamp(slip_angle, -1.5, 1.5)), load,
+                                        friction_scale, peak_ratio, tan(peak_angle));
 }
 
 static void tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {

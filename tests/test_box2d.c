@@ -524,13 +524,13 @@ static void test_speed_cap_raises_substeps(void **state) {
     assert_lt(150.0 * DT, KERB_B2_SPEED_MARGIN * KERB_B2_MAX_TRANSLATION * n);
     /* Travelled about 150/60 = 2.5 m, more than Box2D's 2 m cap. */
     assert_lt(2.4, car.body.position.x);
-    /* Default rule: ceil(dt / max_substep) = 4 at normal speeds. */
+    /* Default rule: ceil(dt / max_substep) at normal speeds. */
     kerb_car slow;
     place(&slow, &g_c5, v2(0.0, 10.0), 0.0, 10.0, 2);
     kerb_b2_world *w2 = new_world();
     kerb_b2_car_add(w2, &slow);
     assert_int_equal(kerb_b2_world_step(w2, &in, DT, KERB_B2_WORLD_SUBSTEPS), KERB_OK);
-    assert_int_equal(kerb_b2_world_last_substeps(w2), 4);
+    assert_int_equal(kerb_b2_world_last_substeps(w2), (int)ceil(DT / g_c5.def.max_substep - 1e-9));
     assert_int_equal(kerb_b2_world_step(w2, &in, DT, 3), KERB_OK);
     assert_int_equal(kerb_b2_world_last_substeps(w2), 3);
     kerb_b2_world_destroy(w);

@@ -209,16 +209,13 @@ static void reversing_while_steering_turns_the_right_way(void **state) {
     assert_rel(c.body.yaw_rate, expected, 0.1);
 }
 
-static double heading_change_braking_in_turn(double abs_strength) {
+static double heading_change_in_turn(double abs_strength, double brake) {
     kerb_car_def d = kerb_corvette_c5_def();
     d.assists.abs = abs_strength;
     const kerb_car_model m = kt_model(d);
     kerb_car c = kt_car(&m);
-    c.body.velocity.x = 25.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        c.wheels[i].spin = 25.0 / (i < 2 ? d.front_tyre.radius : d.rear_tyre.radius);
-    c.gear = c.target_gear = 3;
-    kerb_car_input in = kt_input(0.0, 1.0, 0.6);
+    kerb_car_set_rolling(&c, 25.0);
+    kerb_car_input in = kt_input(0.0, brake, 0.6);
     const double h0 = c.body.heading;
     kt_run(&c, &in, 60.0, 1.2);
     return c.body.heading - h0;
@@ -226,11 +223,15 @@ static double heading_change_braking_in_turn(double abs_strength) {
 
 static void abs_keeps_steering_when_braking_in_a_turn(void **state) {
     (void)state;
-    const double with_abs = heading_change_braking_in_turn(1.0);
-    const double without = heading_change_braking_in_turn(0.0);
-    print_message("heading change braking in a turn: %.3f rad with ABS, %.3f rad without\n", with_abs, without);
-    assert_true(with_abs > 0.3);
-    assert_true(fabs(without) < 0.5 * with_abs); /* locked fronts push straight on */
+    const double rolling = heading_change_in_turn(0.0, 0.0);
+    const double with_abs = heading_change_in_turn(1.0, 1.0);
+    const double without = heading_change_in_turn(0.0, 1.0);
+    print_message("heading change in 1.2 s at 25 m/s: %.3f rad rolling, %.3f braking with ABS, %.3f without\n",
+                  rolling, with_abs, without);
+    /* With ABS the braking car still turns (the friction circle shares the
+     * grip); with the fronts locked it ploughs straight on. */
+    assert_true(with_abs > 0.5 * rolling);
+    assert_true(fabs(without) < 0.25 * rolling);
 }
 
 static void slalom(kerb_car *c, double hz) {

@@ -341,6 +341,8 @@ typedef struct kerb_car_model {
     double wheelbase;
     /** Peak slip of each axle's pure curves (slip ratio, and slip angle in rad). */
     double peak_slip_ratio[2], peak_slip_angle[2];
+    /** tan(peak_slip_angle), front and rear. */
+    double tan_peak_slip_angle[2];
     /** Driven axles: torque share of front [0] and rear [1]. */
     double axle_drive_share[2];
     uint32_t magic; /**< set by kerb_car_model_init() */

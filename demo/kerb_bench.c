@@ -431,14 +431,14 @@ int main(int argc, char **argv) {
 
     /* Standalone: car counts, and step counts bounded by a time budget. */
     static const long counts[3] = {1, 1000, 100000};
-    const double budget = quick ? 0.02 : 0.5;
+    const double budget = quick ? 0.02 : 0.3;
     const double substeps[2] = {0.0, 1.0 / 60.0};
     for (int s = 0; s < 2; ++s) {
         for (int c = 0; c < 3; ++c) {
             long n = counts[c];
             if (quick && n > 1000) n = 2000;
             const long min_steps = n >= 100000 ? 3 : 10;
-            const long max_steps = quick ? 200 : (n == 1 ? 200000 : 20000);
+            const long max_steps = quick ? 200 : (n == 1 ? 100000 : 20000);
             if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &r)) ok = 0;
             if (!sane(&r)) ok = 0;
             print_result(fmt, &r, state_bytes, model_bytes);
@@ -473,7 +473,7 @@ int main(int argc, char **argv) {
             long n = b2_counts[c];
             if (quick && n > 100) n = 100;
             const long max_steps = quick ? 20 : 5000;
-            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.7, 5, max_steps, &r))
+            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.5, 5, max_steps, &r))
                 ok = 0;
             if (!sane(&r)) ok = 0;
             print_result(fmt, &r, state_bytes, model_bytes);

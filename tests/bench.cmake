@@ -1,0 +1,154 @@
+# Speed, determinism and robustness checks. Included by tests/CMakeLists.txt.
+#
+#   bench_quick                    kerb-bench --quick runs and prints sane figures
+#   determinism_noalloc            the core never allocates while stepping
+#   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
+#   determinism_builds             the core at -O0, at -O2 and as built: same checksum
+#   determinism_convergence        the lap at 60/120/240 Hz against 1000 Hz
+#   test_property, test_misuse     random states and inputs; API misuse
+#   valgrind_replay (valgrind)     kerb-replay under memcheck
+#   fuzz_* (fuzz)                  libFuzzer sessions (KERB_BUILD_FUZZERS, clang)
+#   fuzz_regressions               every saved fuzz input replayed through the parsers
+
+set(KERB_ASSETS ${PROJECT_SOURCE_DIR}/assets)
+set(KERB_LAP_CAR ${KERB_ASSETS}/cars/corvette_c5.ini)
+set(KERB_LAP_INPUTS ${KERB_ASSETS}/inputs/lap_kerb_ring.csv)
+set(KERB_LAP_TRACK ${KERB_ASSETS}/tracks/kerb_ring.ini)
+
+# The core's sources, for test programs that compile them in themselves.
+get_target_property(_kerb_core_sources kerb SOURCES)
+get_target_property(_kerb_core_dir kerb SOURCE_DIR)
+set(KERB_CORE_SOURCES "")
+foreach(src IN LISTS _kerb_core_sources)
+  if(IS_ABSOLUTE "${src}")
+    list(APPEND KERB_CORE_SOURCES "${src}")
+  else()
+    list(APPEND KERB_CORE_SOURCES "${_kerb_core_dir}/${src}")
+  endif()
+endforeach()
+
+find_library(KERB_TESTS_LIBM m)
+
+# A plain test program (no cmocka) with kerb's warnings and C99.
+function(kerb_bench_program name)
+  cmake_parse_arguments(P "" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
+  add_executable(${name} ${P_SOURCES})
+  target_link_libraries(${name} PRIVATE ${P_LIBS} kerb_build_flags)
+  if(KERB_TESTS_LIBM)
+    target_link_libraries(${name} PRIVATE ${KERB_TESTS_LIBM})
+  endif()
+  target_compile_options(${name} PRIVATE ${P_OPTIONS})
+  set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+endfunction()
+
+# A program built from the core's sources directly (not linking libkerb).
+function(kerb_core_program name)
+  cmake_parse_arguments(P "" "" "SOURCES;OPTIONS;LINK_OPTIONS" ${ARGN})
+  kerb_bench_program(${name} SOURCES ${P_SOURCES} ${KERB_CORE_SOURCES} OPTIONS ${P_OPTIONS})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${_kerb_core_dir})
+  target_compile_definitions(${name} PRIVATE KERB_BUILDING)
+  target_link_options(${name} PRIVATE ${P_LINK_OPTIONS})
+endfunction()
+
+# ---- benchmark ---------------------------------------------------------------
+if(TARGET kerb-bench)
+  add_test(NAME bench_quick COMMAND kerb-bench --quick)
+  set_tests_properties(bench_quick PROPERTIES LABELS bench
+    PASS_REGULAR_EXPRESSION "result ok" FAIL_REGULAR_EXPRESSION "FAILED")
+  add_test(NAME bench_quick_json COMMAND kerb-bench --quick --json)
+  set_tests_properties(bench_quick_json PROPERTIES LABELS bench
+    PASS_REGULAR_EXPRESSION "\"ns_per_car_step\":[0-9]")
+endif()
+
+# ---- no allocation while stepping --------------------------------------------
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  kerb_core_program(test_determinism_noalloc SOURCES test_determinism_noalloc.c
+    LINK_OPTIONS "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=aligned_alloc,--wrap=posix_memalign")
+  add_test(NAME determinism_noalloc COMMAND test_determinism_noalloc)
+  set_tests_properties(determinism_noalloc PROPERTIES LABELS determinism
+    PASS_REGULAR_EXPRESSION "no allocation: ok")
+endif()
+
+# ---- determinism -------------------------------------------------------------
+if(TARGET kerb-replay)
+  set(_integrators standalone)
+  if(TARGET kerb_box2d)
+    list(APPEND _integrators box2d)
+  endif()
+  foreach(integrator IN LISTS _integrators)
+    add_test(NAME determinism_replay_${integrator}
+      COMMAND ${CMAKE_COMMAND}
+        -DREPLAY=$<TARGET_FILE:kerb-replay>
+        -DCAR=${KERB_LAP_CAR} -DINPUTS=${KERB_LAP_INPUTS} -DTRACK=${KERB_LAP_TRACK}
+        -DINTEGRATOR=${integrator}
+        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/determinism_replay_${integrator}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_replay.cmake)
+    set_tests_properties(determinism_replay_${integrator} PROPERTIES LABELS determinism)
+  endforeach()
+endif()
+
+# The same source built three ways: core at -O0, core at -O2, and linked to
+# kerb as configured. -ffp-contract=off comes from kerb_build_flags.
+kerb_core_program(test_determinism_checksum_o0 SOURCES test_determinism_checksum.c OPTIONS -O0)
+kerb_core_program(test_determinism_checksum_o2 SOURCES test_determinism_checksum.c OPTIONS -O2)
+kerb_bench_program(test_determinism_checksum SOURCES test_determinism_checksum.c LIBS kerb::kerb)
+add_test(NAME determinism_builds
+  COMMAND ${CMAKE_COMMAND}
+    "-DPROGRAMS=$<TARGET_FILE:test_determinism_checksum_o0>;$<TARGET_FILE:test_determinism_checksum_o2>;$<TARGET_FILE:test_determinism_checksum>"
+    -DINPUTS=${KERB_LAP_INPUTS}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_compare.cmake)
+set_tests_properties(determinism_builds PROPERTIES LABELS determinism)
+
+if(TARGET kerb_io)
+  kerb_bench_program(test_determinism_convergence SOURCES test_determinism_convergence.c
+    LIBS kerb::io kerb::kerb)
+  add_test(NAME determinism_convergence
+    COMMAND test_determinism_convergence ${KERB_LAP_CAR} ${KERB_LAP_INPUTS} ${KERB_LAP_TRACK})
+  set_tests_properties(determinism_convergence PROPERTIES LABELS determinism)
+endif()
+
+# ---- property and misuse tests -----------------------------------------------
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_property.c)
+  if(TARGET kerb_io)
+    kerb_add_test(test_property SOURCES test_property.c LIBS kerb::io m LABELS property)
+    target_compile_definitions(test_property PRIVATE KERB_PROPERTY_WITH_IO
+      KERB_PROPERTY_CARS="${KERB_ASSETS}/cars")
+  else()
+    kerb_add_test(test_property SOURCES test_property.c LIBS m LABELS property)
+  endif()
+  set_tests_properties(test_property PROPERTIES TIMEOUT 600)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_misuse.c)
+  set(_misuse_libs m)
+  set(_misuse_defs "")
+  if(TARGET kerb_io)
+    list(APPEND _misuse_libs kerb::io)
+    list(APPEND _misuse_defs KERB_MISUSE_WITH_IO)
+  endif()
+  if(TARGET kerb_box2d)
+    list(APPEND _misuse_libs kerb::box2d)
+    list(APPEND _misuse_defs KERB_MISUSE_WITH_BOX2D)
+  endif()
+  kerb_add_test(test_misuse SOURCES test_misuse.c LIBS ${_misuse_libs} LABELS misuse)
+  target_compile_definitions(test_misuse PRIVATE ${_misuse_defs})
+endif()
+
+# ---- valgrind ----------------------------------------------------------------
+find_program(KERB_VALGRIND valgrind)
+if(KERB_VALGRIND AND TARGET kerb-replay)
+  # Sanitizer builds cannot run under valgrind.
+  string(FIND "${CMAKE_C_FLAGS}" "-fsanitize" _kerb_sanitized)
+  if(_kerb_sanitized EQUAL -1)
+    add_test(NAME valgrind_replay
+      COMMAND ${KERB_VALGRIND} --error-exitcode=1 --leak-check=full
+        --errors-for-leak-kinds=definite,indirect --quiet
+        $<TARGET_FILE:kerb-replay> --car ${KERB_LAP_CAR} --inputs ${KERB_LAP_INPUTS}
+        --track ${KERB_LAP_TRACK}
+        --out ${CMAKE_CURRENT_BINARY_DIR}/valgrind_replay.csv
+        --svg ${CMAKE_CURRENT_BINARY_DIR}/valgrind_replay.svg)
+    set_tests_properties(valgrind_replay PROPERTIES LABELS valgrind TIMEOUT 120)
+  endif()
+endif()
+
+# ---- fuzzing -----------------------------------------------------------------
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake OPTIONAL)

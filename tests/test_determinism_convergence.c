@@ -93,8 +93,11 @@ int main(int argc, char **argv) {
     static const int rates[4] = {60, 120, 240, 1000};
     int failed = 0;
     for (int mode = 0; mode < 2; ++mode) {
-        printf("%s\n", mode == 0 ? "max_substep as in the car file (1/240 s for the C5):"
-                                 : "for information, max_substep = dt (no sub-stepping):");
+        if (mode == 0)
+            printf("max_substep as in the car file (%.9g s = 1/%.4g s), 30 s of the lap:\n",
+                   def.max_substep, 1.0 / def.max_substep);
+        else
+            printf("for information, max_substep = dt (no sub-stepping):\n");
         run_result res[4];
         for (int i = 0; i < 4; ++i) res[i] = run(&def, &script, rates[i], mode);
         if (!res[3].ok) {

@@ -246,13 +246,16 @@ int main(int argc, char **argv) {
         const double e = target - v;
         if (e > 0.0) throttle = clamp(0.35 * e, 0.0, 1.0);
         else brake = clamp(-0.5 * e, 0.0, 1.0);
-        /* Feed the throttle in, and back off while the driven wheels spin. */
+        /* Feed the throttle in, and back off as the driven wheels near their
+         * peak slip: a lap driven on the stable side of the peak replays the
+         * same at any step rate (past it, wheelspin starts or not on a hair). */
         double spin = 0.0;
         for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
             const int driven = w < 2 ? model.axle_drive_share[0] > 0.0 : model.axle_drive_share[1] > 0.0;
             if (driven && car.wheels[w].slip_ratio > spin) spin = car.wheels[w].slip_ratio;
         }
-        if (spin > 0.12) throttle = clamp(last_throttle - 4.0 * dt, 0.0, throttle);
+        const double spin_limit = 0.6 * model.peak_slip_ratio[model.axle_drive_share[1] > 0.0 ? 1 : 0];
+        if (spin > spin_limit) throttle = clamp(last_throttle - 4.0 * dt, 0.0, throttle);
         else throttle = clamp(throttle, 0.0, last_throttle + 1.2 * dt);
         last_throttle = throttle;
 

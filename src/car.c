@@ -190,7 +190,16 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     const double res_mag = kerb_v2_length(res_local);
     if (res_mag * h > bd->mass * speed && res_mag > 0.0)
         res_local = kerb_v2_scale(res_local, bd->mass * speed / (res_mag * h));
-    const kerb_vec2 v_pred = kerb_v2_add(v_local, kerb_v2_scale(res_local, h / bd->mass));
+    /* The velocity the tyres will see at the end of the step, before their
+     * own forces, in the car's axes as they will be then: the car turns by
+     * yaw_rate * h meanwhile, so in its own axes a straight-moving velocity
+     * swings the other way. Leaving this out makes the tyres miss the
+     * centripetal part of the slip in every step, an error proportional to
+     * the step that biases cornering. (Small-angle rotation, to third order.) */
+    const kerb_vec2 v_after = kerb_v2_add(v_local, kerb_v2_scale(res_local, h / bd->mass));
+    const double turn = car->body.yaw_rate * h;
+    const double turn_c = 1.0 - 0.5 * turn * turn, turn_s = turn - turn * turn * turn / 6.0;
+    const kerb_vec2 v_pred = kerb_v2_unrotate(v_after, turn_c, turn_s);
 
     /* Loads (seed 1.9): static axle loads plus longitudinal and lateral
      * transfer from the filtered acceleration. */
@@ -264,67 +273,93 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_vec2 total_force = kerb_v2(0.0, 0.0);
     double total_torque = 0.0;
     const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
-    double long_force_total = 0.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) long_force_total += fabs(car->wheels[i].force_long);
+    kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
+    double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int axle = i / 2;
         kerb_wheel_state *w = &car->wheels[i];
         const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
         const kerb_vec2 r = kerb_model_wheel_offset(m, i);
-        /* Contact-patch velocity: v + omega x r, in car axes, then wheel axes. */
-        const kerb_vec2 vp = kerb_v2(v_pred.x - car->body.yaw_rate * r.y, v_pred.y + car->body.yaw_rate * r.x);
+        /* Contact-patch velocity: v + omega x r, in car axes, then wheel
+         * axes; now (the tyre's slip) and predicted for the step's end. */
         const double cw = steer[i] == 0.0 ? 1.0 : cos(steer[i]);
         const double sw = steer[i] == 0.0 ? 0.0 : sin(steer[i]);
+        wheel_c[i] = cw;
+        wheel_s[i] = sw;
+        const kerb_vec2 vp = kerb_v2(v_pred.x - car->body.yaw_rate * r.y, v_pred.y + car->body.yaw_rate * r.x);
         const kerb_vec2 vw = kerb_v2_unrotate(vp, cw, sw);
+        const kerb_vec2 vp0 = kerb_v2(v_local.x - car->body.yaw_rate * r.y, v_local.y + car->body.yaw_rate * r.x);
+        const kerb_vec2 vw0 = kerb_v2_unrotate(vp0, cw, sw);
 
         const double share = m->axle_drive_share[axle];
-        kerb_wheel_solve_in wi;
-        wi.tyre = tyre;
-        wi.peak_ratio = m->peak_slip_ratio[axle];
-        wi.tan_peak_angle = m->tan_peak_slip_angle[axle];
-        wi.telemetry = telemetry;
-        wi.spin = w->spin;
-        wi.inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
-        wi.drive_torque = eng.axle_torque * 0.5 * share;
-        wi.brake_torque = brake[i];
+        kerb_wheel_solve_in *wn = &wi[i];
+        wn->tyre = tyre;
+        wn->peak_ratio = m->peak_slip_ratio[axle];
+        wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
+        wn->telemetry = telemetry;
+        wn->spin = w->spin;
+        wn->inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
+        wn->drive_torque = eng.axle_torque * 0.5 * share;
+        wn->brake_torque = brake[i];
         if (d->assists.abs > 0.0 && brake[i] > 0.0) {
             /* ABS holds each wheel's brake to what its tyre can take. */
             const int past = w->slip_ratio < -1.5 * m->peak_slip_ratio[axle];
-            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, wi.inertia,
+            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, wn->inertia,
                                                         all_peak / bd->mass, past);
-            wi.brake_torque *= kerb_assist_torque_factor(d->assists.abs, brake[i], grip);
+            wn->brake_torque *= kerb_assist_torque_factor(d->assists.abs, brake[i], grip);
         }
-        wi.v_long = vw.x;
-        wi.v_lat = vw.y;
-        wi.load = load[i];
+        wn->v_long0 = vw0.x;
+        wn->v_lat0 = vw0.y;
+        wn->v_long = vw.x;
+        wn->v_lat = vw.y;
+        wn->load = load[i];
         w->surface_grip = surf ? surf->grip[i] : 1.0;
         w->surface_rolling = surf ? surf->rolling[i] : 1.0;
-        wi.friction_scale = d->assists.grip_multiplier * w->surface_grip;
-        /* The mass each wheel's force moves. The four solves run side by
-         * side, so each must assume its share of the body's response: across
-         * the car that is its share of the load, and along it its share of
-         * last step's longitudinal force (only driven wheels push when
-         * accelerating, all four when braking). Either way the shares sum to
-         * the car's mass, so together the solves bring the car exactly to
-         * rest and never past it. */
-        const double load_share = total_load > 0.0 ? load[i] / total_load : 0.25;
-        const double force_share = long_force_total > 1e-6 * bd->mass ? fabs(w->force_long) / long_force_total : load_share;
-        wi.mass_share = bd->mass * kerb_max(0.9 * force_share + 0.1 * load_share, 1e-3);
-        wi.mass_share_lat = bd->mass * kerb_max(load_share, 1e-3);
-        wi.h = h;
+        wn->friction_scale = d->assists.grip_multiplier * w->surface_grip;
+        wn->offset = r;
+        wn->cos_steer = cw;
+        wn->sin_steer = sw;
+    }
 
-        kerb_wheel_solve_out wo;
-        kerb_wheel_solve(&wi, &wo);
-        w->spin = wo.spin;
-        w->force_long = wo.force_long;
-        w->force_lat = wo.force_lat;
-        w->slip_ratio = wo.slip_ratio;
-        w->slip_angle = wo.slip_angle;
-        w->locked = wo.locked;
+    /* Solve the tyres, all four together. A driven axle with a locked
+     * differential turns as one piece; a limited-slip one too, while the
+     * torque it moves between the wheels stays within its limit; past it the
+     * wheels turn apart with the limit's torque moved to the gripping side. */
+    kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
+    kerb_wheels_params par;
+    par.mass = bd->mass;
+    par.yaw_inertia = bd->yaw_inertia;
+    par.h = h;
+    for (int axle = 0; axle < 2; ++axle)
+        par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+    double transfer[2];
+    kerb_wheels_solve(wi, &par, wo, transfer);
+    if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
+        int slipping = 0;
+        for (int axle = 0; axle < 2; ++axle) {
+            if (!par.axle_locked[axle] || fabs(transfer[axle]) <= d->driveline.lsd_max_torque_nm) continue;
+            const double moved = kerb_sign(transfer[axle]) * d->driveline.lsd_max_torque_nm;
+            wi[2 * axle].drive_torque += moved;
+            wi[2 * axle + 1].drive_torque -= moved;
+            par.axle_locked[axle] = 0;
+            slipping = 1;
+        }
+        if (slipping) kerb_wheels_solve(wi, &par, wo, transfer);
+    }
+
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        kerb_wheel_state *w = &car->wheels[i];
+        const kerb_vec2 r = kerb_model_wheel_offset(m, i);
+        w->spin = wo[i].spin;
+        w->force_long = wo[i].force_long;
+        w->force_lat = wo[i].force_lat;
+        w->slip_ratio = wo[i].slip_ratio;
+        w->slip_angle = wo[i].slip_angle;
+        w->locked = wo[i].held;
         w->load = load[i];
         w->steer_angle = steer[i];
-        w->drive_torque = wi.drive_torque;
-        w->brake_torque = wi.brake_torque;
+        w->drive_torque = wi[i].drive_torque;
+        w->brake_torque = wi[i].brake_torque;
         w->rotation += h * w->spin;
         if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
             w->rotation = fmod(w->rotation, 2.0 * KERB_PI);
@@ -332,21 +367,11 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         }
 
         /* Force in car axes, its moment about the CG, then world axes. */
-        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo.force_long, wo.force_lat), cw, sw);
+        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), wheel_c[i], wheel_s[i]);
         total_torque += r.x * f_local.y - r.y * f_local.x;
-        const kerb_vec2 f_world = kerb_v2_rotate(f_local, c, s);
-        out->wheel_force[i] = f_world;
+        out->wheel_force[i] = kerb_v2_rotate(f_local, c, s);
         out->wheel_point[i] = kerb_v2_add(car->body.position, kerb_v2_rotate(r, c, s));
         total_force = kerb_v2_add(total_force, f_local);
-    }
-
-    /* Differentials on the driven axles. */
-    for (int axle = 0; axle < 2; ++axle) {
-        if (m->axle_drive_share[axle] <= 0.0) continue;
-        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
-        kerb_differential_couple(d->driveline.differential, d->driveline.lsd_max_torque_nm,
-                                 tyre->wheel_inertia, h, &car->wheels[2 * axle].spin,
-                                 &car->wheels[2 * axle + 1].spin);
     }
 
     /* Stability assist: a yaw torque toward the steered path. */

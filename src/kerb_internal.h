@@ -103,24 +103,29 @@ typedef struct kerb_wheel_solve_in {
     double inertia;       /* effective, incl. reflected engine inertia (kg*m^2) */
     double drive_torque;  /* N*m */
     double brake_torque;  /* N*m, >= 0 */
-    double v_long, v_lat; /* contact-patch velocity in wheel axes (m/s) */
+    double v_long0, v_lat0; /* contact-patch velocity in wheel axes now (m/s): the slip the tyre has */
+    double v_long, v_lat; /* the same at the end of the step before the tyre forces act (m/s) */
     double load;          /* N */
     double friction_scale;
-    double mass_share;    /* share of the car's mass its longitudinal force moves (kg) */
-    double mass_share_lat; /* the same for its lateral force (kg) */
-    double h;             /* s */
+    kerb_vec2 offset;     /* contact patch from the centre of mass, car axes (m) */
+    double cos_steer, sin_steer; /* the wheel's direction in car axes */
 } kerb_wheel_solve_in;
 
 typedef struct kerb_wheel_solve_out {
     double spin, force_long, force_lat, slip_ratio, slip_angle;
-    int locked;
+    int held;
 } kerb_wheel_solve_out;
 
-/* Wheel spin and tyre force over one step, implicitly (see driveline.c). */
-void kerb_wheel_solve(const kerb_wheel_solve_in *in, kerb_wheel_solve_out *out);
+typedef struct kerb_wheels_params {
+    double mass, yaw_inertia; /* the body (kg, kg*m^2) */
+    double h;                 /* step (s) */
+    int axle_locked[2];       /* front, rear: both wheels share one spin */
+} kerb_wheels_params;
 
-/* Differential coupling of one axle's two spins after the tyre solve. */
-void kerb_differential_couple(kerb_differential_type type, double lsd_max_torque, double inertia,
-                              double h, double *spin_left, double *spin_right);
+/* All four wheels' spin and tyre forces over one step, solved together and
+ * implicitly (see driveline.c). transfer[a] is the torque a locked axle's
+ * differential moves to its left wheel (N*m), 0 otherwise. */
+void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
+                       kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]);
 
 #endif

@@ -17,7 +17,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.body.yaw_inertia = 2750.0; /* ~ m*a*b: a dynamic index near 1 */
     d.body.track_front = 1.575;
     d.body.track_rear = 1.577;
-    d.body.roll_stiffness_front_share = 0.55;
+    d.body.roll_stiffness_front_share = 0.65; /* stiffer front bar: road-car understeer */
     d.body.length = 4.565;
     d.body.width = 1.869;
     d.body.load_transfer_time = 0.08;
@@ -83,7 +83,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     t.pacejka_lateral.b = 30.0;
     t.pacejka_lateral.c = 1.35;
     t.pacejka_lateral.e = -0.6;
-    t.load_sensitivity = 0.08;
+    t.load_sensitivity = 0.10;
     t.nominal_load = 3800.0;
     d.front_tyre = t;
     d.front_tyre.radius = 0.326;

@@ -51,6 +51,9 @@ static void low_speed_circle_matches_kinematics(void **state) {
      * axle line, so the front axle's mid-point follows the seed's bicycle. */
     kerb_car_def d = kerb_corvette_c5_def();
     d.steering.ackermann = 1.0;
+    /* The kinematic circle assumes free wheels: a locked or limited-slip
+     * axle scrubs its tyres in a tight turn and pushes the car wide. */
+    d.driveline.differential = KERB_DIFF_OPEN;
     const kerb_car_model m = kt_model(d);
     kerb_car c = kt_car(&m);
     const double steer = 0.5;

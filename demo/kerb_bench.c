@@ -5,9 +5,9 @@
  *
  * Standalone: N cars (1; 1,000; 100,000) share one kerb_car_model and each
  * drives its own phase-shifted throttle / brake / steer / handbrake pattern
- * through kerb_car_step() at 60 Hz, once with the car's max_substep (the C5
- * preset: 1/240 s, four sub-steps per 60 Hz step) and once with
- * max_substep = 1/60 s (one sub-step). Only the stepping loop is timed; the
+ * through kerb_car_step() at 60 Hz: with the preset's max_substep, with
+ * 1/240 s (four sub-steps per 60 Hz step) and with 1/60 s (one sub-step).
+ * Only the stepping loop is timed; the
  * inputs for a step are computed before its clock starts.
  *
  * Box2D (when built with the adapter): N cars (1; 100; 1,000) spread along
@@ -416,8 +416,9 @@ int main(int argc, char **argv) {
     bench_result r;
 
     if (fmt == OUT_TABLE) {
-        printf("kerb-bench: kerb %s, Corvette C5 preset, %d Hz steps, %s run\n",
-               kerb_version_string(), BENCH_HZ, quick ? "quick" : "full");
+        printf("kerb-bench: kerb %s, Corvette C5 preset (max_substep 1/%.4g s), %d Hz steps, "
+               "%s run\n",
+               kerb_version_string(), 1.0 / def.max_substep, BENCH_HZ, quick ? "quick" : "full");
         printf("state per car: %zu bytes (sizeof(kerb_car)); shared model: %zu bytes "
                "(sizeof(kerb_car_model), once)\n\n",
                state_bytes, model_bytes);
@@ -431,9 +432,14 @@ int main(int argc, char **argv) {
 
     /* Standalone: car counts, and step counts bounded by a time budget. */
     static const long counts[3] = {1, 1000, 100000};
-    const double budget = quick ? 0.02 : 0.3;
-    const double substeps[2] = {0.0, 1.0 / 60.0};
-    for (int s = 0; s < 2; ++s) {
+    const double budget = quick ? 0.02 : 0.2;
+    /* The preset's own max_substep, then 1/240 s and 1/60 s (one sub-step
+     * per 60 Hz step) unless the preset already uses that value. */
+    double substeps[3] = {def.max_substep, 0.0, 0.0};
+    int settings = 1;
+    if (fabs(def.max_substep - 1.0 / 240.0) > 1e-12) substeps[settings++] = 1.0 / 240.0;
+    if (fabs(def.max_substep - 1.0 / 60.0) > 1e-12) substeps[settings++] = 1.0 / 60.0;
+    for (int s = 0; s < settings; ++s) {
         for (int c = 0; c < 3; ++c) {
             long n = counts[c];
             if (quick && n > 1000) n = 2000;
@@ -473,7 +479,7 @@ int main(int argc, char **argv) {
             long n = b2_counts[c];
             if (quick && n > 100) n = 100;
             const long max_steps = quick ? 20 : 5000;
-            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.5, 5, max_steps, &r))
+            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &r))
                 ok = 0;
             if (!sane(&r)) ok = 0;
             print_result(fmt, &r, state_bytes, model_bytes);

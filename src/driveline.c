@@ -1,7 +1,5 @@
 /* Driveline: clutch and engine coupling, drive torque at the wheels, wheel
  * spin against the tyre's reaction and the brakes, differential (seed 2.1-2.3). */
-#include <string.h>
-
 #include "kerb_internal.h"
 
 void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
@@ -98,30 +96,31 @@ static void wheel_prepare(const kerb_wheel_solve_in *in, double h, wheel_prep *p
 }
 
 #define N_FORCES (2 * KERB_WHEEL_COUNT)
+#define MAX_RANK 5 /* body x, y, yaw, and one shared spin per axle */
 
-/* Solves the symmetric positive-definite system m x = b in place
- * (Cholesky; m is overwritten by its factor). */
-static void solve_spd(double m[N_FORCES][N_FORCES], double b[N_FORCES]) {
-    for (int j = 0; j < N_FORCES; ++j) {
-        double d = m[j][j];
-        for (int k = 0; k < j; ++k) d -= m[j][k] * m[j][k];
+/* Solves the symmetric positive-definite r x r system c z = b in place
+ * (Cholesky, r <= MAX_RANK; c is overwritten). */
+static void solve_small_spd(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK]) {
+    for (int j = 0; j < r; ++j) {
+        double d = c[j][j];
+        for (int k = 0; k < j; ++k) d -= c[j][k] * c[j][k];
         d = sqrt(kerb_max(d, 1e-300));
-        m[j][j] = d;
-        for (int i = j + 1; i < N_FORCES; ++i) {
-            double v = m[i][j];
-            for (int k = 0; k < j; ++k) v -= m[i][k] * m[j][k];
-            m[i][j] = v / d;
+        c[j][j] = d;
+        for (int i = j + 1; i < r; ++i) {
+            double v = c[i][j];
+            for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k];
+            c[i][j] = v / d;
         }
     }
-    for (int i = 0; i < N_FORCES; ++i) {
+    for (int i = 0; i < r; ++i) {
         double v = b[i];
-        for (int k = 0; k < i; ++k) v -= m[i][k] * b[k];
-        b[i] = v / m[i][i];
+        for (int k = 0; k < i; ++k) v -= c[i][k] * b[k];
+        b[i] = v / c[i][i];
     }
-    for (int i = N_FORCES - 1; i >= 0; --i) {
+    for (int i = r - 1; i >= 0; --i) {
         double v = b[i];
-        for (int k = i + 1; k < N_FORCES; ++k) v -= m[k][i] * b[k];
-        b[i] = v / m[i][i];
+        for (int k = i + 1; k < r; ++k) v -= c[k][i] * b[k];
+        b[i] = v / c[i][i];
     }
 }
 
@@ -156,45 +155,66 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      * rolling constraint when the tyres are stiff compared with the step (low
      * speed, where the car follows its wheels), and needs no guess about how
      * the four tyres share the body's response. */
-    double dir[N_FORCES][2], arm[N_FORCES], m[N_FORCES][N_FORCES], f[N_FORCES], slip[N_FORCES];
+    /* The compliance A is a diagonal (each free wheel's own spin, h R^2 / I)
+     * plus a few rank-one terms: the body's two translations (h / m), its
+     * yaw (h / I_z) and each shared axle spin. So (1/K + A) = D + U W U^T
+     * with D diagonal and U only 8 x r (r <= 5), and the Woodbury identity
+     * solves it through an r x r system: cheap, and exact. */
+    double u[MAX_RANK][N_FORCES], w[MAX_RANK], diag[N_FORCES], spin_c[N_FORCES], f[N_FORCES], slip[N_FORCES];
+    int rank = 3;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_vec2 r = in[i].offset;
         const double c = in[i].cos_steer, sn = in[i].sin_steer;
-        dir[2 * i][0] = c;
-        dir[2 * i][1] = sn;
-        dir[2 * i + 1][0] = -sn;
-        dir[2 * i + 1][1] = c;
-        for (int k = 2 * i; k <= 2 * i + 1; ++k) arm[k] = r.x * dir[k][1] - r.y * dir[k][0];
-        slip[2 * i] = p[i].spin * in[i].tyre->radius - in[i].v_long;
-        slip[2 * i + 1] = -in[i].v_lat;
-    }
-    for (int k = 0; k < N_FORCES; ++k)
-        for (int l = 0; l < N_FORCES; ++l)
-            m[k][l] = h * ((dir[k][0] * dir[l][0] + dir[k][1] * dir[l][1]) / par->mass +
-                           arm[k] * arm[l] / par->yaw_inertia);
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        if (p[i].held) continue; /* a held wheel does not turn */
-        const int a = i / 2;
+        const int kl = 2 * i, kt = 2 * i + 1; /* along and across the wheel */
+        u[0][kl] = c;
+        u[1][kl] = sn;
+        u[0][kt] = -sn;
+        u[1][kt] = c;
+        u[2][kl] = r.x * sn - r.y * c; /* moment arm of a unit force along the wheel */
+        u[2][kt] = r.x * c + r.y * sn;
+        slip[kl] = p[i].spin * in[i].tyre->radius - in[i].v_long;
+        slip[kt] = -in[i].v_lat;
         const double R = in[i].tyre->radius;
-        if (shared[a]) {
-            const double inertia = in[2 * a].inertia + in[2 * a + 1].inertia;
-            m[2 * i][4 * a] += h * R * in[2 * a].tyre->radius / inertia;
-            m[2 * i][4 * a + 2] += h * R * in[2 * a + 1].tyre->radius / inertia;
-        } else {
-            m[2 * i][2 * i] += h * R * R / in[i].inertia;
-        }
-    }
-    double a_f[N_FORCES];
-    double compliance[N_FORCES][N_FORCES];
-    memcpy(compliance, m, sizeof m);
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        spin_c[kl] = (p[i].held || shared[i / 2]) ? 0.0 : h * R * R / in[i].inertia;
+        spin_c[kt] = 0.0;
         /* A tyre without stiffness (a lifted wheel) gets a huge compliance:
          * its force comes out zero. */
-        m[2 * i][2 * i] += 1.0 / kerb_max(p[i].stiff_long, 1e-9);
-        m[2 * i + 1][2 * i + 1] += 1.0 / kerb_max(p[i].stiff_lat, 1e-9);
+        diag[kl] = 1.0 / kerb_max(p[i].stiff_long, 1e-9) + spin_c[kl];
+        diag[kt] = 1.0 / kerb_max(p[i].stiff_lat, 1e-9);
     }
-    memcpy(f, slip, sizeof f);
-    solve_spd(m, f);
+    w[0] = w[1] = h / par->mass;
+    w[2] = h / par->yaw_inertia;
+    for (int a = 0; a < 2; ++a) {
+        if (!shared[a]) continue;
+        for (int k = 0; k < N_FORCES; ++k) u[rank][k] = 0.0;
+        u[rank][4 * a] = in[2 * a].tyre->radius;
+        u[rank][4 * a + 2] = in[2 * a + 1].tyre->radius;
+        w[rank] = h / (in[2 * a].inertia + in[2 * a + 1].inertia);
+        ++rank;
+    }
+    /* y = D^-1 s;  c = W^-1 + U^T D^-1 U;  z = c^-1 U^T y;  F = y - D^-1 U z. */
+    double inv_d[N_FORCES], y[N_FORCES], cm[MAX_RANK][MAX_RANK], z[MAX_RANK];
+    for (int k = 0; k < N_FORCES; ++k) {
+        inv_d[k] = 1.0 / diag[k];
+        y[k] = slip[k] * inv_d[k];
+    }
+    for (int a = 0; a < rank; ++a) {
+        for (int b2 = 0; b2 <= a; ++b2) {
+            double v = 0.0;
+            for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * inv_d[k] * u[b2][k];
+            cm[a][b2] = cm[b2][a] = v;
+        }
+        cm[a][a] += 1.0 / w[a];
+        double v = 0.0;
+        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * y[k];
+        z[a] = v;
+    }
+    solve_small_spd(rank, cm, z);
+    for (int k = 0; k < N_FORCES; ++k) {
+        double v = 0.0;
+        for (int a = 0; a < rank; ++a) v += u[a][k] * z[a];
+        f[k] = y[k] - inv_d[k] * v;
+    }
 
     /* The friction ellipse bounds each tyre's force (combined slip). */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -205,9 +225,16 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             f[2 * i + 1] *= sc;
         }
     }
-    for (int k = 0; k < N_FORCES; ++k) {
+    /* How much the (bounded) forces change each slip: A F. */
+    double a_f[N_FORCES], uf[MAX_RANK];
+    for (int a = 0; a < rank; ++a) {
         double v = 0.0;
-        for (int l = 0; l < N_FORCES; ++l) v += compliance[k][l] * f[l];
+        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
+        uf[a] = w[a] * v;
+    }
+    for (int k = 0; k < N_FORCES; ++k) {
+        double v = spin_c[k] * f[k];
+        for (int a = 0; a < rank; ++a) v += u[a][k] * uf[a];
         a_f[k] = v;
     }
 

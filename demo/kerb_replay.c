@@ -270,7 +270,7 @@ static int run_report(const options *o) {
            sheet.top_speed_gear);
     figure("braking 100-0 km/h", sheet.braking_100kmh, pub.braking_100kmh_m, "m", "m");
     figure("braking 60-0 mph", sheet.braking_60mph, pub.braking_60mph_m, "m", "m");
-    figure("skidpad (50 m circle)", sheet.skidpad_g, pub.skidpad_g, "g", "g");
+    figure("skidpad (300 ft circle)", sheet.skidpad_g, pub.skidpad_g, "g", "g");
 
     printf("\ntorque (N*m) and power (kW) at the driven wheels per gear\n");
     printf("  %7s", "rpm");

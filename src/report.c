@@ -120,7 +120,7 @@ kerb_result kerb_spec_sheet_measure(const kerb_car_model *model, kerb_spec_sheet
 
     s.braking_100kmh = stopping_distance(model, 100.0 / 3.6);
     s.braking_60mph = stopping_distance(model, 60.0 * MPH);
-    s.skidpad_g = kerb_spec_skidpad_g(model, 45.72); /* the usual 300 ft skidpad */
+    s.skidpad_g = kerb_spec_skidpad_g(model, 45.72); /* the road tests' 300 ft (91.4 m) circle */
 
     const kerb_engine_def *e = &model->def.engine;
     const kerb_gearbox_def *g = &model->def.gearbox;

@@ -26,7 +26,7 @@ typedef struct kerb_spec_sheet {
     int top_speed_gear;         /**< gear it is reached in */
     double braking_100kmh;      /**< 100-0 km/h stopping distance (m) */
     double braking_60mph;       /**< 60-0 mph stopping distance (m) */
-    double skidpad_g;           /**< steady lateral acceleration on a 50 m circle (g) */
+    double skidpad_g;           /**< steady lateral acceleration on a 300 ft (91.4 m) circle (g) */
     /** Torque and power at the driven wheels per forward gear, sampled at
      *  rpm[k] evenly from idle to the limiter (N*m and kW). */
     double rpm[KERB_SPEC_RPM_SAMPLES];

@@ -128,11 +128,19 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
         const double ratio = kerb_gearbox_ratio(g, car->gear) * g->final_drive_ratio;
         const kerb_car_model *m = car->model;
         /* Decide on road speed, not wheel spin: a spinning wheel must not
-         * make the box shift up and then straight back down. */
+         * make the box shift up and then straight back down. But shift up
+         * on the engine's own speed too (the tyres' driving slip lets it run
+         * a little ahead of the road), as long as the next gear's road
+         * speed stays clear of the downshift point. */
         const double radius = m->axle_drive_share[0] * m->def.front_tyre.radius +
                               m->axle_drive_share[1] * m->def.rear_tyre.radius;
         const double v_forward = kerb_car_local_velocity(car).x;
-        want = kerb_gearbox_automatic_gear(g, car->gear, v_forward / radius * ratio * KERB_RPM_PER_RAD_S);
+        double rpm = v_forward / radius * ratio * KERB_RPM_PER_RAD_S;
+        if (car->gear >= 1 && car->gear < g->gear_count && car->clutch_slip == 0.0 && car->engine_rpm > rpm) {
+            const double next_rpm = rpm * g->gear_ratios[car->gear] / g->gear_ratios[car->gear - 1];
+            if (next_rpm > g->downshift_rpm + g->auto_hysteresis_rpm) rpm = car->engine_rpm;
+        }
+        want = kerb_gearbox_automatic_gear(g, car->gear, rpm);
     } else {
         want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE
                                             : (in->gear > g->gear_count ? g->gear_count : in->gear);

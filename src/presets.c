@@ -56,7 +56,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.gearbox.final_drive_ratio = 3.42;
     d.gearbox.efficiency = 0.85; /* real manual driveline; the seed guesses 0.7 */
     d.gearbox.shift_time = 0.20; /* a road tester's full-throttle shift */
-    d.gearbox.upshift_rpm = 5800.0;
+    d.gearbox.upshift_rpm = 5950.0;
     d.gearbox.downshift_rpm = 2400.0;
     d.gearbox.auto_hysteresis_rpm = 500.0;
 

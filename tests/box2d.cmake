@@ -23,6 +23,7 @@ if(TARGET kerb_box2d)
         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/box2d_package
         -DGENERATOR=${CMAKE_GENERATOR}
         -DC_COMPILER=${CMAKE_C_COMPILER}
+        "-DC_FLAGS=${CMAKE_C_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
         -P ${CMAKE_CURRENT_SOURCE_DIR}/package/box2d_package.cmake)
     set_tests_properties(box2d_package PROPERTIES LABELS "box2d;package" TIMEOUT 300)
   endif()

@@ -5,6 +5,7 @@ foreach(mode find_package pkg-config subdirectory)
             -DKERB_SOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_${mode}
             -DC_COMPILER=${CMAKE_C_COMPILER}
+            "-DC_FLAGS=${CMAKE_C_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package.cmake)
   set_tests_properties(package_${mode} PROPERTIES LABELS package)
 endforeach()

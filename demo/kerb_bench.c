@@ -152,7 +152,9 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, long n
     const double dt = 1.0 / BENCH_HZ;
     double timed = 0.0;
     long steps = 0, errors = 0;
-    /* Two untimed warm-up steps, then timed steps until the budget is spent. */
+    /* Untimed warm-up (two steps, one for large fleets), then timed steps
+     * until the budget is spent. */
+    const long warmup = n >= 10000 ? 1 : 2;
     for (long k = 0;; ++k) {
         const double t = (double)k * dt;
         for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
@@ -160,7 +162,7 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, long n
         for (long i = 0; i < n; ++i)
             if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
         const double t1 = now_seconds();
-        if (k < 2) continue;
+        if (k < warmup) continue;
         timed += t1 - t0;
         ++steps;
         if (steps >= max_steps || (steps >= min_steps && timed >= budget)) break;
@@ -443,7 +445,7 @@ int main(int argc, char **argv) {
         for (int c = 0; c < 3; ++c) {
             long n = counts[c];
             if (quick && n > 1000) n = 2000;
-            const long min_steps = n >= 100000 ? 3 : 10;
+            const long min_steps = n >= 100000 ? 2 : 10;
             const long max_steps = quick ? 200 : (n == 1 ? 100000 : 20000);
             if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &r)) ok = 0;
             if (!sane(&r)) ok = 0;

@@ -15,6 +15,14 @@ kerb_car_input kerb_default_input(void) {
     return in;
 }
 
+int kerb_car_sequential_gear(const kerb_car *car, int direction) {
+    if (!car || !car->model) return KERB_GEAR_NEUTRAL;
+    const int count = car->model->def.gearbox.gear_count;
+    const int from = car->shift_timer > 0.0 ? car->target_gear : car->gear;
+    const int to = from + (direction > 0 ? 1 : (direction < 0 ? -1 : 0));
+    return to < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE : (to > count ? count : to);
+}
+
 kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel) {
     const kerb_body_def *b = &model->def.body;
     const int front = wheel < 2;

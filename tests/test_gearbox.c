@@ -83,6 +83,29 @@ static void automatic_shifts_up_through_the_box(void **state) {
     assert_true(c.gear >= 5);
 }
 
+static void sequential_shifting(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    assert_int_equal(kerb_car_sequential_gear(&c, +1), 2);
+    assert_int_equal(kerb_car_sequential_gear(&c, -1), KERB_GEAR_NEUTRAL);
+    kerb_car_input in = kt_input(0.0, 0.0, 0.0);
+    in.gear = kerb_car_sequential_gear(&c, -1);
+    kt_run(&c, &in, 60.0, 1.0);
+    assert_int_equal(c.gear, KERB_GEAR_NEUTRAL);
+    in.gear = kerb_car_sequential_gear(&c, -1);
+    kt_run(&c, &in, 60.0, 1.0);
+    assert_int_equal(c.gear, KERB_GEAR_REVERSE);
+    assert_int_equal(kerb_car_sequential_gear(&c, -1), KERB_GEAR_REVERSE); /* the bottom */
+    c.gear = c.target_gear = 6;
+    assert_int_equal(kerb_car_sequential_gear(&c, +1), 6); /* the top */
+    /* Two quick pulls count from the gear being shifted into. */
+    c.gear = 2;
+    c.target_gear = 3;
+    c.shift_timer = 0.1;
+    assert_int_equal(kerb_car_sequential_gear(&c, +1), 4);
+}
+
 static void reverse_drives_backwards(void **state) {
     (void)state;
     kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -103,6 +126,7 @@ int main(void) {
         cmocka_unit_test(automatic_never_hunts),
         cmocka_unit_test(manual_shift_takes_time_without_torque),
         cmocka_unit_test(automatic_shifts_up_through_the_box),
+        cmocka_unit_test(sequential_shifting),
         cmocka_unit_test(reverse_drives_backwards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

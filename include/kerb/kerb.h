@@ -362,6 +362,8 @@ KERB_API kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_d
 #define KERB_GEAR_REVERSE (-1)
 #define KERB_GEAR_NEUTRAL 0
 
+typedef struct kerb_car kerb_car;
+
 /** The driver's controls for one step. Values outside their range are
  *  clamped; NaN or infinity is an error. */
 typedef struct kerb_car_input {
@@ -376,6 +378,12 @@ typedef struct kerb_car_input {
 
 /** No throttle, no brake, straight, automatic gearbox. */
 KERB_API kerb_car_input kerb_default_input(void);
+
+/** Sequential shifting: the gear to request for one paddle pull, up (+1) or
+ *  down (-1) from the gear the car is in or shifting into, within
+ *  reverse..gear_count. A manual-gearbox game keeps the result in
+ *  kerb_car_input.gear. */
+KERB_API int kerb_car_sequential_gear(const kerb_car *car, int direction);
 
 /* ------------------------------------------------------------------------ */
 /* Car state                                                                */
@@ -407,7 +415,7 @@ typedef struct kerb_wheel_state {
 } kerb_wheel_state;
 
 /** One car. Caller-owned; initialise with kerb_car_init(). */
-typedef struct kerb_car {
+struct kerb_car {
     const kerb_car_model *model;
     kerb_body_state body;
     kerb_wheel_state wheels[KERB_WHEEL_COUNT];
@@ -421,7 +429,7 @@ typedef struct kerb_car {
     kerb_vec2 acceleration_local; /**< filtered body acceleration, car axes (m/s^2) */
     double time;            /**< simulated time (s) */
     uint32_t magic;         /**< set by kerb_car_init() */
-} kerb_car;
+};
 
 /** Places a car at rest with the given pose, in first gear, engine idling.
  *  The model must outlive the car. */

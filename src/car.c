@@ -24,6 +24,7 @@ int kerb_car_sequential_gear(const kerb_car *car, int direction) {
 }
 
 kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel) {
+    if (!model || wheel < 0 || wheel >= KERB_WHEEL_COUNT) return kerb_v2(0.0, 0.0);
     const kerb_body_def *b = &model->def.body;
     const int front = wheel < 2;
     const int left = (wheel & 1) == 0;
@@ -232,11 +233,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     load[KERB_WHEEL_FRONT_RIGHT] = 0.5 * axle_front + lat_front;
     load[KERB_WHEEL_REAR_LEFT] = 0.5 * axle_rear - lat_rear;
     load[KERB_WHEEL_REAR_RIGHT] = 0.5 * axle_rear + lat_rear;
-    double total_load = 0.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
-        total_load += load[i];
-    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
 
     /* Gearbox and engine. */
     update_gearbox(car, &in, h);
@@ -454,15 +451,23 @@ kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt)
     return kerb_car_step_on(car, input, NULL, dt);
 }
 
+/* The accessors below answer 0 for a NULL or uninitialised car rather than
+ * crash: they are called from drawing code that may run before a car exists. */
+static int car_ok(const kerb_car *car) {
+    return car && car->magic == KERB_CAR_MAGIC && car->model && car->model->magic == KERB_MODEL_MAGIC;
+}
+
 kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel) {
+    if (!car_ok(car) || wheel < 0 || wheel >= KERB_WHEEL_COUNT) return kerb_v2(0.0, 0.0);
     const kerb_vec2 r = kerb_model_wheel_offset(car->model, wheel);
     return kerb_v2_add(car->body.position,
                        kerb_v2_rotate(r, cos(car->body.heading), sin(car->body.heading)));
 }
 
-double kerb_car_speed(const kerb_car *car) { return kerb_v2_length(car->body.velocity); }
+double kerb_car_speed(const kerb_car *car) { return car ? kerb_v2_length(car->body.velocity) : 0.0; }
 
 kerb_vec2 kerb_car_local_velocity(const kerb_car *car) {
+    if (!car) return kerb_v2(0.0, 0.0);
     return kerb_v2_unrotate(car->body.velocity, cos(car->body.heading), sin(car->body.heading));
 }
 

@@ -161,8 +161,9 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     UNIT(def->assists.stability, "assists.stability");
     POSITIVE(def->assists.grip_multiplier, "assists.grip_multiplier");
 
-    CHECK(FINITE(def->max_substep) && def->max_substep > 0.0 && def->max_substep <= KERB_MAX_DT,
-          "max_substep", "must be > 0 and <= KERB_MAX_DT");
+    /* The floor bounds the work of one step (at most 2,500 sub-steps). */
+    CHECK(FINITE(def->max_substep) && def->max_substep >= KERB_MIN_SUBSTEP && def->max_substep <= KERB_MAX_DT,
+          "max_substep", "must be between KERB_MIN_SUBSTEP (1e-4 s) and KERB_MAX_DT (0.25 s)");
     if (error) {
         error->result = KERB_OK;
         error->field[0] = '\0';

@@ -77,6 +77,18 @@ static void null_and_uninitialised(void **state) {
     assert_int_equal(kerb_car_step(&zero, &in, 0.01), KERB_ERROR_UNINITIALIZED);
     assert_int_equal(kerb_car_step(NULL, &in, 0.01), KERB_ERROR_NULL_ARGUMENT);
     assert_string_equal(kerb_result_string(KERB_ERROR_INVALID_DT), "invalid time step");
+    /* Accessors answer zero instead of crashing. */
+    assert_near(kerb_car_speed(NULL), 0.0, 0.0);
+    assert_near(kerb_car_sideslip(NULL), 0.0, 0.0);
+    assert_near(kerb_car_local_velocity(NULL).x, 0.0, 0.0);
+    assert_near(kerb_car_wheel_position(NULL, 0).x, 0.0, 0.0);
+    assert_near(kerb_car_wheel_position(&zero, 2).y, 0.0, 0.0);
+    assert_near(kerb_model_wheel_offset(NULL, 1).x, 0.0, 0.0);
+    assert_int_equal(kerb_car_sequential_gear(NULL, 1), KERB_GEAR_NEUTRAL);
+    /* max_substep has a floor, so one step's work is bounded. */
+    d.max_substep = 1e-9;
+    assert_int_equal(kerb_car_def_validate(&d, &e), KERB_ERROR_INVALID_DEF);
+    assert_string_equal(e.field, "max_substep");
 }
 
 static void bad_steps_leave_car_untouched(void **state) {

@@ -80,6 +80,9 @@ typedef struct kerb_error {
  *  kerb_stepper (kerb_loop.h), which caps the catch-up. */
 #define KERB_MAX_DT 0.25
 
+/** Shortest accepted kerb_car_def.max_substep (s): bounds one step's work. */
+#define KERB_MIN_SUBSTEP 1e-4
+
 /* ------------------------------------------------------------------------ */
 /* Small math                                                               */
 /* ------------------------------------------------------------------------ */
@@ -310,8 +313,11 @@ typedef struct kerb_car_def {
     kerb_brakes_def brakes;
     kerb_steering_def steering;
     kerb_assists_def assists;
-    /** Longest internal step (s, > 0): kerb_car_step() splits a longer dt into
-     *  equal sub-steps no longer than this. */
+    /** Longest internal step (s, KERB_MIN_SUBSTEP..KERB_MAX_DT):
+     *  kerb_car_step() splits a longer dt into equal sub-steps no longer than
+     *  this. The tyres are solved implicitly, so this is a matter of accuracy,
+     *  not stability: 1/120 s keeps a 60 Hz game within a metre of the
+     *  1000 Hz answer over a 30 s lap. */
     double max_substep;
 } kerb_car_def;
 
@@ -481,7 +487,9 @@ KERB_API kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_stat
 KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
                                       const kerb_surface_contact *surfaces, double dt);
 
-/** Contact-patch position of wheel `wheel` in world coordinates (m). */
+/** Contact-patch position of wheel `wheel` in world coordinates (m).
+ *  The accessors from here to kerb_car_checksum() answer 0 for a NULL or
+ *  uninitialised car or a wheel index outside 0..3. */
 KERB_API kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel);
 
 /** Wheel position relative to the centre of mass, in car axes (m). */

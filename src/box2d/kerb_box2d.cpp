@@ -4,6 +4,7 @@
 
 #include <box2d/box2d.h>
 
+#include <algorithm>
 #include <cmath>
 #include <new>
 #include <vector>
@@ -227,7 +228,7 @@ int substeps_for(const kerb_b2_world *w, double dt, int requested) {
             n = 1;
             for (size_t i = 0; i < w->cars.size(); ++i) {
                 const double max_h = w->cars[i]->car->model->def.max_substep;
-                const int k = static_cast<int>(std::ceil(dt / max_h - 1e-9));
+                const int k = static_cast<int>(std::min(std::ceil(dt / max_h - 1e-9), 1.0 + KERB_B2_MAX_SUBSTEPS));
                 if (k > n) n = k;
             }
         }
@@ -237,8 +238,10 @@ int substeps_for(const kerb_b2_world *w, double dt, int requested) {
         const b2Body *b = w->cars[i]->body;
         const double travel = static_cast<double>(b->GetLinearVelocity().Length()) * dt;
         const double turn = std::fabs(static_cast<double>(b->GetAngularVelocity())) * dt;
-        const int k1 = static_cast<int>(std::ceil(travel / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_TRANSLATION)));
-        const int k2 = static_cast<int>(std::ceil(turn / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_ROTATION)));
+        // Clamped before the cast: a double beyond int's range would be undefined.
+        const double cap = 1.0 + KERB_B2_MAX_SUBSTEPS;
+        const int k1 = static_cast<int>(std::min(std::ceil(travel / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_TRANSLATION)), cap));
+        const int k2 = static_cast<int>(std::min(std::ceil(turn / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_ROTATION)), cap));
         if (k1 > n) n = k1;
         if (k2 > n) n = k2;
     }
@@ -478,7 +481,7 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
     if (!world) return KERB_ERROR_NULL_ARGUMENT;
     const size_t count = world->cars.size();
     if (count > 0 && !inputs) return KERB_ERROR_NULL_ARGUMENT;
-    if (!is_finite(dt) || dt <= 0.0) return KERB_ERROR_INVALID_DT;
+    if (!is_finite(dt) || dt <= 0.0 || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
     if (substeps < 0 || substeps > KERB_B2_MAX_SUBSTEPS) return KERB_ERROR_INVALID_INPUT;
     for (size_t i = 0; i < count; ++i)
         if (!input_ok(inputs[i])) return KERB_ERROR_INVALID_INPUT;

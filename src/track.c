@@ -29,12 +29,39 @@ static int inside(const kerb_vec2 *pts, int n, kerb_vec2 p) {
     return in;
 }
 
+static int zone_span_ok(const kerb_track *track, const kerb_track_zone *zone) {
+    return zone->span.first >= 0 && zone->span.count >= 3 &&
+           zone->span.first + zone->span.count <= track->point_count;
+}
+
+void kerb_track_update_bounds(kerb_track *track) {
+    if (!track) return;
+    const int zones = track->zone_count < KERB_TRACK_MAX_ZONES ? track->zone_count : KERB_TRACK_MAX_ZONES;
+    for (int z = 0; z < zones; ++z) {
+        kerb_track_zone *zone = &track->zones[z];
+        if (!zone_span_ok(track, zone)) continue;
+        kerb_vec2 lo = track->points[zone->span.first], hi = lo;
+        for (int i = 1; i < zone->span.count; ++i) {
+            const kerb_vec2 p = track->points[zone->span.first + i];
+            lo.x = kerb_min(lo.x, p.x);
+            lo.y = kerb_min(lo.y, p.y);
+            hi.x = kerb_max(hi.x, p.x);
+            hi.y = kerb_max(hi.y, p.y);
+        }
+        zone->bounds_min = lo;
+        zone->bounds_max = hi;
+    }
+    track->bounds_valid = 1;
+}
+
 kerb_surface_type kerb_track_surface_at(const kerb_track *track, kerb_vec2 point) {
     if (!track) return KERB_SURFACE_ASPHALT;
-    for (int z = track->zone_count - 1; z >= 0; --z) {
+    const int zones = track->zone_count < KERB_TRACK_MAX_ZONES ? track->zone_count : KERB_TRACK_MAX_ZONES;
+    for (int z = zones - 1; z >= 0; --z) {
         const kerb_track_zone *zone = &track->zones[z];
-        if (zone->span.first < 0 || zone->span.count < 3 ||
-            zone->span.first + zone->span.count > track->point_count)
+        if (!zone_span_ok(track, zone)) continue;
+        if (track->bounds_valid && (point.x < zone->bounds_min.x || point.x > zone->bounds_max.x ||
+                                    point.y < zone->bounds_min.y || point.y > zone->bounds_max.y))
             continue;
         if (inside(track->points + zone->span.first, zone->span.count, point)) return zone->surface;
     }

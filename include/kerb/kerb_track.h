@@ -58,6 +58,8 @@ typedef struct kerb_track_wall {
 typedef struct kerb_track_zone {
     kerb_track_span span;
     kerb_surface_type surface;
+    /** Bounding box of the polygon (m), filled by kerb_track_update_bounds(). */
+    kerb_vec2 bounds_min, bounds_max;
 } kerb_track_zone;
 
 /** A start slot: pose of a car's centre of mass. */
@@ -78,7 +80,15 @@ typedef struct kerb_track {
     int grid_count;
     kerb_surface_type default_surface; /**< surface outside every zone */
     char name[64];
+    /** Set by kerb_track_update_bounds(): the zones' bounding boxes are
+     *  current, so surface lookups skip zones far from the point. Clear it
+     *  (or call the function again) after changing points or zones. */
+    int bounds_valid;
 } kerb_track;
+
+/** Computes every zone's bounding box and sets bounds_valid; kerb_io does
+ *  this for tracks it reads. Lookups are correct without it, only slower. */
+KERB_API void kerb_track_update_bounds(kerb_track *track);
 
 /** Surface under a world point (m). */
 KERB_API kerb_surface_type kerb_track_surface_at(const kerb_track *track, kerb_vec2 point);

@@ -311,9 +311,10 @@ kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *
             res = kerb_io_fail(&err, file, p->track_line, "track.default_surface",
                                "required key is missing");
     }
-    if (res == KERB_IO_OK)
+    if (res == KERB_IO_OK) {
+        kerb_track_update_bounds(&p->track);
         *track = p->track;
-    else if (error)
+    } else if (error)
         *error = err;
     free(p);
     return res;

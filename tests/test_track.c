@@ -1,0 +1,75 @@
+/* Tracks: surface zones under the wheels, with and without bounding boxes. */
+#include "kerb_test.h"
+#include "kerb/kerb_track.h"
+
+static kerb_track track;
+
+static void add_zone(kerb_track *t, kerb_surface_type s, const kerb_vec2 *pts, int n) {
+    kerb_track_zone *z = &t->zones[t->zone_count++];
+    z->span.first = t->point_count;
+    z->span.count = n;
+    z->surface = s;
+    for (int i = 0; i < n; ++i) t->points[t->point_count++] = pts[i];
+}
+
+static int setup(void **state) {
+    (void)state;
+    memset(&track, 0, sizeof track);
+    track.default_surface = KERB_SURFACE_GRASS;
+    const kerb_vec2 road[] = {{0, -5}, {100, -5}, {100, 5}, {0, 5}};
+    const kerb_vec2 ice[] = {{40, 3.5}, {60, 3.5}, {60, 8}, {45, 9}}; /* over the road's left edge */
+    add_zone(&track, KERB_SURFACE_ASPHALT, road, 4);
+    add_zone(&track, KERB_SURFACE_ICE, ice, 4);
+    return 0;
+}
+
+static void zones_and_default(void **state) {
+    (void)state;
+    const kerb_vec2 on_road = {10, 0}, on_grass = {10, 20}, on_ice = {50, 4}, ice_off_road = {50, 6};
+    assert_int_equal(kerb_track_surface_at(&track, on_road), KERB_SURFACE_ASPHALT);
+    assert_int_equal(kerb_track_surface_at(&track, on_grass), KERB_SURFACE_GRASS);
+    assert_int_equal(kerb_track_surface_at(&track, on_ice), KERB_SURFACE_ICE); /* later zone wins */
+    assert_int_equal(kerb_track_surface_at(&track, ice_off_road), KERB_SURFACE_ICE);
+    assert_int_equal(kerb_track_surface_at(NULL, on_road), KERB_SURFACE_ASPHALT);
+    assert_true(kerb_surface_of(KERB_SURFACE_ICE).grip < 0.2);
+    assert_true(kerb_surface_of(KERB_SURFACE_GRASS).rolling > 1.0);
+    assert_string_equal(kerb_surface_name(KERB_SURFACE_GRAVEL), "gravel");
+}
+
+static void bounds_change_nothing_but_speed(void **state) {
+    (void)state;
+    kerb_track with = track;
+    kerb_track_update_bounds(&with);
+    assert_true(with.bounds_valid);
+    assert_near(with.zones[1].bounds_min.x, 40.0, 0.0);
+    assert_near(with.zones[1].bounds_max.y, 9.0, 0.0);
+    for (double x = -10.0; x <= 110.0; x += 0.7)
+        for (double y = -12.0; y <= 12.0; y += 0.3) {
+            const kerb_vec2 p = {x, y};
+            assert_int_equal(kerb_track_surface_at(&with, p), kerb_track_surface_at(&track, p));
+        }
+}
+
+static void surfaces_under_each_wheel(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c;
+    const kerb_vec2 at = {50.0, 3.5}; /* left wheels on ice, right on asphalt */
+    assert_int_equal(kerb_car_init(&c, &m, at, 0.0), KERB_OK);
+    kerb_surface_contact contact;
+    kerb_surface_type types[KERB_WHEEL_COUNT];
+    kerb_track_surface_contact(&track, &c, &contact, types);
+    assert_int_equal(types[KERB_WHEEL_FRONT_LEFT], KERB_SURFACE_ICE);
+    assert_int_equal(types[KERB_WHEEL_FRONT_RIGHT], KERB_SURFACE_ASPHALT);
+    assert_near(contact.grip[KERB_WHEEL_FRONT_LEFT], kerb_surface_of(KERB_SURFACE_ICE).grip, 0.0);
+    assert_near(contact.rolling[KERB_WHEEL_REAR_RIGHT], 1.0, 0.0);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(zones_and_default),
+        cmocka_unit_test(bounds_change_nothing_but_speed),
+        cmocka_unit_test(surfaces_under_each_wheel),
+    };
+    return cmocka_run_group_tests(tests, setup, NULL);
+}

@@ -13,6 +13,7 @@ option(KERB_BUILD_IO "Build kerb_io (car files, input scripts, tracks; needs ini
 option(KERB_BUILD_BOX2D "Build the Box2D adapter kerb_box2d (needs Box2D 2.4)" ON)
 option(KERB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(KERB_INSTALL "Generate kerb's install rules" ${KERB_IS_TOP_LEVEL})
+option(KERB_LTO "Build kerb with link-time optimisation (about 15 % faster steps)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

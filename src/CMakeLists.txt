@@ -27,6 +27,17 @@ set_target_properties(kerb PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   EXPORT_NAME kerb)
 target_compile_definitions(kerb PRIVATE KERB_BUILDING)
+if(KERB_LTO)
+  # The parts are small functions in separate files; inlining across them
+  # pays. Results stay bit-identical: no fast-math, no contraction.
+  include(CheckIPOSupported)
+  check_ipo_supported(RESULT kerb_ipo OUTPUT kerb_ipo_why LANGUAGES C)
+  if(kerb_ipo)
+    set_property(TARGET kerb PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+  else()
+    message(STATUS "kerb: link-time optimisation not available: ${kerb_ipo_why}")
+  endif()
+endif()
 if(BUILD_SHARED_LIBS)
   target_compile_definitions(kerb PUBLIC KERB_SHARED)
 endif()

@@ -1,5 +1,6 @@
 # Proves the three ways a game picks kerb up:
 #   MODE=find_package  install the build tree, find_package(kerb CONFIG)
+#   MODE=box2d         the same for a C program linking kerb::box2d
 #   MODE=pkg-config    install the build tree, compile with `pkg-config kerb`
 #   MODE=subdirectory  add_subdirectory(kerb) from a game's own CMakeLists
 #   cmake -DMODE=... -DKERB_BUILD_DIR=<build> -DKERB_SOURCE_DIR=<src>
@@ -34,12 +35,16 @@ if(DEFINED C_FLAGS AND NOT C_FLAGS STREQUAL "")
   separate_arguments(extra_flags UNIX_COMMAND "${C_FLAGS} ${LINK_FLAGS}")
 endif()
 
-if(MODE STREQUAL "find_package")
+if(MODE STREQUAL "find_package" OR MODE STREQUAL "box2d")
+  set(consumer core_consumer)
+  if(MODE STREQUAL "box2d")
+    set(consumer box2d_consumer)
+  endif()
   run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
-  run("configure" ${CMAKE_COMMAND} -S ${here}/core_consumer -B ${build}
+  run("configure" ${CMAKE_COMMAND} -S ${here}/${consumer} -B ${build}
       -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${cc_args})
   run("build" ${CMAKE_COMMAND} --build ${build})
-  run("run" ${build}/core_consumer)
+  run("run" ${build}/${consumer})
 elseif(MODE STREQUAL "pkg-config")
   run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
   file(GLOB_RECURSE pc_files ${prefix}/*/kerb.pc)

@@ -311,13 +311,16 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
         wn->telemetry = telemetry;
         wn->spin = w->spin;
-        wn->inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
+        wn->inertia = tyre->wheel_inertia;
+        wn->drive_weight = 0.5 * share;
         wn->drive_torque = eng.axle_torque * 0.5 * share;
+        /* For the assists' estimate: the wheel with its share of the engine. */
+        const double effective_inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
         wn->brake_torque = brake[i];
         if (d->assists.abs > 0.0 && brake[i] > 0.0) {
             /* ABS holds each wheel's brake to what its tyre can take. */
             const int past = w->slip_ratio < -1.5 * m->peak_slip_ratio[axle];
-            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, wn->inertia,
+            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, effective_inertia,
                                                         all_peak / bd->mass, past);
             wn->brake_torque *= kerb_assist_torque_factor(d->assists.abs, brake[i], grip);
         }
@@ -343,6 +346,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     par.mass = bd->mass;
     par.yaw_inertia = bd->yaw_inertia;
     par.h = h;
+    par.engine_inertia = eng.reflected_inertia;
     for (int axle = 0; axle < 2; ++axle)
         par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
     double transfer[2];

@@ -46,8 +46,8 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
     out->axle_torque = torque * ratio * g->efficiency;
 }
 
-/* What one wheel brings to the solve: its spin after drive torque and
- * brakes, and its tyre's stiffness at the slip it has now. */
+/* What one wheel brings to the solve: its tyre's stiffness at the slip it
+ * has now, and what its brake does. */
 typedef struct wheel_prep {
     double spin;       /* after drive torque and brakes (rad/s) */
     double reserve;    /* brake torque left over on a held wheel (N*m) */
@@ -58,30 +58,11 @@ typedef struct wheel_prep {
     double mu_n;       /* friction times load (N) */
 } wheel_prep;
 
-static void wheel_prepare(const kerb_wheel_solve_in *in, double h, wheel_prep *p) {
-    const double I = in->inertia, R = in->tyre->radius;
-
-    /* 1. Drive torque spins the wheel up (seed 2.3). */
-    double spin = in->spin + h * in->drive_torque / I;
-
-    /* 2. Brakes are friction: they slow the wheel toward zero but never past
-     *    it. If they can stop it this step, the wheel is held and the brake
-     *    keeps `reserve` of its torque to resist the tyre. */
-    const double brake_dw = h * in->brake_torque / I;
-    p->held = 0;
-    p->reserve = 0.0;
-    if (fabs(spin) <= brake_dw && in->brake_torque > 0.0) {
-        p->reserve = in->brake_torque - fabs(spin) * I / h;
-        spin = 0.0;
-        p->held = 1;
-    } else {
-        spin -= kerb_sign(spin) * brake_dw;
-    }
-    p->spin = spin;
-
-    /* 3. The tyre's secant stiffness K = curve force / slip at the slip the
-     *    wheel has now, evaluated a hair away from zero so that at zero slip
-     *    it is the curve's initial slope. */
+/* The tyre's secant stiffness K = curve force / slip at the slip the wheel
+ * has now, evaluated a hair away from zero so that at zero slip it is the
+ * curve's initial slope. */
+static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
+    const double R = in->tyre->radius;
     p->vden = kerb_max(fabs(in->v_long0), KERB_SLIP_SPEED_FLOOR);
     const double kappa0 = (in->spin * R - in->v_long0) / p->vden;
     p->tan_alpha0 = in->v_lat0 / p->vden;
@@ -95,71 +76,188 @@ static void wheel_prepare(const kerb_wheel_solve_in *in, double h, wheel_prep *p
     p->mu_n = kerb_tyre_effective_friction(in->tyre, in->load, in->friction_scale) * in->load;
 }
 
-#define N_FORCES (2 * KERB_WHEEL_COUNT)
-#define MAX_RANK 5 /* body x, y, yaw, and one shared spin per axle */
-
-/* Solves the symmetric positive-definite r x r system c z = b in place
- * (Cholesky, r <= MAX_RANK; c is overwritten). */
-static void solve_small_spd(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK]) {
-    for (int j = 0; j < r; ++j) {
-        double d = c[j][j];
-        for (int k = 0; k < j; ++k) d -= c[j][k] * c[j][k];
-        d = sqrt(kerb_max(d, 1e-300));
-        c[j][j] = d;
-        for (int i = j + 1; i < r; ++i) {
-            double v = c[i][j];
-            for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k];
-            c[i][j] = v / d;
-        }
+/* Brakes are friction: they slow a spin toward zero but never past it. If
+ * they can stop it this step, it is held and the brake keeps `reserve` of its
+ * torque to resist the tyres. */
+static double brake_spin(double spin, double brake_torque, double inertia, double h, int *held,
+                         double *reserve) {
+    const double brake_dw = h * brake_torque / inertia;
+    *held = 0;
+    *reserve = 0.0;
+    if (brake_torque > 0.0 && fabs(spin) <= brake_dw) {
+        *reserve = brake_torque - fabs(spin) * inertia / h;
+        *held = 1;
+        return 0.0;
     }
-    for (int i = 0; i < r; ++i) {
-        double v = b[i];
-        for (int k = 0; k < i; ++k) v -= c[i][k] * b[k];
-        b[i] = v / c[i][i];
+    return spin - kerb_sign(spin) * brake_dw;
+}
+
+#define N_FORCES (2 * KERB_WHEEL_COUNT)
+#define MAX_RANK 6 /* body x, y, yaw, a shared spin per axle, the engine */
+
+/* Solves the r x r system c z = b in place by Gaussian elimination with
+ * partial pivoting (r <= MAX_RANK). The system is symmetric but, with the
+ * engine's term, not always positive definite. */
+static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK]) {
+    for (int j = 0; j < r; ++j) {
+        int pivot = j;
+        for (int i = j + 1; i < r; ++i)
+            if (fabs(c[i][j]) > fabs(c[pivot][j])) pivot = i;
+        if (pivot != j) {
+            for (int k = 0; k < r; ++k) {
+                const double t = c[j][k];
+                c[j][k] = c[pivot][k];
+                c[pivot][k] = t;
+            }
+            const double t = b[j];
+            b[j] = b[pivot];
+            b[pivot] = t;
+        }
+        const double d = c[j][j] != 0.0 ? c[j][j] : 1e-300;
+        for (int i = j + 1; i < r; ++i) {
+            const double f = c[i][j] / d;
+            for (int k = j; k < r; ++k) c[i][k] -= f * c[j][k];
+            b[i] -= f * b[j];
+        }
     }
     for (int i = r - 1; i >= 0; --i) {
         double v = b[i];
-        for (int k = i + 1; k < r; ++k) v -= c[k][i] * b[k];
-        b[i] = v / c[i][i];
+        for (int k = i + 1; k < r; ++k) v -= c[i][k] * b[k];
+        b[i] = v / (c[i][i] != 0.0 ? c[i][i] : 1e-300);
     }
+}
+
+/* The wheels' spins as degrees of freedom: a free wheel is one, an axle
+ * with a locked differential is one, a wheel held by its brake is none. The
+ * engine (through a closed clutch) turns with a weighted mean of them, so
+ * its reflected inertia couples them: the spins' inertia matrix is
+ * M = D + I_e c c^T (D their own inertias, c the drive weights), and
+ * M^-1 = D^-1 - beta g g^T with g = D^-1 c, beta = I_e / (1 + I_e c.g)
+ * (Sherman-Morrison). An open differential so passes equal torque and lets
+ * one wheel spin up against the other while the engine resists only their
+ * mean, as the real gears do. */
+typedef struct spin_dofs {
+    int count;
+    int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel, -1 if held */
+    double inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
+    double beta;
+} spin_dofs;
+
+static void dofs_finish(spin_dofs *d, double engine_inertia) {
+    double cg = 0.0;
+    for (int k = 0; k < d->count; ++k) {
+        d->g[k] = d->weight[k] / d->inertia[k];
+        cg += d->weight[k] * d->g[k];
+    }
+    d->beta = engine_inertia > 0.0 ? engine_inertia / (1.0 + engine_inertia * cg) : 0.0;
+}
+
+/* x = M^-1 q over the dofs. */
+static void dofs_apply_inverse(const spin_dofs *d, const double *q, double *x) {
+    double gq = 0.0;
+    for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
+    for (int k = 0; k < d->count; ++k) x[k] = q[k] / d->inertia[k] - d->beta * d->g[k] * gq;
+}
+
+static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int locked_axle[2],
+                       const int held[KERB_WHEEL_COUNT], double engine_inertia, spin_dofs *d) {
+    d->count = 0;
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        if (locked_axle[a] && !held[i0] && !held[i1]) {
+            d->of_wheel[i0] = d->of_wheel[i1] = d->count;
+            d->inertia[d->count] = in[i0].inertia + in[i1].inertia;
+            d->weight[d->count] = in[i0].drive_weight + in[i1].drive_weight;
+            ++d->count;
+            continue;
+        }
+        for (int i = i0; i <= i1; ++i) {
+            if (held[i]) {
+                d->of_wheel[i] = -1;
+                continue;
+            }
+            d->of_wheel[i] = d->count;
+            d->inertia[d->count] = in[i].inertia;
+            d->weight[d->count] = in[i].drive_weight;
+            ++d->count;
+        }
+    }
+    dofs_finish(d, engine_inertia);
 }
 
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
                        kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]) {
     const double h = par->h;
     wheel_prep p[KERB_WHEEL_COUNT];
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) wheel_prepare(&in[i], h, &p[i]);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) tyre_prepare(&in[i], &p[i]);
 
-    /* An axle with a locked differential turns as one: both wheels share a
-     * spin (their inertia-weighted mean), unless a brake holds one. */
-    int shared[2];
+    /* 1. Drive torque spins the wheels up, through the coupled inertia
+     *    (seed 2.3). */
+    int none_held[KERB_WHEEL_COUNT] = {0, 0, 0, 0};
+    spin_dofs dofs;
+    build_dofs(in, par->axle_locked, none_held, par->engine_inertia, &dofs);
+    double spin[KERB_WHEEL_COUNT], torque[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, accel[KERB_WHEEL_COUNT];
+    double dof_spin[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int k = dofs.of_wheel[i];
+        torque[k] += in[i].drive_torque;
+        dof_spin[k] += in[i].spin * in[i].inertia / dofs.inertia[k]; /* inertia-weighted mean */
+    }
+    dofs_apply_inverse(&dofs, torque, accel);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
+
+    /* 2. Brakes, on each free wheel or on a locked axle as a whole. Each
+     *    acts on the inertia its spin has with the engine attached:
+     *    1 / (M^-1)_kk. */
+    int held[KERB_WHEEL_COUNT];
+    double braked_inertia[KERB_WHEEL_COUNT];
+    for (int k = 0; k < dofs.count; ++k)
+        braked_inertia[k] = 1.0 / (1.0 / dofs.inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
     for (int a = 0; a < 2; ++a) {
-        shared[a] = par->axle_locked[a] && !p[2 * a].held && !p[2 * a + 1].held;
-        if (shared[a]) {
-            const double i0 = in[2 * a].inertia, i1 = in[2 * a + 1].inertia;
-            const double spin = (p[2 * a].spin * i0 + p[2 * a + 1].spin * i1) / (i0 + i1);
-            p[2 * a].spin = p[2 * a + 1].spin = spin;
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        if (dofs.of_wheel[i0] == dofs.of_wheel[i1]) {
+            const double brake = in[i0].brake_torque + in[i1].brake_torque;
+            double reserve;
+            const double s_axle = brake_spin(spin[i0], brake, braked_inertia[dofs.of_wheel[i0]], h, &held[i0], &reserve);
+            held[i1] = held[i0];
+            spin[i0] = spin[i1] = s_axle;
+            /* The reserve shared as the brake torques are. */
+            p[i0].reserve = brake > 0.0 ? reserve * in[i0].brake_torque / brake : 0.0;
+            p[i1].reserve = brake > 0.0 ? reserve * in[i1].brake_torque / brake : 0.0;
+        } else {
+            for (int i = i0; i <= i1; ++i)
+                spin[i] = brake_spin(spin[i], in[i].brake_torque, braked_inertia[dofs.of_wheel[i]], h,
+                                     &held[i], &p[i].reserve);
         }
     }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        p[i].spin = spin[i];
+        p[i].held = held[i];
+    }
+    /* The spins the tyres act on: held wheels drop out. */
+    build_dofs(in, par->axle_locked, held, par->engine_inertia, &dofs);
 
-    /* Unknowns: each wheel's force along (2i) and across (2i+1) itself. Each
-     * force is its tyre's stiffness times the slip velocity at the step's end:
-     *   F = K * (s - A F),
-     * where s is the slip before the tyre forces act (the wheel's spin minus
-     * the patch's predicted velocity along the wheel, or minus its sideways
-     * velocity) and A F how all four forces change every slip over the step,
-     * through the body (mass and yaw inertia) and the wheels' own spin. So
-     * (1/K + A) F = s, a symmetric positive-definite 8 x 8 system solved
-     * exactly. The result equals the tyre curve at steady slip, cannot push
-     * any slip past zero (no jitter at rest, stable at 60 Hz), acts as the
-     * rolling constraint when the tyres are stiff compared with the step (low
-     * speed, where the car follows its wheels), and needs no guess about how
-     * the four tyres share the body's response. */
-    /* The compliance A is a diagonal (each free wheel's own spin, h R^2 / I)
-     * plus a few rank-one terms: the body's two translations (h / m), its
-     * yaw (h / I_z) and each shared axle spin. So (1/K + A) = D + U W U^T
-     * with D diagonal and U only 8 x r (r <= 5), and the Woodbury identity
-     * solves it through an r x r system: cheap, and exact. */
+    /* 3. The tyres, all four together. Unknowns: each wheel's force along
+     *    (2i) and across (2i+1) itself. Each force is its tyre's stiffness
+     *    times the slip velocity at the step's end:
+     *      F = K * (s - A F),
+     *    where s is the slip before the tyre forces act (the wheel's spin
+     *    minus the patch's predicted velocity along the wheel, or minus its
+     *    sideways velocity) and A F how all four forces change every slip over
+     *    the step, through the body (mass and yaw inertia) and the spins. So
+     *    (1/K + A) F = s, solved exactly. The result equals the tyre curve at
+     *    steady slip, cannot push any slip past zero (no jitter at rest,
+     *    stable at 60 Hz), acts as the rolling constraint when the tyres are
+     *    stiff compared with the step (low speed, where the car follows its
+     *    wheels), and needs no guess about how the four tyres share the
+     *    body's response.
+     *
+     *    A is a diagonal (each free wheel's own spin, h R^2 / I) plus a few
+     *    rank-one terms: the body's two translations (h / m), its yaw
+     *    (h / I_z), each locked axle's shared spin and the engine's coupling
+     *    (negative: it is the Sherman-Morrison correction above). So
+     *    (1/K + A) = D + U W U^T with U only 8 x r (r <= 6), and the Woodbury
+     *    identity solves it through an r x r system: cheap, and exact. */
     double u[MAX_RANK][N_FORCES], w[MAX_RANK], diag[N_FORCES], spin_c[N_FORCES], f[N_FORCES], slip[N_FORCES];
     int rank = 3;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -174,8 +272,10 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         u[2][kt] = r.x * c + r.y * sn;
         slip[kl] = p[i].spin * in[i].tyre->radius - in[i].v_long;
         slip[kt] = -in[i].v_lat;
+        const int k = dofs.of_wheel[i];
+        const int alone = k >= 0 && (i % 2 == 0 ? dofs.of_wheel[i + 1] != k : dofs.of_wheel[i - 1] != k);
         const double R = in[i].tyre->radius;
-        spin_c[kl] = (p[i].held || shared[i / 2]) ? 0.0 : h * R * R / in[i].inertia;
+        spin_c[kl] = alone ? h * R * R / dofs.inertia[k] : 0.0;
         spin_c[kt] = 0.0;
         /* A tyre without stiffness (a lifted wheel) gets a huge compliance:
          * its force comes out zero. */
@@ -185,11 +285,19 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
     for (int a = 0; a < 2; ++a) {
-        if (!shared[a]) continue;
-        for (int k = 0; k < N_FORCES; ++k) u[rank][k] = 0.0;
-        u[rank][4 * a] = in[2 * a].tyre->radius;
-        u[rank][4 * a + 2] = in[2 * a + 1].tyre->radius;
-        w[rank] = h / (in[2 * a].inertia + in[2 * a + 1].inertia);
+        const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
+        if (k < 0 || dofs.of_wheel[i1] != k) continue;
+        for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
+        u[rank][2 * i0] = in[i0].tyre->radius;
+        u[rank][2 * i1] = in[i1].tyre->radius;
+        w[rank] = h / dofs.inertia[k];
+        ++rank;
+    }
+    if (dofs.beta > 0.0) {
+        for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+            if (dofs.of_wheel[i] >= 0) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
+        w[rank] = -h * dofs.beta;
         ++rank;
     }
     /* y = D^-1 s;  c = W^-1 + U^T D^-1 U;  z = c^-1 U^T y;  F = y - D^-1 U z. */
@@ -209,7 +317,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * y[k];
         z[a] = v;
     }
-    solve_small_spd(rank, cm, z);
+    solve_small(rank, cm, z);
     for (int k = 0; k < N_FORCES; ++k) {
         double v = 0.0;
         for (int a = 0; a < rank; ++a) v += u[a][k] * z[a];
@@ -225,55 +333,49 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             f[2 * i + 1] *= sc;
         }
     }
-    /* How much the (bounded) forces change each slip: A F. */
-    double a_f[N_FORCES], uf[MAX_RANK];
-    for (int a = 0; a < rank; ++a) {
-        double v = 0.0;
-        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
-        uf[a] = w[a] * v;
-    }
-    for (int k = 0; k < N_FORCES; ++k) {
-        double v = spin_c[k] * f[k];
-        for (int a = 0; a < rank; ++a) v += u[a][k] * uf[a];
-        a_f[k] = v;
-    }
 
-    /* 4. The tyres' reaction torque -F*R on the wheels (seed 2.3). A held
-     *    wheel stays held while its brake's reserve covers it. */
-    for (int a = 0; a < 2; ++a) {
-        transfer[a] = 0.0;
-        if (shared[a]) {
-            const double R0 = in[2 * a].tyre->radius, R1 = in[2 * a + 1].tyre->radius;
-            const double inertia = in[2 * a].inertia + in[2 * a + 1].inertia;
-            const double spin = p[2 * a].spin - h * (R0 * f[4 * a] + R1 * f[4 * a + 2]) / inertia;
-            out[2 * a].spin = out[2 * a + 1].spin = spin;
-            out[2 * a].held = out[2 * a + 1].held = 0;
-            /* The torque the differential moves to the left wheel. */
-            transfer[a] = 0.5 * (R0 * f[4 * a] - R1 * f[4 * a + 2]);
+    /* 4. The tyres' reaction torque -F*R on the spins (seed 2.3), through the
+     *    same coupled inertia. A held wheel stays held while its brake's
+     *    reserve covers it. */
+    double q[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, dw[KERB_WHEEL_COUNT];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        if (dofs.of_wheel[i] >= 0) q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
+    dofs_apply_inverse(&dofs, q, dw);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int k = dofs.of_wheel[i];
+        if (k >= 0) {
+            out[i].spin = p[i].spin - h * dw[k];
+            out[i].held = 0;
             continue;
         }
-        for (int i = 2 * a; i <= 2 * a + 1; ++i) {
-            const double R = in[i].tyre->radius, I = in[i].inertia;
-            double spin = p[i].spin;
-            int held = p[i].held;
-            if (held) {
-                const double tyre_torque = -f[2 * i] * R;
-                if (fabs(tyre_torque) > p[i].reserve) {
-                    spin = h * (tyre_torque - kerb_sign(tyre_torque) * p[i].reserve) / I;
-                    held = 0;
-                }
-            } else {
-                spin -= h * f[2 * i] * R / I;
-            }
-            out[i].spin = spin;
-            out[i].held = held;
+        const double tyre_torque = -f[2 * i] * in[i].tyre->radius;
+        out[i].spin = 0.0;
+        out[i].held = 1;
+        if (fabs(tyre_torque) > p[i].reserve) {
+            out[i].spin = h * (tyre_torque - kerb_sign(tyre_torque) * p[i].reserve) / in[i].inertia;
+            out[i].held = 0;
         }
+    }
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        /* The torque a locked differential moves to the left wheel. */
+        transfer[a] = dofs.of_wheel[i0] >= 0 && dofs.of_wheel[i0] == dofs.of_wheel[i1]
+                          ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
+                          : 0.0;
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         out[i].force_long = f[2 * i];
         out[i].force_lat = f[2 * i + 1];
-        /* Slip ratio after the step, for telemetry and the assists. */
-        out[i].slip_ratio = (slip[2 * i] - a_f[2 * i]) / p[i].vden;
+        /* Slip ratio after the step, for telemetry and the assists: the
+         * wheel's new spin against the patch's velocity after all forces. */
+        double body = 0.0;
+        for (int a = 0; a < 3; ++a) {
+            double v = 0.0;
+            for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
+            body += u[a][2 * i] * w[a] * v;
+        }
+        const double v_long_after = in[i].v_long + body;
+        out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after) / p[i].vden;
         out[i].slip_angle = in[i].telemetry ? atan(p[i].tan_alpha0) : 0.0;
     }
 }

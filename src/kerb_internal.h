@@ -100,7 +100,8 @@ typedef struct kerb_wheel_solve_in {
     double peak_ratio, tan_peak_angle; /* from the model */
     int telemetry;        /* also compute the slip angle in radians */
     double spin;          /* rad/s at the start of the step */
-    double inertia;       /* effective, incl. reflected engine inertia (kg*m^2) */
+    double inertia;       /* the wheel's own (kg*m^2) */
+    double drive_weight;  /* share of the engine's speed this wheel makes: share of its axle / 2 */
     double drive_torque;  /* N*m */
     double brake_torque;  /* N*m, >= 0 */
     double v_long0, v_lat0; /* contact-patch velocity in wheel axes now (m/s): the slip the tyre has */
@@ -120,6 +121,7 @@ typedef struct kerb_wheels_params {
     double mass, yaw_inertia; /* the body (kg, kg*m^2) */
     double h;                 /* step (s) */
     int axle_locked[2];       /* front, rear: both wheels share one spin */
+    double engine_inertia;    /* engine inertia seen at the wheels, I * ratio^2 (kg*m^2); 0 if the clutch is open */
 } kerb_wheels_params;
 
 /* All four wheels' spin and tyre forces over one step, solved together and

@@ -72,7 +72,8 @@ static void every_layout_drives(void **state) {
 }
 
 /* One driven rear wheel on ice, the other on asphalt. */
-static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap) {
+static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap,
+                                  double *force_ratio) {
     kerb_car_def d = c5();
     d.driveline.differential = diff;
     const kerb_car_model m = kt_model(d);
@@ -82,17 +83,30 @@ static void split_friction_launch(kerb_differential_type diff, double *speed, do
     s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
     /* Enough torque to spin a wheel on ice but not one on asphalt. */
     kerb_car_input in = kt_input(0.35, 0.0, 0.0);
-    for (int i = 0; i < 120 * 3; ++i) assert_int_equal(kerb_car_step_on(&c, &in, &s, 1.0 / 120.0), KERB_OK);
+    double ice = 0.0, asphalt = 0.0;
+    for (int i = 0; i < 120 * 3; ++i) {
+        assert_int_equal(kerb_car_step_on(&c, &in, &s, 1.0 / 120.0), KERB_OK);
+        if (i < 120 * 2) continue;
+        /* In the last second the icy wheel spins at the limiter: steady. */
+        ice += c.wheels[KERB_WHEEL_REAR_LEFT].force_long;
+        asphalt += c.wheels[KERB_WHEEL_REAR_RIGHT].force_long;
+    }
+    *force_ratio = asphalt / ice;
     *speed = kerb_car_speed(&c);
     *spin_gap = fabs(c.wheels[2].spin - c.wheels[3].spin);
 }
 
 static void differentials_on_split_friction(void **state) {
     (void)state;
-    double v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked;
-    split_friction_launch(KERB_DIFF_OPEN, &v_open, &gap_open);
-    split_friction_launch(KERB_DIFF_LIMITED_SLIP, &v_lsd, &gap_lsd);
-    split_friction_launch(KERB_DIFF_LOCKED, &v_locked, &gap_locked);
+    double v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked, r_open, r_lsd, r_locked;
+    split_friction_launch(KERB_DIFF_OPEN, &v_open, &gap_open, &r_open);
+    split_friction_launch(KERB_DIFF_LIMITED_SLIP, &v_lsd, &gap_lsd, &r_lsd);
+    split_friction_launch(KERB_DIFF_LOCKED, &v_locked, &gap_locked, &r_locked);
+    print_message("asphalt / ice wheel force: open %.2f, LSD %.2f, locked %.2f\n", r_open, r_lsd, r_locked);
+    /* Open: equal torque, so once the icy wheel spins steadily both tyres
+     * push alike and the icy one sets the pace. */
+    assert_near(r_open, 1.0, 0.2);
+    assert_true(r_locked > 3.0);
     print_message("split-mu launch, 3 s: open %.2f m/s (gap %.1f rad/s), LSD %.2f (%.1f), locked %.2f (%.1f)\n",
                   v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked);
     /* Open: the icy wheel spins away and limits both (equal torque). */

@@ -57,6 +57,11 @@ kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 
     return KERB_OK;
 }
 
+/* Rolling radius of the driven wheels, weighted by their torque share (m). */
+static double drive_radius(const kerb_car_model *m) {
+    return m->axle_drive_share[0] * m->def.front_tyre.radius + m->axle_drive_share[1] * m->def.rear_tyre.radius;
+}
+
 kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
     if (!car) return KERB_ERROR_NULL_ARGUMENT;
     if (car->magic != KERB_CAR_MAGIC || !car->model || car->model->magic != KERB_MODEL_MAGIC)
@@ -73,8 +78,7 @@ kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
         car->wheels[i].slip_angle = 0.0;
     }
     const kerb_gearbox_def *g = &m->def.gearbox;
-    const double radius = m->axle_drive_share[0] * m->def.front_tyre.radius +
-                          m->axle_drive_share[1] * m->def.rear_tyre.radius;
+    const double radius = drive_radius(m);
     int gear = speed < 0.0 ? KERB_GEAR_REVERSE : 1;
     if (gear == 1)
         for (int k = 0; k < g->gear_count; ++k)
@@ -112,6 +116,16 @@ static kerb_result check_common(const kerb_car *car, const kerb_car_input *input
     return check_input(input);
 }
 
+/* The internal states a step writes, all finite. */
+static int car_state_finite(const kerb_car *c) {
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        if (!kerb_is_finite(c->wheels[i].spin) || !kerb_is_finite(c->wheels[i].force_long) ||
+            !kerb_is_finite(c->wheels[i].force_lat) || !kerb_is_finite(c->wheels[i].rotation))
+            return 0;
+    return kerb_is_finite(c->engine_rpm) && kerb_is_finite(c->acceleration_local.x) &&
+           kerb_is_finite(c->acceleration_local.y) && kerb_is_finite(c->steer_angle);
+}
+
 static kerb_result check_surfaces(const kerb_surface_contact *s) {
     if (!s) return KERB_OK;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
@@ -141,10 +155,8 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
          * on the engine's own speed too (the tyres' driving slip lets it run
          * a little ahead of the road), as long as the next gear's road
          * speed stays clear of the downshift point. */
-        const double radius = m->axle_drive_share[0] * m->def.front_tyre.radius +
-                              m->axle_drive_share[1] * m->def.rear_tyre.radius;
         const double v_forward = kerb_car_local_velocity(car).x;
-        double rpm = v_forward / radius * ratio * KERB_RPM_PER_RAD_S;
+        double rpm = v_forward / drive_radius(m) * ratio * KERB_RPM_PER_RAD_S;
         if (car->gear >= 1 && car->gear < g->gear_count && car->clutch_slip == 0.0 && car->engine_rpm > rpm) {
             const double next_rpm = rpm * g->gear_ratios[car->gear] / g->gear_ratios[car->gear - 1];
             if (next_rpm > g->downshift_rpm + g->auto_hysteresis_rpm) rpm = car->engine_rpm;
@@ -153,6 +165,15 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
     } else {
         want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE
                                             : (in->gear > g->gear_count ? g->gear_count : in->gear);
+        /* The box refuses a gear the road speed would over-rev (a missed
+         * downshift), or turn backwards past idle (reverse while rolling
+         * forward, or first while rolling back): the request waits until the
+         * speed allows it. */
+        if (want != KERB_GEAR_NEUTRAL && want != car->gear) {
+            const double rpm = kerb_rpm_from_wheel_spin(kerb_car_local_velocity(car).x / drive_radius(car->model),
+                                                        kerb_gearbox_ratio(g, want), g->final_drive_ratio);
+            if (rpm > car->model->def.engine.limiter_rpm || rpm < -car->model->def.engine.idle_rpm) want = car->gear;
+        }
     }
     if (want != car->gear) {
         car->target_gear = want;
@@ -222,11 +243,17 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
      * transfer from the filtered acceleration. */
     const double ax = car->acceleration_local.x, ay = car->acceleration_local.y;
     const double transfer_long = kerb_load_longitudinal_transfer(bd->mass, ax, bd->cg_height, m->wheelbase);
-    const double axle_front = m->static_axle_load_front - transfer_long;
-    const double axle_rear = m->static_axle_load_rear + transfer_long;
+    /* Transfers are bounded so that no axle or wheel carries less than
+     * nothing: a lifted wheel hands its load to the other, and the four
+     * loads always add up to the car's weight. */
+    const double weight = m->static_axle_load_front + m->static_axle_load_rear;
+    const double axle_front = kerb_clamp(m->static_axle_load_front - transfer_long, 0.0, weight);
+    const double axle_rear = weight - axle_front;
     const double roll = bd->mass * ay * bd->cg_height;
-    const double lat_front = roll * bd->roll_stiffness_front_share / bd->track_front;
-    const double lat_rear = roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear;
+    const double lat_front = kerb_clamp(roll * bd->roll_stiffness_front_share / bd->track_front,
+                                        -0.5 * axle_front, 0.5 * axle_front);
+    const double lat_rear = kerb_clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear,
+                                       -0.5 * axle_rear, 0.5 * axle_rear);
     double load[KERB_WHEEL_COUNT];
     /* A left (positive) acceleration loads the right-hand wheels. */
     load[KERB_WHEEL_FRONT_LEFT] = 0.5 * axle_front - lat_front;
@@ -258,19 +285,29 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
     }
     if (d->assists.traction_control > 0.0 && eng.axle_torque != 0.0) {
-        /* Traction control trims engine torque to what the most lightly
-         * loaded driven tyre can pass on. */
+        /* Traction control trims engine torque to what each driven axle can
+         * pass on: with an open differential, twice its weaker tyre (equal
+         * torque); locked, both tyres together; limited-slip, the weaker
+         * tyre plus what the differential can move to the stronger one. */
         double cut = 1.0;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-            const double share = m->axle_drive_share[i / 2];
+        for (int axle = 0; axle < 2; ++axle) {
+            const double share = m->axle_drive_share[axle];
             if (share <= 0.0) continue;
-            const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
+            const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
             const double inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
-            const int past = fabs(car->wheels[i].slip_ratio) > 1.5 * m->peak_slip_ratio[i / 2];
-            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, inertia,
-                                                        driven_peak / bd->mass, past);
+            double grip[2];
+            for (int j = 0; j < 2; ++j) {
+                const int i = 2 * axle + j;
+                const int past = fabs(car->wheels[i].slip_ratio) > 1.5 * m->peak_slip_ratio[axle];
+                grip[j] = kerb_assist_grip_torque(peak[i], tyre->radius, inertia, driven_peak / bd->mass, past);
+            }
+            const double weaker = kerb_min(grip[0], grip[1]);
+            double axle_grip = 2.0 * weaker;
+            if (d->driveline.differential == KERB_DIFF_LOCKED) axle_grip = grip[0] + grip[1];
+            else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP)
+                axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + d->driveline.lsd_max_torque_nm));
             cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
-                                                          fabs(eng.axle_torque) * 0.5 * share, grip));
+                                                          fabs(eng.axle_torque) * share, axle_grip));
         }
         eng.axle_torque *= cut;
     }
@@ -423,6 +460,11 @@ kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
     next.body = *body;
     kerb_car_forces f;
     car_substep(&next, input, surfaces, dt, 1, &f);
+    /* A body state that is finite but absurd (say 1e160 m/s) can still
+     * overflow the forces: refuse it rather than store NaN. */
+    if (!kerb_is_finite(f.total_force.x) || !kerb_is_finite(f.total_force.y) ||
+        !kerb_is_finite(f.total_torque) || !car_state_finite(&next))
+        return KERB_ERROR_INVALID_STATE;
     *car = next;
     *out = f;
     return KERB_OK;
@@ -446,7 +488,7 @@ kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
         kerb_body_integrate(&next.body, d->body.mass, d->body.yaw_inertia, f.total_force,
                             f.total_torque, h);
     }
-    if (check_body(&next.body) != KERB_OK) return KERB_ERROR_INVALID_STATE;
+    if (check_body(&next.body) != KERB_OK || !car_state_finite(&next)) return KERB_ERROR_INVALID_STATE;
     *car = next;
     return KERB_OK;
 }

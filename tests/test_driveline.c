@@ -143,6 +143,28 @@ static void traction_control_limits_wheelspin(void **state) {
     assert_true(kerb_car_speed(&b) > kerb_car_speed(&a)); /* and gets away faster */
 }
 
+static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
+    (void)state;
+    /* Split friction with a locked axle: traction control must not cut the
+     * torque down to what the icy tyre alone could take. */
+    double speed[2];
+    for (int k = 0; k < 2; ++k) {
+        kerb_car_def d = c5();
+        d.driveline.differential = KERB_DIFF_LOCKED;
+        d.assists.traction_control = k;
+        const kerb_car_model m = kt_model(d);
+        kerb_car c = kt_car(&m);
+        kerb_surface_contact s;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) s.grip[i] = s.rolling[i] = 1.0;
+        s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
+        kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+        for (int i = 0; i < 120 * 2; ++i) assert_int_equal(kerb_car_step_on(&c, &in, &s, 1.0 / 120.0), KERB_OK);
+        speed[k] = kerb_car_speed(&c);
+    }
+    print_message("locked axle on split friction, 2 s: %.2f m/s without TC, %.2f with\n", speed[0], speed[1]);
+    assert_true(speed[1] > 0.8 * speed[0]);
+}
+
 static void grip_multiplier_scales_cornering(void **state) {
     (void)state;
     kerb_car_def d = c5();
@@ -172,6 +194,7 @@ int main(void) {
         cmocka_unit_test(every_layout_drives),
         cmocka_unit_test(differentials_on_split_friction),
         cmocka_unit_test(traction_control_limits_wheelspin),
+        cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -106,6 +106,27 @@ static void sequential_shifting(void **state) {
     assert_int_equal(kerb_car_sequential_gear(&c, +1), 4);
 }
 
+static void box_refuses_gears_the_speed_forbids(void **state) {
+    (void)state;
+    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car c = kt_car(&m);
+    kerb_car_set_rolling(&c, 60.0); /* about 5th gear */
+    kerb_car_input in = kt_input(0.0, 0.0, 0.0);
+    in.gear = 1; /* first at 60 m/s would need 14,000 rpm */
+    kt_run(&c, &in, 60.0, 0.5);
+    assert_true(c.gear != 1 && c.target_gear != 1);
+    assert_true(c.engine_rpm <= m.def.engine.limiter_rpm + 1.0);
+    in.gear = KERB_GEAR_REVERSE; /* reverse at speed: refused too */
+    kt_run(&c, &in, 60.0, 0.5);
+    assert_true(c.gear >= 1);
+    /* Slowed down enough, the request goes through. */
+    kerb_car slow = kt_car(&m);
+    kerb_car_set_rolling(&slow, 8.0);
+    in.gear = 1;
+    kt_run(&slow, &in, 60.0, 1.0);
+    assert_int_equal(slow.gear, 1);
+}
+
 static void reverse_drives_backwards(void **state) {
     (void)state;
     kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -127,6 +148,7 @@ int main(void) {
         cmocka_unit_test(manual_shift_takes_time_without_torque),
         cmocka_unit_test(automatic_shifts_up_through_the_box),
         cmocka_unit_test(sequential_shifting),
+        cmocka_unit_test(box_refuses_gears_the_speed_forbids),
         cmocka_unit_test(reverse_drives_backwards),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

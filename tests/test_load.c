@@ -62,6 +62,31 @@ static void cornering_loads_outside_wheels(void **state) {
     assert_true(c.wheels[KERB_WHEEL_REAR_RIGHT].load > c.wheels[KERB_WHEEL_REAR_LEFT].load + 300.0);
 }
 
+static void lifted_wheel_hands_its_load_on(void **state) {
+    (void)state;
+    /* A tall car cornering hard lifts its inside wheels: loads stay >= 0 and
+     * still add up to the weight. */
+    kerb_car_def d = kerb_corvette_c5_def();
+    d.body.cg_height = 1.2;
+    const kerb_car_model m = kt_model(d);
+    kerb_car c = kt_car(&m);
+    kerb_car_set_rolling(&c, 25.0);
+    kerb_car_input in = kt_input(0.3, 0.0, 1.0);
+    const double w = d.body.mass * d.body.gravity;
+    int lifted = 0;
+    for (int i = 0; i < 120 * 3; ++i) {
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
+        double sum = 0.0;
+        for (int k = 0; k < KERB_WHEEL_COUNT; ++k) {
+            assert_true(c.wheels[k].load >= 0.0);
+            lifted |= c.wheels[k].load == 0.0;
+            sum += c.wheels[k].load;
+        }
+        assert_near(sum, w, 1e-6 * w);
+    }
+    assert_true(lifted);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(seed_static_load),
@@ -69,6 +94,7 @@ int main(void) {
         cmocka_unit_test(seed_transfer),
         cmocka_unit_test(car_loads_shift_under_acceleration_and_conserve),
         cmocka_unit_test(cornering_loads_outside_wheels),
+        cmocka_unit_test(lifted_wheel_hands_its_load_on),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -117,6 +117,11 @@ static void bad_steps_leave_car_untouched(void **state) {
     kerb_car_forces f;
     assert_int_equal(kerb_car_compute_forces(&c, &b, &in, NULL, 0.01, &f), KERB_ERROR_INVALID_STATE);
     assert_memory_equal(&c, &before, sizeof c);
+    /* Finite but absurd: the forces would overflow; refused, nothing stored. */
+    b = c.body;
+    b.velocity.x = 1e160;
+    assert_int_equal(kerb_car_compute_forces(&c, &b, &in, NULL, 0.01, &f), KERB_ERROR_INVALID_STATE);
+    assert_memory_equal(&c, &before, sizeof c);
     /* Out-of-range controls are clamped, not errors. */
     kerb_car_input wild = kt_input(5.0, -3.0, 9.0);
     wild.gear = 99;

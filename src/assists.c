@@ -19,8 +19,9 @@ double kerb_assist_torque_factor(double strength, double torque, double grip_tor
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,
                                     double yaw_rate, double steer_angle, double friction, double h) {
     if (strength <= 0.0 || fabs(v_long) < 2.0) return 0.0;
-    /* Target: the yaw rate of the kinematic path (seed 2.4), limited to what
-     * the tyres can hold (|r| <= mu g / v). */
+    /* Target: the yaw rate of the kinematic path, v tan(delta) / L for the
+     * rear axle's speed (the seed's omega = v / R, 2.4), limited to what the
+     * tyres can hold on this surface (|r| <= mu g / v). */
     const double g = model->def.body.gravity;
     const double limit = friction * g / fabs(v_long);
     const double target = kerb_clamp(v_long * tan(steer_angle) / model->wheelbase, -limit, limit);

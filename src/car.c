@@ -5,6 +5,12 @@
 
 #include "kerb_internal.h"
 
+/* Accessors answer 0 for a NULL or uninitialised car rather than crash:
+ * they are called from drawing code that may run before a car exists. */
+static int car_ok(const kerb_car *car) {
+    return car && car->magic == KERB_CAR_MAGIC && car->model && car->model->magic == KERB_MODEL_MAGIC;
+}
+
 kerb_car_input kerb_default_input(void) {
     kerb_car_input in;
     in.throttle = 0.0;
@@ -16,7 +22,7 @@ kerb_car_input kerb_default_input(void) {
 }
 
 int kerb_car_sequential_gear(const kerb_car *car, int direction) {
-    if (!car || !car->model) return KERB_GEAR_NEUTRAL;
+    if (!car_ok(car)) return KERB_GEAR_NEUTRAL;
     const int count = car->model->def.gearbox.gear_count;
     const int from = car->shift_timer > 0.0 ? car->target_gear : car->gear;
     const int to = from + (direction > 0 ? 1 : (direction < 0 ? -1 : 0));
@@ -210,8 +216,8 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     car->steer_angle += kerb_clamp(target - car->steer_angle, -max_change, max_change);
     double steer[KERB_WHEEL_COUNT] = {car->wheels[0].steer_angle, car->wheels[1].steer_angle, 0.0, 0.0};
     /* The Ackermann split costs three trigonometric calls: only redo it when
-     * the steering moved. */
-    if (car->steer_angle != previous_angle || car->time == 0.0)
+     * the steering moved (a new car's wheels start straight, as its angle). */
+    if (car->steer_angle != previous_angle)
         kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, car->steer_angle,
                                 &steer[KERB_WHEEL_FRONT_LEFT], &steer[KERB_WHEEL_FRONT_RIGHT]);
 
@@ -323,6 +329,8 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_vec2 total_force = kerb_v2(0.0, 0.0);
     double total_torque = 0.0;
     const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    double surface_grip_avg = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) surface_grip_avg += 0.25 * (surf ? surf->grip[i] : 1.0);
     kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
     double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -431,7 +439,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     /* Stability assist: a yaw torque toward the steered path. */
     const double yaw_assist = kerb_assist_stability_torque(m, d->assists.stability, v_local.x,
                                                            car->body.yaw_rate, car->steer_angle,
-                                                           friction_avg * d->assists.grip_multiplier, h);
+                                                           friction_avg * d->assists.grip_multiplier * surface_grip_avg, h);
     total_torque += yaw_assist;
 
     total_force = kerb_v2_add(total_force, res_local);
@@ -497,12 +505,6 @@ kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt)
     return kerb_car_step_on(car, input, NULL, dt);
 }
 
-/* The accessors below answer 0 for a NULL or uninitialised car rather than
- * crash: they are called from drawing code that may run before a car exists. */
-static int car_ok(const kerb_car *car) {
-    return car && car->magic == KERB_CAR_MAGIC && car->model && car->model->magic == KERB_MODEL_MAGIC;
-}
-
 kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel) {
     if (!car_ok(car) || wheel < 0 || wheel >= KERB_WHEEL_COUNT) return kerb_v2(0.0, 0.0);
     const kerb_vec2 r = kerb_model_wheel_offset(car->model, wheel);
@@ -535,17 +537,21 @@ static uint64_t fnv(uint64_t h, const void *data, size_t n) {
 uint64_t kerb_car_checksum(const kerb_car *car) {
     uint64_t h = 14695981039346656037ull;
     if (!car) return h;
+    /* Field by field (no padding bytes): everything the next step reads. */
     h = fnv(h, &car->body, sizeof car->body);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        h = fnv(h, &car->wheels[i].spin, sizeof(double));
-        h = fnv(h, &car->wheels[i].rotation, sizeof(double));
-        h = fnv(h, &car->wheels[i].steer_angle, sizeof(double));
+        const kerb_wheel_state *w = &car->wheels[i];
+        const double fields[] = {w->spin, w->rotation, w->steer_angle, w->load, w->slip_ratio,
+                                 w->slip_angle, w->force_long, w->force_lat, w->drive_torque,
+                                 w->brake_torque, w->surface_grip, w->surface_rolling};
+        h = fnv(h, fields, sizeof fields);
+        h = fnv(h, &w->locked, sizeof w->locked);
     }
-    h = fnv(h, &car->engine_rpm, sizeof car->engine_rpm);
+    const double scalars[] = {car->engine_rpm, car->engine_torque, car->clutch_slip, car->shift_timer,
+                              car->steer_angle, car->acceleration_local.x, car->acceleration_local.y,
+                              car->time};
+    h = fnv(h, scalars, sizeof scalars);
     h = fnv(h, &car->gear, sizeof car->gear);
     h = fnv(h, &car->target_gear, sizeof car->target_gear);
-    h = fnv(h, &car->shift_timer, sizeof car->shift_timer);
-    h = fnv(h, &car->steer_angle, sizeof car->steer_angle);
-    h = fnv(h, &car->acceleration_local, sizeof car->acceleration_local);
     return h;
 }

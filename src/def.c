@@ -194,15 +194,7 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
                            &m.static_axle_load_rear);
     m.wheelbase = def->body.cg_to_front_axle + def->body.cg_to_rear_axle;
     const kerb_tyre_def *tyres[2] = {&def->front_tyre, &def->rear_tyre};
-    for (int a = 0; a < 2; ++a) {
-        if (tyres[a]->model == KERB_TYRE_PACEJKA) {
-            m.peak_slip_ratio[a] = kerb_tyre_pacejka_peak_slip(&tyres[a]->pacejka_longitudinal, 1.0);
-            m.peak_slip_angle[a] = kerb_tyre_pacejka_peak_slip(&tyres[a]->pacejka_lateral, 1.2);
-        } else {
-            m.peak_slip_ratio[a] = tyres[a]->peak_slip_ratio;
-            m.peak_slip_angle[a] = tyres[a]->peak_slip_angle;
-        }
-    }
+    for (int a = 0; a < 2; ++a) kerb_tyre_peaks(tyres[a], &m.peak_slip_ratio[a], &m.peak_slip_angle[a]);
     for (int a = 0; a < 2; ++a) m.tan_peak_slip_angle[a] = tan(m.peak_slip_angle[a]);
     switch (def->driveline.layout) {
     case KERB_DRIVE_FRONT: m.axle_drive_share[0] = 1.0; m.axle_drive_share[1] = 0.0; break;

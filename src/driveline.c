@@ -324,7 +324,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         f[k] = y[k] - inv_d[k] * v;
     }
 
-    /* The friction ellipse bounds each tyre's force (combined slip). */
+    /* The friction circle bounds each tyre's force (combined slip). */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const double mag = sqrt(f[2 * i] * f[2 * i] + f[2 * i + 1] * f[2 * i + 1]);
         if (mag > p[i].mu_n) {

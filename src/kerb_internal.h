@@ -50,6 +50,9 @@ double kerb_tyre_simple_shape(double x, double slide_ratio);
  * largest, searched over (0, x_max]. */
 double kerb_tyre_pacejka_peak_slip(const kerb_pacejka_coefficients *p, double x_max);
 
+/* Peak slip ratio and slip angle (rad) of a tyre's pure curves. */
+void kerb_tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle);
+
 /* Friction coefficient after load sensitivity, for a load (N). */
 double kerb_tyre_effective_friction(const kerb_tyre_def *tyre, double load, double scale);
 

@@ -71,8 +71,8 @@ kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ra
     if (!(load > 0.0)) return f;
     /* Normalised slips: 1 means "at this direction's peak". Their vector sum
      * is the combined slip; its magnitude picks the force on the curve and its
-     * direction shares that force out: a friction ellipse in which a locked or
-     * spinning wheel has little left for cornering. */
+     * direction shares that force out (an ellipse in slip, a circle in force)
+     * so that a locked or spinning wheel has little left for cornering. */
     const double sx = slip_ratio / peak_ratio;
     const double sy = tan_slip_angle / tan_peak_angle;
     const double s = sqrt(sx * sx + sy * sy);
@@ -91,7 +91,7 @@ kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_
                                         friction_scale, peak_ratio, tan(peak_angle));
 }
 
-static void tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {
+void kerb_tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {
     if (tyre->model == KERB_TYRE_PACEJKA) {
         *ratio = kerb_tyre_pacejka_peak_slip(&tyre->pacejka_longitudinal, 1.0);
         *angle = kerb_tyre_pacejka_peak_slip(&tyre->pacejka_lateral, 1.2);
@@ -104,7 +104,7 @@ static void tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) 
 kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle,
                                    double load, double friction_scale) {
     double pr, pa;
-    tyre_peaks(tyre, &pr, &pa);
+    kerb_tyre_peaks(tyre, &pr, &pa);
     return kerb_tyre_force_combined_peaks(tyre, slip_ratio, slip_angle, load, friction_scale, pr, pa);
 }
 

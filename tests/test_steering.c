@@ -46,7 +46,6 @@ static void seed_low_speed_formulas(void **state) {
 
 static void low_speed_circle_matches_kinematics(void **state) {
     (void)state;
-    /* Parallel steering so that the front axle's angle is exactly delta. */
     /* Full Ackermann: both front wheels roll about one centre on the rear
      * axle line, so the front axle's mid-point follows the seed's bicycle. */
     kerb_car_def d = kerb_corvette_c5_def();

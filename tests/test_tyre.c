@@ -62,8 +62,6 @@ static void simple_curve_shape(void **state) {
 static void pacejka_curve_shape(void **state) {
     (void)state;
     const kerb_tyre_def t = pacejka_tyre();
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
-    (void)m;
     kerb_car_def d = kerb_corvette_c5_def();
     d.rear_tyre = t;
     const kerb_car_model mp = kt_model(d);

@@ -171,14 +171,18 @@ typedef enum kerb_drive_layout {
 typedef enum kerb_differential_type {
     KERB_DIFF_OPEN = 0,         /**< equal torque; one spinning wheel limits both */
     KERB_DIFF_LOCKED = 1,       /**< both wheels turn together */
-    KERB_DIFF_LIMITED_SLIP = 2  /**< locks up to lsd_max_torque_nm of transfer */
+    KERB_DIFF_LIMITED_SLIP = 2  /**< locked until the torque it must move exceeds lsd_max_torque_nm */
 } kerb_differential_type;
 
 /** Driveline layout. */
 typedef struct kerb_driveline_def {
     kerb_drive_layout layout;
     kerb_differential_type differential;
-    /** Limited slip: largest torque moved from the faster to the slower wheel (N*m, >= 0). */
+    /** Limited slip: the axle turns as one while the torque the differential
+     *  moves between its wheels (half the difference of their drive torques)
+     *  stays within this; past it the wheels turn apart, the slower one
+     *  getting this much more than half the drive torque and the faster one
+     *  this much less (N*m, >= 0). */
     double lsd_max_torque_nm;
     /** All-wheel drive: share of torque sent to the front axle (0..1). */
     double awd_front_share;
@@ -378,7 +382,12 @@ typedef struct kerb_car_input {
     double steer;     /**< -1..1, positive turns left */
     double handbrake; /**< 0..1 */
     /** Requested gear (-1..gear_count) or KERB_GEAR_AUTOMATIC. A change starts
-     *  a shift that takes gearbox.shift_time. Out-of-range gears are clamped. */
+     *  a shift that takes gearbox.shift_time. Out-of-range gears are clamped.
+     *  A gear the road speed forbids (one that would over-rev the engine, or
+     *  turn it backwards: reverse while rolling forward) waits until the speed
+     *  allows it. The automatic drives the forward gears: from reverse or
+     *  neutral it engages first; a game with an automatic selects
+     *  KERB_GEAR_REVERSE itself (kerb_car_sequential_gear() for paddles). */
     int gear;
 } kerb_car_input;
 
@@ -444,9 +453,10 @@ KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model,
 
 /** Sets an initialised car rolling straight ahead at `speed` (m/s, may be
  *  negative for reversing): body velocity along its heading, no yaw, every
- *  wheel rolling without slip, in the gear the automatic would choose
- *  (reverse if speed < 0) and the engine at the matching speed. For starting
- *  a manoeuvre or a race at speed. */
+ *  wheel rolling without slip, in the forward gear the automatic would
+ *  choose (in reverse if speed < 0: keep requesting KERB_GEAR_REVERSE to stay
+ *  there) and the engine at the matching speed. For starting a manoeuvre or
+ *  a race at speed. */
 KERB_API kerb_result kerb_car_set_rolling(kerb_car *car, double speed);
 
 /** Advances the car by dt (0 < dt <= KERB_MAX_DT) on kerb's own integrator,
@@ -504,8 +514,8 @@ KERB_API kerb_vec2 kerb_car_local_velocity(const kerb_car *car);
 /** Side-slip angle beta = atan2(v_y, v_x) in car axes (rad), 0 at rest (seed 2.5). */
 KERB_API double kerb_car_sideslip(const kerb_car *car);
 
-/** 64-bit FNV-1a hash of the car's whole dynamic state, for checking that two
- *  runs are bit-identical. */
+/** 64-bit FNV-1a hash of the car's dynamic state (every field the next step
+ *  reads, and the telemetry), for checking that two runs are bit-identical. */
 KERB_API uint64_t kerb_car_checksum(const kerb_car *car);
 
 /* ------------------------------------------------------------------------ */
@@ -583,8 +593,10 @@ KERB_API double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_rati
 KERB_API double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load,
                                     double friction_scale);
 
-/** Combined slip: the friction ellipse. Returns both forces for a slip ratio
- *  and slip angle together (a locked or spinning wheel loses lateral grip). */
+/** Combined slip. Both slips are normalised by their peaks and added as a
+ *  vector; its length picks the force on the curve and its direction shares
+ *  it out (an ellipse in slip, a friction circle in force): a locked or
+ *  spinning wheel loses lateral grip. Returns both forces (N). */
 KERB_API kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio,
                                             double slip_angle, double load,
                                             double friction_scale);

@@ -37,16 +37,19 @@ static void car_loads_shift_under_acceleration_and_conserve(void **state) {
     const double w = m.def.body.mass * m.def.body.gravity;
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     kt_run(&c, &in, 120.0, 3.0);
+    /* A step's loads come from the (filtered) acceleration it starts with. */
+    const double accel = c.acceleration_local.x;
+    assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
     double sum = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) sum += c.wheels[i].load;
     assert_near(sum, w, 1e-6 * w);
     /* Accelerating: the rear carries more than its static share, by m a h / L. */
     const double rear = c.wheels[2].load + c.wheels[3].load;
     const double expected = m.static_axle_load_rear +
-                            kerb_load_longitudinal_transfer(m.def.body.mass, c.acceleration_local.x,
+                            kerb_load_longitudinal_transfer(m.def.body.mass, accel,
                                                             m.def.body.cg_height, m.wheelbase);
     assert_true(rear > m.static_axle_load_rear + 500.0);
-    assert_near(rear, expected, 1.0);
+    assert_near(rear, expected, 1e-6 * w);
 }
 
 static void cornering_loads_outside_wheels(void **state) {

@@ -235,7 +235,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         p[i].held = held[i];
     }
     /* The spins the tyres act on: held wheels drop out. */
-    build_dofs(in, par->axle_locked, held, par->engine_inertia, &dofs);
+    if (held[0] || held[1] || held[2] || held[3]) build_dofs(in, par->axle_locked, held, par->engine_inertia, &dofs);
 
     /* 3. The tyres, all four together. Unknowns: each wheel's force along
      *    (2i) and across (2i+1) itself. Each force is its tyre's stiffness
@@ -363,17 +363,20 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
                           ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
                           : 0.0;
     }
+    /* The body's response to all the forces: translation and yaw. */
+    double body_response[3];
+    for (int a = 0; a < 3; ++a) {
+        double v = 0.0;
+        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
+        body_response[a] = w[a] * v;
+    }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         out[i].force_long = f[2 * i];
         out[i].force_lat = f[2 * i + 1];
         /* Slip ratio after the step, for telemetry and the assists: the
          * wheel's new spin against the patch's velocity after all forces. */
-        double body = 0.0;
-        for (int a = 0; a < 3; ++a) {
-            double v = 0.0;
-            for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
-            body += u[a][2 * i] * w[a] * v;
-        }
+        const double body = u[0][2 * i] * body_response[0] + u[1][2 * i] * body_response[1] +
+                            u[2][2 * i] * body_response[2];
         const double v_long_after = in[i].v_long + body;
         out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after) / p[i].vden;
         out[i].slip_angle = in[i].telemetry ? atan(p[i].tan_alpha0) : 0.0;

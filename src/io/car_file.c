@@ -525,10 +525,6 @@ kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *na
 
 kerb_io_result kerb_io_car_load(const char *path, kerb_car_def *def, kerb_io_published *published,
                                 kerb_io_error *error) {
-    if (!path) {
-        if (error) kerb_io_fail(error, "(null)", 0, "", "null path");
-        return KERB_IO_ERROR_ARGUMENT;
-    }
     char *text = NULL;
     size_t length = 0;
     kerb_io_result res = kerb_io_read_file(path, &text, &length, error);

@@ -193,10 +193,6 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
 
 kerb_io_result kerb_input_script_load(const char *path, kerb_input_script *script,
                                       kerb_io_error *error) {
-    if (!path) {
-        if (error) kerb_io_fail(error, "(null)", 0, "", "null path");
-        return KERB_IO_ERROR_ARGUMENT;
-    }
     char *text = NULL;
     size_t length = 0;
     kerb_io_result res = kerb_io_read_file(path, &text, &length, error);

@@ -55,6 +55,10 @@ kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, co
 
 kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
                                  kerb_io_error *error) {
+    if (!path) {
+        kerb_io_fail(error, "(null)", 0, "", "null path");
+        return KERB_IO_ERROR_ARGUMENT;
+    }
     FILE *f = fopen(path, "rb");
     if (!f) {
         kerb_io_fail(error, path, 0, "", "cannot open: %s", strerror(errno));

@@ -13,7 +13,7 @@ kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, co
                             const char *fmt, ...);
 
 /* Reads a whole file into a malloc'd buffer (NUL-terminated; *length
- * excludes the NUL). Fills *error on failure. */
+ * excludes the NUL). Fills *error on failure, a NULL path included. */
 kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
                                  kerb_io_error *error);
 

@@ -321,10 +321,6 @@ kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *
 }
 
 kerb_io_result kerb_io_track_load(const char *path, kerb_track *track, kerb_io_error *error) {
-    if (!path) {
-        if (error) kerb_io_fail(error, "(null)", 0, "", "null path");
-        return KERB_IO_ERROR_ARGUMENT;
-    }
     char *text = NULL;
     size_t length = 0;
     kerb_io_result res = kerb_io_read_file(path, &text, &length, error);

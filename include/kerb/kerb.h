@@ -70,9 +70,9 @@ KERB_API const char *kerb_result_string(kerb_result result);
 /** What validation found wrong: the field's name (as in the def struct,
  *  e.g. "engine.torque_curve_nm[3]") and why. */
 typedef struct kerb_error {
-    kerb_result result;
-    char field[64];
-    char message[160];
+    kerb_result result; /**< the same code the function returned */
+    char field[64];     /**< e.g. "body.mass"; empty when no field is at fault */
+    char message[160];  /**< why, in English */
 } kerb_error;
 
 /** Largest accepted time step for one kerb_car_step() call (s). Larger steps
@@ -89,7 +89,7 @@ typedef struct kerb_error {
 
 /** A 2D vector (m, m/s or N depending on use). */
 typedef struct kerb_vec2 {
-    double x, y;
+    double x, y; /**< components along the frame's axes */
 } kerb_vec2;
 
 /** Standard gravity used by the presets (m/s^2). */
@@ -176,8 +176,8 @@ typedef enum kerb_differential_type {
 
 /** Driveline layout. */
 typedef struct kerb_driveline_def {
-    kerb_drive_layout layout;
-    kerb_differential_type differential;
+    kerb_drive_layout layout;             /**< which axles the engine drives */
+    kerb_differential_type differential;  /**< on each driven axle */
     /** Limited slip: the axle turns as one while the torque the differential
      *  moves between its wheels (half the difference of their drive torques)
      *  stays within this; past it the wheels turn apart, the slower one
@@ -200,12 +200,14 @@ typedef enum kerb_tyre_model {
 /** Pacejka coefficients for one direction (dimensionless; B per unit slip
  *  ratio or per radian of slip angle). D is friction * load. */
 typedef struct kerb_pacejka_coefficients {
-    double b, c, e;
+    double b; /**< stiffness factor (per unit slip ratio, or per radian) */
+    double c; /**< shape factor (0 < C < 2) */
+    double e; /**< curvature factor (<= 1) */
 } kerb_pacejka_coefficients;
 
 /** One axle's tyres (seed 2.2, 2.5). */
 typedef struct kerb_tyre_def {
-    kerb_tyre_model model;
+    kerb_tyre_model model; /**< which curve gives force from slip */
     /** Peak friction coefficient on the reference surface (> 0). */
     double friction;
     /** Simple curve: slip ratio of peak traction (> 0, about 0.06). */
@@ -308,15 +310,16 @@ typedef struct kerb_assists_def {
 
 /** Everything that defines a car. Start from kerb_default_car_def(). */
 typedef struct kerb_car_def {
-    kerb_body_def body;
-    kerb_resistance_def resistance;
-    kerb_engine_def engine;
-    kerb_gearbox_def gearbox;
-    kerb_driveline_def driveline;
-    kerb_tyre_def front_tyre, rear_tyre;
-    kerb_brakes_def brakes;
-    kerb_steering_def steering;
-    kerb_assists_def assists;
+    kerb_body_def body;             /**< mass, geometry, load transfer */
+    kerb_resistance_def resistance; /**< drag and rolling resistance */
+    kerb_engine_def engine;         /**< torque curve, idle, limiter */
+    kerb_gearbox_def gearbox;       /**< ratios, shifting, automatic */
+    kerb_driveline_def driveline;   /**< driven axles and differentials */
+    kerb_tyre_def front_tyre;       /**< both front wheels */
+    kerb_tyre_def rear_tyre;        /**< both rear wheels */
+    kerb_brakes_def brakes;         /**< pedal and handbrake */
+    kerb_steering_def steering;     /**< lock, rate, Ackermann */
+    kerb_assists_def assists;       /**< ABS, traction control, stability, grip */
     /** Longest internal step (s, KERB_MIN_SUBSTEP..KERB_MAX_DT):
      *  kerb_car_step() splits a longer dt into equal sub-steps no longer than
      *  this. The tyres are solved implicitly, so this is a matter of accuracy,
@@ -342,7 +345,7 @@ KERB_API kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *
 
 /** Immutable after kerb_car_model_init(). Treat the fields as read-only. */
 typedef struct kerb_car_model {
-    kerb_car_def def;
+    kerb_car_def def; /**< the validated def, copied */
     /** 0.5 * Cd * A * rho (kg/m). */
     double drag_constant;
     /** Static load on the front and rear axle (N). */
@@ -431,9 +434,9 @@ typedef struct kerb_wheel_state {
 
 /** One car. Caller-owned; initialise with kerb_car_init(). */
 struct kerb_car {
-    const kerb_car_model *model;
-    kerb_body_state body;
-    kerb_wheel_state wheels[KERB_WHEEL_COUNT];
+    const kerb_car_model *model;                /**< shared, must outlive the car */
+    kerb_body_state body;                       /**< pose and velocities */
+    kerb_wheel_state wheels[KERB_WHEEL_COUNT];  /**< per wheel, with telemetry */
     double engine_rpm;      /**< engine speed (rpm) */
     double engine_torque;   /**< net engine torque last step (N*m) */
     double clutch_slip;     /**< 1 = clutch fully slipping, 0 = locked */

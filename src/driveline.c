@@ -140,10 +140,23 @@ typedef struct spin_dofs {
     int count;
     int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel, -1 if held */
     double inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
+    double wheels_inertia[KERB_WHEEL_COUNT]; /* the wheels' own, without the engine */
     double beta;
 } spin_dofs;
 
 static void dofs_finish(spin_dofs *d, double engine_inertia) {
+    /* The engine turning with a single spin (a locked axle, the only one
+     * driven) is simply more inertia on it. */
+    int driven = 0, last = -1;
+    for (int k = 0; k < d->count; ++k)
+        if (d->weight[k] > 0.0) {
+            ++driven;
+            last = k;
+        }
+    if (driven == 1) {
+        d->inertia[last] += engine_inertia * d->weight[last] * d->weight[last];
+        engine_inertia = 0.0;
+    }
     double cg = 0.0;
     for (int k = 0; k < d->count; ++k) {
         d->g[k] = d->weight[k] / d->inertia[k];
@@ -166,7 +179,7 @@ static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int
         const int i0 = 2 * a, i1 = 2 * a + 1;
         if (locked_axle[a] && !held[i0] && !held[i1]) {
             d->of_wheel[i0] = d->of_wheel[i1] = d->count;
-            d->inertia[d->count] = in[i0].inertia + in[i1].inertia;
+            d->inertia[d->count] = d->wheels_inertia[d->count] = in[i0].inertia + in[i1].inertia;
             d->weight[d->count] = in[i0].drive_weight + in[i1].drive_weight;
             ++d->count;
             continue;
@@ -177,7 +190,7 @@ static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int
                 continue;
             }
             d->of_wheel[i] = d->count;
-            d->inertia[d->count] = in[i].inertia;
+            d->inertia[d->count] = d->wheels_inertia[d->count] = in[i].inertia;
             d->weight[d->count] = in[i].drive_weight;
             ++d->count;
         }
@@ -201,7 +214,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int k = dofs.of_wheel[i];
         torque[k] += in[i].drive_torque;
-        dof_spin[k] += in[i].spin * in[i].inertia / dofs.inertia[k]; /* inertia-weighted mean */
+        dof_spin[k] += in[i].spin * in[i].inertia / dofs.wheels_inertia[k]; /* inertia-weighted mean */
     }
     dofs_apply_inverse(&dofs, torque, accel);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];

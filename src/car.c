@@ -310,8 +310,12 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
             const double weaker = kerb_min(grip[0], grip[1]);
             double axle_grip = 2.0 * weaker;
             if (d->driveline.differential == KERB_DIFF_LOCKED) axle_grip = grip[0] + grip[1];
-            else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP)
-                axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + d->driveline.lsd_max_torque_nm));
+            else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
+                const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
+                                              d->driveline.lsd_preload_nm +
+                                                  d->driveline.lsd_locking * fabs(eng.axle_torque) * share);
+                axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + limit));
+            }
             cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
                                                           fabs(eng.axle_torque) * share, axle_grip));
         }
@@ -399,8 +403,12 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
         int slipping = 0;
         for (int axle = 0; axle < 2; ++axle) {
-            if (!par.axle_locked[axle] || fabs(transfer[axle]) <= d->driveline.lsd_max_torque_nm) continue;
-            const double moved = kerb_sign(transfer[axle]) * d->driveline.lsd_max_torque_nm;
+            if (!par.axle_locked[axle]) continue;
+            const double axle_torque = fabs(eng.axle_torque) * m->axle_drive_share[axle];
+            const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
+                                          d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
+            if (fabs(transfer[axle]) <= limit) continue;
+            const double moved = kerb_sign(transfer[axle]) * limit;
             wi[2 * axle].drive_torque += moved;
             wi[2 * axle + 1].drive_torque -= moved;
             par.axle_locked[axle] = 0;

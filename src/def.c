@@ -138,6 +138,8 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
               dl->differential == KERB_DIFF_LIMITED_SLIP,
           "driveline.differential", "must be KERB_DIFF_OPEN, _LOCKED or _LIMITED_SLIP");
     NON_NEGATIVE(dl->lsd_max_torque_nm, "driveline.lsd_max_torque_nm");
+    NON_NEGATIVE(dl->lsd_preload_nm, "driveline.lsd_preload_nm");
+    UNIT(dl->lsd_locking, "driveline.lsd_locking");
     UNIT(dl->awd_front_share, "driveline.awd_front_share");
 
     kerb_result res = validate_tyre(&def->front_tyre, "front_tyre", error);

@@ -62,7 +62,10 @@ kerb_car_def kerb_corvette_c5_def(void) {
 
     d.driveline.layout = KERB_DRIVE_REAR;
     d.driveline.differential = KERB_DIFF_LIMITED_SLIP;
+    /* Clutch-type limited-slip differential: light preload, locks under power. */
     d.driveline.lsd_max_torque_nm = 400.0;
+    d.driveline.lsd_preload_nm = 60.0;
+    d.driveline.lsd_locking = 0.4;
     d.driveline.awd_front_share = 0.4;
 
     /* P245/45ZR17 front (r 0.326 m), P275/40ZR18 rear (r 0.339 m). */

@@ -40,6 +40,7 @@ static void assert_def_equal(const kerb_car_def *a, const kerb_car_def *b) {
     SAME(gearbox.shift_time); SAME(gearbox.upshift_rpm); SAME(gearbox.downshift_rpm);
     SAME(gearbox.auto_hysteresis_rpm);
     SAME(driveline.layout); SAME(driveline.differential); SAME(driveline.lsd_max_torque_nm);
+    SAME(driveline.lsd_preload_nm); SAME(driveline.lsd_locking);
     SAME(driveline.awd_front_share);
     assert_tyre_equal(&a->front_tyre, &b->front_tyre);
     assert_tyre_equal(&a->rear_tyre, &b->rear_tyre);

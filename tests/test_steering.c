@@ -44,15 +44,12 @@ static void seed_low_speed_formulas(void **state) {
     assert_near(kerb_cornering_yaw_rate(5.0, 2.5, 0.1), 5.0 * sin(0.1) / 2.5, 1e-12);
 }
 
-static void low_speed_circle_matches_kinematics(void **state) {
-    (void)state;
+/* Drives a def at 2 m/s on half lock and checks the seed's low-speed
+ * kinematics: the front axle on R = L / sin(delta), omega = v / R. */
+static void check_kinematic_circle(kerb_car_def d, const char *what) {
     /* Full Ackermann: both front wheels roll about one centre on the rear
      * axle line, so the front axle's mid-point follows the seed's bicycle. */
-    kerb_car_def d = kerb_corvette_c5_def();
     d.steering.ackermann = 1.0;
-    /* The kinematic circle assumes free wheels: a locked or limited-slip
-     * axle scrubs its tyres in a tight turn and pushes the car wide. */
-    d.driveline.differential = KERB_DIFF_OPEN;
     const kerb_car_model m = kt_model(d);
     kerb_car c = kt_car(&m);
     const double steer = 0.5;
@@ -72,11 +69,45 @@ static void low_speed_circle_matches_kinematics(void **state) {
     const double speed = kerb_car_speed(&c);
     assert_near(speed, 2.0, 0.2);
     const double R = circle_radius(pts[0], pts[1], pts[2]);
-    print_message("low-speed circle: R = %.3f m, L/sin(delta) = %.3f m\n", R, kerb_cornering_radius(m.wheelbase, delta));
+    print_message("low-speed circle, %s: R = %.3f m, L/sin(delta) = %.3f m\n", what, R,
+                  kerb_cornering_radius(m.wheelbase, delta));
     assert_rel(R, kerb_cornering_radius(m.wheelbase, delta), 0.02);
     /* Yaw rate omega = v / R at the CG's speed (seed 2.4). */
     const double r_cg = sqrt(pow(m.wheelbase / tan(delta), 2) + pow(d.body.cg_to_rear_axle, 2));
     assert_rel(c.body.yaw_rate, speed / r_cg, 0.03);
+}
+
+static void low_speed_circle_matches_kinematics(void **state) {
+    (void)state;
+    kerb_car_def d = kerb_corvette_c5_def();
+    d.driveline.differential = KERB_DIFF_OPEN;
+    check_kinematic_circle(d, "open differential");
+    /* The C5's clutch-type limited-slip unit holds little more than its
+     * preload at parking throttle, so it manoeuvres almost as freely. */
+    check_kinematic_circle(kerb_corvette_c5_def(), "limited slip");
+}
+
+static void locked_axle_scrubs_wide(void **state) {
+    (void)state;
+    /* A locked axle cannot let its wheels turn at different speeds: in a
+     * tight turn its tyres scrub and push the car onto a wider circle. */
+    kerb_car_def d = kerb_corvette_c5_def();
+    d.driveline.differential = KERB_DIFF_LOCKED;
+    const kerb_car_model m = kt_model(d);
+    kerb_car c = kt_car(&m);
+    kerb_vec2 pts[3] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    for (int i = 0; i < 60 * 40; ++i) {
+        kerb_car_input in = kt_input(0.0, 0.0, 0.5);
+        const double v = kerb_car_speed(&c);
+        in.throttle = v < 2.0 ? kerb_clamp_test(0.5 * (2.0 - v) + 0.05, 0.0, 0.3) : 0.0;
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+        if (i == 60 * 30) pts[0] = front_axle_centre(&c);
+        if (i == 60 * 33) pts[1] = front_axle_centre(&c);
+        if (i == 60 * 36) pts[2] = front_axle_centre(&c);
+    }
+    const double R = circle_radius(pts[0], pts[1], pts[2]);
+    print_message("low-speed circle, locked axle: R = %.3f m\n", R);
+    assert_true(R > 1.03 * kerb_cornering_radius(m.wheelbase, 0.5 * d.steering.max_angle));
 }
 
 static void mirrored_turns_give_mirrored_paths(void **state) {
@@ -356,6 +387,7 @@ int main(void) {
         cmocka_unit_test(ackermann_points_wheels_at_one_centre),
         cmocka_unit_test(seed_low_speed_formulas),
         cmocka_unit_test(low_speed_circle_matches_kinematics),
+        cmocka_unit_test(locked_axle_scrubs_wide),
         cmocka_unit_test(mirrored_turns_give_mirrored_paths),
         cmocka_unit_test(skidpad_levels_off_near_mu_g),
         cmocka_unit_test(balance_follows_tyres_and_weight),

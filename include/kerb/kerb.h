@@ -184,6 +184,14 @@ typedef struct kerb_driveline_def {
      *  getting this much more than half the drive torque and the faster one
      *  this much less (N*m, >= 0). */
     double lsd_max_torque_nm;
+    /** Limited slip, as a clutch-type differential: it holds
+     *  lsd_preload_nm + lsd_locking * (the axle's drive torque), never more
+     *  than lsd_max_torque_nm. So it is nearly open when coasting or
+     *  manoeuvring and locks up under power. Preload (N*m, >= 0). */
+    double lsd_preload_nm;
+    /** Limited slip: locking torque per N*m of the axle's drive torque
+     *  (0..1; 0 = locking by the preload alone). */
+    double lsd_locking;
     /** All-wheel drive: share of torque sent to the front axle (0..1). */
     double awd_front_share;
 } kerb_driveline_def;

@@ -26,6 +26,8 @@
  *     Every key is required, except:
  *       - [assists]: optional; abs, traction_control, stability default to
  *         0, grip_multiplier to 1;
+ *       - driveline.lsd_preload_nm and lsd_locking: optional, taking
+ *         kerb_default_car_def()'s values;
  *       - keys that only matter for an option not chosen: the pacejka_* keys
  *         unless model = pacejka, peak_slip_ratio / peak_slip_angle /
  *         slide_friction_ratio unless model = simple, lsd_max_torque_nm

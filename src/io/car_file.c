@@ -102,6 +102,8 @@ static const car_field fields[] = {
     {"driveline", "differential", F_DIFF, OFF(driveline.differential), NEED_ALWAYS,
      "driveline.differential", NULL, NULL},
     D("driveline", "lsd_max_torque_nm", driveline.lsd_max_torque_nm, NEED_IF_LSD),
+    D("driveline", "lsd_preload_nm", driveline.lsd_preload_nm, NEED_OPTIONAL),
+    D("driveline", "lsd_locking", driveline.lsd_locking, NEED_OPTIONAL),
     D("driveline", "awd_front_share", driveline.awd_front_share, NEED_IF_AWD),
 
     TYRE("front_tyre", front_tyre),

@@ -40,11 +40,10 @@
  *     largest count over the cars in the world) unless the def overrides it.
  *   - Integration. Box2D 2.4 integrates v += h*F/m, then x += h*v
  *     (semi-implicit Euler), like kerb. The adapter sets linear and angular
- *     damping to zero and applies the resultant force at the centre of mass
- *     plus the resultant torque, which is the same as applying each wheel's
- *     force at its contact patch (kerb_car_forces) but exact in double
- *     before the one rounding to float. Box2D stores state in float: expect
- *     differences from kerb_car_step() of the order of 1e-6 relative.
+ *     damping to zero and applies each wheel's force at its contact patch
+ *     (kerb_car_forces), the resistance at the centre of mass and the
+ *     assists' yaw torque. Box2D stores state in float: expect differences
+ *     from kerb_car_step() of the order of 1e-6 relative.
  *   - Speed cap. Box2D limits a body's travel to b2_maxTranslation = 2 m per
  *     Box2D step and its rotation to pi/2 per step; faster motion is
  *     silently clipped. So the top speed a Box2D step can carry is

@@ -513,11 +513,12 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
                 continue;
             }
             c->forces = f;
-            // The resultant at the centre of mass plus the resultant torque is
-            // exactly the four wheel forces at their patches plus resistance
-            // and assist torque, summed in double before rounding to float.
-            c->body->ApplyForceToCenter(to_b2(f.total_force), true);
-            c->body->ApplyTorque(static_cast<float>(f.total_torque), true);
+            // Each tyre's force at its contact patch (waking the body), the
+            // resistance at the centre of mass, the assists' yaw torque.
+            for (int w = 0; w < KERB_WHEEL_COUNT; ++w)
+                c->body->ApplyForce(to_b2(f.wheel_force[w]), to_b2(f.wheel_point[w]), true);
+            c->body->ApplyForceToCenter(to_b2(f.resistance_force), true);
+            c->body->ApplyTorque(static_cast<float>(f.yaw_torque), true);
         }
         world->world.Step(static_cast<float>(h), world->def.velocity_iterations,
                           world->def.position_iterations);

@@ -398,24 +398,43 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     par.engine_inertia = eng.reflected_inertia;
     for (int axle = 0; axle < 2; ++axle)
         par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
-    double transfer[2];
-    kerb_wheels_solve(wi, &par, wo, transfer);
+    double transfer[2], lsd_limit[2] = {0.0, 0.0};
+    int lsd_slipping = 0;
     if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
-        int slipping = 0;
         for (int axle = 0; axle < 2; ++axle) {
             if (!par.axle_locked[axle]) continue;
             const double axle_torque = fabs(eng.axle_torque) * m->axle_drive_share[axle];
-            const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
-                                          d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
-            if (fabs(transfer[axle]) <= limit) continue;
-            const double moved = kerb_sign(transfer[axle]) * limit;
-            wi[2 * axle].drive_torque += moved;
-            wi[2 * axle + 1].drive_torque -= moved;
-            par.axle_locked[axle] = 0;
-            slipping = 1;
+            lsd_limit[axle] = kerb_min(d->driveline.lsd_max_torque_nm,
+                                       d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
+            /* Bringing two wheels that turn apart back together within the
+             * step takes torque too: if that alone is past the limit, the
+             * axle stays apart this step, the limit's torque moved to the
+             * slower wheel. */
+            const double i0 = wi[2 * axle].inertia, i1 = wi[2 * axle + 1].inertia;
+            const double gap = wi[2 * axle + 1].spin - wi[2 * axle].spin;
+            if (i0 * i1 / (i0 + i1) * fabs(gap) / h > lsd_limit[axle]) {
+                const double moved = kerb_sign(gap) * lsd_limit[axle];
+                wi[2 * axle].drive_torque += moved;
+                wi[2 * axle + 1].drive_torque -= moved;
+                par.axle_locked[axle] = 0;
+            }
         }
-        if (slipping) kerb_wheels_solve(wi, &par, wo, transfer);
     }
+    kerb_wheels_solve(wi, &par, wo, transfer);
+    for (int axle = 0; axle < 2; ++axle) {
+        /* Held together, the axle's differential may not move more than its
+         * limit: past it the wheels turn apart, the limit moved to the side
+         * that grips. */
+        if (d->driveline.differential != KERB_DIFF_LIMITED_SLIP || !par.axle_locked[axle] ||
+            fabs(transfer[axle]) <= lsd_limit[axle])
+            continue;
+        const double moved = kerb_sign(transfer[axle]) * lsd_limit[axle];
+        wi[2 * axle].drive_torque += moved;
+        wi[2 * axle + 1].drive_torque -= moved;
+        par.axle_locked[axle] = 0;
+        lsd_slipping = 1;
+    }
+    if (lsd_slipping) kerb_wheels_solve(wi, &par, wo, transfer);
 
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         kerb_wheel_state *w = &car->wheels[i];

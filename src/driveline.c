@@ -50,8 +50,10 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
  * has now, and what its brake does. */
 typedef struct wheel_prep {
     double spin;       /* after drive torque and brakes (rad/s) */
-    double reserve;    /* brake torque left over on a held wheel (N*m) */
-    int held;          /* held still by its brake */
+    int held;          /* held still by its brake (alone, or with its locked axle) */
+    double hold_torque;   /* signed torque that stops its spin within the step (N*m) */
+    double brake;         /* brake torque on it, or on its locked axle (N*m) */
+    double brake_inertia; /* the inertia the brake acts on (kg*m^2) */
     double vden;       /* |v_long| floored (m/s) */
     double tan_alpha0; /* tangent of the slip angle now */
     double stiff_long, stiff_lat; /* secant stiffness (N per m/s of slip) */
@@ -77,19 +79,35 @@ static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
 }
 
 /* Brakes are friction: they slow a spin toward zero but never past it. If
- * they can stop it this step, it is held and the brake keeps `reserve` of its
- * torque to resist the tyres. */
+ * they can stop it this step, it is held; *hold_torque is the (signed) torque
+ * that stopping it takes, so the tyre's torque can be weighed against what
+ * is left of the brake. */
 static double brake_spin(double spin, double brake_torque, double inertia, double h, int *held,
-                         double *reserve) {
+                         double *hold_torque) {
     const double brake_dw = h * brake_torque / inertia;
     *held = 0;
-    *reserve = 0.0;
+    *hold_torque = spin * inertia / h;
     if (brake_torque > 0.0 && fabs(spin) <= brake_dw) {
-        *reserve = brake_torque - fabs(spin) * inertia / h;
         *held = 1;
         return 0.0;
     }
     return spin - kerb_sign(spin) * brake_dw;
+}
+
+/* A held spin after the tyres: it stays held while the brake covers the
+ * torque that stopping it takes plus the tyres' torque on it; past that it
+ * turns with what is left over, but never faster than rolling on the road
+ * (road_spin), which a brake could not make it do. */
+static double release_spin(double hold_torque, double tyre_torque, double brake, double inertia,
+                           double road_spin, double h, int *held) {
+    const double net = hold_torque + tyre_torque;
+    if (fabs(net) <= brake) {
+        *held = 1;
+        return 0.0;
+    }
+    *held = 0;
+    const double spin = h * (net - kerb_sign(net) * brake) / inertia;
+    return net > 0.0 ? kerb_min(spin, kerb_max(road_spin, 0.0)) : kerb_max(spin, kerb_min(road_spin, 0.0));
 }
 
 #define N_FORCES (2 * KERB_WHEEL_COUNT)
@@ -222,7 +240,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     /* 2. Brakes, on each free wheel or on a locked axle as a whole. Each
      *    acts on the inertia its spin has with the engine attached:
      *    1 / (M^-1)_kk. */
-    int held[KERB_WHEEL_COUNT];
+    int held[KERB_WHEEL_COUNT], axle_held[2] = {0, 0};
     double braked_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < dofs.count; ++k)
         braked_inertia[k] = 1.0 / (1.0 / dofs.inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
@@ -230,17 +248,24 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         const int i0 = 2 * a, i1 = 2 * a + 1;
         if (dofs.of_wheel[i0] == dofs.of_wheel[i1]) {
             const double brake = in[i0].brake_torque + in[i1].brake_torque;
-            double reserve;
-            const double s_axle = brake_spin(spin[i0], brake, braked_inertia[dofs.of_wheel[i0]], h, &held[i0], &reserve);
+            const double inertia = braked_inertia[dofs.of_wheel[i0]];
+            double hold;
+            const double s_axle = brake_spin(spin[i0], brake, inertia, h, &held[i0], &hold);
             held[i1] = held[i0];
+            axle_held[a] = held[i0];
             spin[i0] = spin[i1] = s_axle;
-            /* The reserve shared as the brake torques are. */
-            p[i0].reserve = brake > 0.0 ? reserve * in[i0].brake_torque / brake : 0.0;
-            p[i1].reserve = brake > 0.0 ? reserve * in[i1].brake_torque / brake : 0.0;
+            /* A held locked axle is weighed as one (see step 4). */
+            for (int i = i0; i <= i1; ++i) {
+                p[i].hold_torque = hold;
+                p[i].brake = brake;
+                p[i].brake_inertia = inertia;
+            }
         } else {
-            for (int i = i0; i <= i1; ++i)
-                spin[i] = brake_spin(spin[i], in[i].brake_torque, braked_inertia[dofs.of_wheel[i]], h,
-                                     &held[i], &p[i].reserve);
+            for (int i = i0; i <= i1; ++i) {
+                p[i].brake = in[i].brake_torque;
+                p[i].brake_inertia = braked_inertia[dofs.of_wheel[i]];
+                spin[i] = brake_spin(spin[i], p[i].brake, p[i].brake_inertia, h, &held[i], &p[i].hold_torque);
+            }
         }
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -347,26 +372,46 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         }
     }
 
+    /* The body's response to all the forces: translation and yaw; and so
+     * each patch's velocity along its wheel after the step. */
+    double body_response[3], v_long_after[KERB_WHEEL_COUNT];
+    for (int a = 0; a < 3; ++a) {
+        double v = 0.0;
+        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
+        body_response[a] = w[a] * v;
+    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        v_long_after[i] = in[i].v_long + u[0][2 * i] * body_response[0] + u[1][2 * i] * body_response[1] +
+                          u[2][2 * i] * body_response[2];
+
     /* 4. The tyres' reaction torque -F*R on the spins (seed 2.3), through the
-     *    same coupled inertia. A held wheel stays held while its brake's
-     *    reserve covers it. */
+     *    same coupled inertia. A held wheel, or a held locked axle as one,
+     *    stays held while its brake covers it. */
     double q[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, dw[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
         if (dofs.of_wheel[i] >= 0) q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
     dofs_apply_inverse(&dofs, q, dw);
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        const int k = dofs.of_wheel[i];
-        if (k >= 0) {
-            out[i].spin = p[i].spin - h * dw[k];
-            out[i].held = 0;
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        if (axle_held[a]) {
+            const double tyre = -(f[2 * i0] * in[i0].tyre->radius + f[2 * i1] * in[i1].tyre->radius);
+            const double road = 0.5 * (v_long_after[i0] / in[i0].tyre->radius + v_long_after[i1] / in[i1].tyre->radius);
+            int held_now;
+            const double spin_now = release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inertia, road, h, &held_now);
+            out[i0].spin = out[i1].spin = spin_now;
+            out[i0].held = out[i1].held = held_now;
             continue;
         }
-        const double tyre_torque = -f[2 * i] * in[i].tyre->radius;
-        out[i].spin = 0.0;
-        out[i].held = 1;
-        if (fabs(tyre_torque) > p[i].reserve) {
-            out[i].spin = h * (tyre_torque - kerb_sign(tyre_torque) * p[i].reserve) / in[i].inertia;
-            out[i].held = 0;
+        for (int i = i0; i <= i1; ++i) {
+            const int k = dofs.of_wheel[i];
+            if (k >= 0) {
+                out[i].spin = p[i].spin - h * dw[k];
+                out[i].held = 0;
+                continue;
+            }
+            const double R = in[i].tyre->radius;
+            out[i].spin = release_spin(p[i].hold_torque, -f[2 * i] * R, p[i].brake, p[i].brake_inertia,
+                                       v_long_after[i] / R, h, &out[i].held);
         }
     }
     for (int a = 0; a < 2; ++a) {
@@ -376,22 +421,12 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
                           ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
                           : 0.0;
     }
-    /* The body's response to all the forces: translation and yaw. */
-    double body_response[3];
-    for (int a = 0; a < 3; ++a) {
-        double v = 0.0;
-        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
-        body_response[a] = w[a] * v;
-    }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         out[i].force_long = f[2 * i];
         out[i].force_lat = f[2 * i + 1];
         /* Slip ratio after the step, for telemetry and the assists: the
          * wheel's new spin against the patch's velocity after all forces. */
-        const double body = u[0][2 * i] * body_response[0] + u[1][2 * i] * body_response[1] +
-                            u[2][2 * i] * body_response[2];
-        const double v_long_after = in[i].v_long + body;
-        out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after) / p[i].vden;
+        out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after[i]) / p[i].vden;
         out[i].slip_angle = in[i].telemetry ? atan(p[i].tan_alpha0) : 0.0;
     }
 }

@@ -85,6 +85,36 @@ static void braking_from_30_stops_and_stays(void **state) {
     assert_true(x_stop < 30.0 * 30.0 / (2.0 * 0.6 * 9.81));
 }
 
+static void braked_wheels_never_outrun_the_road(void **state) {
+    (void)state;
+    /* Light to full braking down to a stop, in neutral and in gear: a brake
+     * may hold a wheel or let it turn, but never spin it faster than the
+     * road, and the car never gains speed. */
+    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const double pedals[] = {0.05, 0.15, 0.4, 1.0};
+    const int gears[] = {KERB_GEAR_NEUTRAL, 2};
+    for (size_t b = 0; b < sizeof pedals / sizeof pedals[0]; ++b)
+        for (size_t g = 0; g < 2; ++g) {
+            kerb_car c = kt_car(&m);
+            kerb_car_set_rolling(&c, 12.0);
+            kerb_car_input in = kt_input(0.0, pedals[b], 0.0);
+            in.gear = gears[g];
+            double prev = kerb_car_speed(&c);
+            for (int i = 0; i < 120 * 20; ++i) {
+                assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
+                const double v = kerb_car_local_velocity(&c).x;
+                for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
+                    const double r = w < 2 ? m.def.front_tyre.radius : m.def.rear_tyre.radius;
+                    assert_true(c.wheels[w].spin * r <= v * 1.05 + 0.05);
+                    assert_true(c.wheels[w].spin >= -1e-9);
+                }
+                assert_true(kerb_car_speed(&c) <= prev + 1e-9);
+                prev = kerb_car_speed(&c);
+            }
+            assert_true(prev < 0.05);
+        }
+}
+
 static void coasting_slows_monotonically(void **state) {
     (void)state;
     const kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -145,6 +175,7 @@ int main(void) {
         cmocka_unit_test(top_speed_matches_force_balance),
         cmocka_unit_test(parked_car_stays_put),
         cmocka_unit_test(braking_from_30_stops_and_stays),
+        cmocka_unit_test(braked_wheels_never_outrun_the_road),
         cmocka_unit_test(coasting_slows_monotonically),
         cmocka_unit_test(launch_converges_60_vs_1000_hz),
         cmocka_unit_test(same_run_is_bit_identical),

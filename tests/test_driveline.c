@@ -143,6 +143,35 @@ static void traction_control_limits_wheelspin(void **state) {
     assert_true(kerb_car_speed(&b) > kerb_car_speed(&a)); /* and gets away faster */
 }
 
+static void limited_slip_closes_a_gap_only_as_fast_as_its_limit(void **state) {
+    (void)state;
+    /* Rear wheels turning 20 rad/s apart: a locked axle brings them
+     * together at once; a limited-slip one only as fast as its torque limit
+     * allows (I_l I_r / (I_l + I_r) * gap change / h <= limit, give or take
+     * the tyres). */
+    for (int k = 0; k < 2; ++k) {
+        kerb_car_def d = c5();
+        d.driveline.differential = k == 0 ? KERB_DIFF_LOCKED : KERB_DIFF_LIMITED_SLIP;
+        const kerb_car_model m = kt_model(d);
+        kerb_car c = kt_car(&m);
+        kerb_car_set_rolling(&c, 20.0);
+        c.wheels[KERB_WHEEL_REAR_LEFT].spin += 10.0;
+        c.wheels[KERB_WHEEL_REAR_RIGHT].spin -= 10.0;
+        kerb_car_input in = kt_input(0.2, 0.0, 0.0);
+        in.gear = c.gear;
+        const double h = 1.0 / 120.0;
+        assert_int_equal(kerb_car_step(&c, &in, h), KERB_OK);
+        const double gap = c.wheels[KERB_WHEEL_REAR_LEFT].spin - c.wheels[KERB_WHEEL_REAR_RIGHT].spin;
+        if (k == 0) {
+            assert_near(gap, 0.0, 1e-9);
+        } else {
+            const double i_half = 0.5 * d.rear_tyre.wheel_inertia;
+            assert_true(gap > 0.0);
+            assert_true(i_half * (20.0 - gap) / h < 1.5 * d.driveline.lsd_max_torque_nm + 500.0);
+        }
+    }
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -194,6 +223,7 @@ int main(void) {
         cmocka_unit_test(every_layout_drives),
         cmocka_unit_test(differentials_on_split_friction),
         cmocka_unit_test(traction_control_limits_wheelspin),
+        cmocka_unit_test(limited_slip_closes_a_gap_only_as_fast_as_its_limit),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

@@ -71,6 +71,14 @@ static void every_layout_drives(void **state) {
     assert_rel(all, rear, 0.05);
 }
 
+/* Asphalt under every wheel but the rear left, which is on ice. */
+static kerb_surface_contact ice_under_rear_left(void) {
+    kerb_surface_contact s;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) s.grip[i] = s.rolling[i] = 1.0;
+    s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
+    return s;
+}
+
 /* One driven rear wheel on ice, the other on asphalt. */
 static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap,
                                   double *force_ratio) {
@@ -78,9 +86,7 @@ static void split_friction_launch(kerb_differential_type diff, double *speed, do
     d.driveline.differential = diff;
     const kerb_car_model m = kt_model(d);
     kerb_car c = kt_car(&m);
-    kerb_surface_contact s;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) s.grip[i] = s.rolling[i] = 1.0;
-    s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
+    const kerb_surface_contact s = ice_under_rear_left();
     /* Enough torque to spin a wheel on ice but not one on asphalt. */
     kerb_car_input in = kt_input(0.35, 0.0, 0.0);
     double ice = 0.0, asphalt = 0.0;
@@ -183,9 +189,7 @@ static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
         d.assists.traction_control = k;
         const kerb_car_model m = kt_model(d);
         kerb_car c = kt_car(&m);
-        kerb_surface_contact s;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) s.grip[i] = s.rolling[i] = 1.0;
-        s.grip[KERB_WHEEL_REAR_LEFT] = 0.1;
+        const kerb_surface_contact s = ice_under_rear_left();
         kerb_car_input in = kt_input(1.0, 0.0, 0.0);
         for (int i = 0; i < 120 * 2; ++i) assert_int_equal(kerb_car_step_on(&c, &in, &s, 1.0 / 120.0), KERB_OK);
         speed[k] = kerb_car_speed(&c);

@@ -444,19 +444,11 @@ kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *na
                                  kerb_car_def *def, kerb_io_published *published,
                                  kerb_io_error *error) {
     kerb_io_error err;
-    memset(&err, 0, sizeof err);
-    const char *file = name ? name : "(memory)";
-    if (!text || !def) {
-        kerb_io_fail(&err, file, 0, "", "null argument");
-        if (error) *error = err;
-        return KERB_IO_ERROR_ARGUMENT;
-    }
-    car_parse *p = calloc(1, sizeof *p);
-    if (!p) {
-        kerb_io_fail(&err, file, 0, "", "out of memory");
-        if (error) *error = err;
-        return KERB_IO_ERROR_MEMORY;
-    }
+    const char *file = NULL;
+    void *state = NULL;
+    const kerb_io_result begun = kerb_io_parse_begin(name, text && def, sizeof(car_parse), &err, &file, &state, error);
+    if (begun != KERB_IO_OK) return begun;
+    car_parse *p = state;
     /* Every byte starts as NaN (ints as -1), so a field the file does not set
      * and the table does not know fails validation instead of silently
      * taking a default. Optional fields get kerb_default_car_def()'s value. */

@@ -252,3 +252,18 @@ kerb_io_result kerb_io_ini_run(kerb_io_ini *ini) {
     }
     return ini->failed ? KERB_IO_ERROR_PARSE : KERB_IO_OK;
 }
+
+kerb_io_result kerb_io_parse_begin(const char *name, int args_ok, size_t state_size, kerb_io_error *err,
+                                   const char **file, void **state, kerb_io_error *error) {
+    memset(err, 0, sizeof *err);
+    *file = name ? name : "(memory)";
+    *state = NULL;
+    kerb_io_result res = KERB_IO_OK;
+    if (!args_ok) res = KERB_IO_ERROR_ARGUMENT;
+    else if (!(*state = calloc(1, state_size))) res = KERB_IO_ERROR_MEMORY;
+    if (res != KERB_IO_OK) {
+        kerb_io_fail(err, *file, 0, "", res == KERB_IO_ERROR_ARGUMENT ? "null argument" : "out of memory");
+        if (error) *error = *err;
+    }
+    return res;
+}

@@ -17,6 +17,12 @@ kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, co
 kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
                                  kerb_io_error *error);
 
+/* The start every reader shares: clears *err, names the file ("(memory)"
+ * if name is NULL), refuses missing arguments (args_ok == 0) and allocates
+ * the reader's zeroed state. On failure fills *error (if not NULL) too. */
+kerb_io_result kerb_io_parse_begin(const char *name, int args_ok, size_t state_size, kerb_io_error *err,
+                                   const char **file, void **state, kerb_io_error *error);
+
 /* Parses a whole string as a finite double (surrounding blanks allowed). */
 int kerb_io_parse_double(const char *s, double *out);
 

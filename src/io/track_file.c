@@ -275,19 +275,11 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
 kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name,
                                    kerb_track *track, kerb_io_error *error) {
     kerb_io_error err;
-    memset(&err, 0, sizeof err);
-    const char *file = name ? name : "(memory)";
-    if (!text || !track) {
-        kerb_io_fail(&err, file, 0, "", "null argument");
-        if (error) *error = err;
-        return KERB_IO_ERROR_ARGUMENT;
-    }
-    track_parse *p = calloc(1, sizeof *p);
-    if (!p) {
-        kerb_io_fail(&err, file, 0, "", "out of memory");
-        if (error) *error = err;
-        return KERB_IO_ERROR_MEMORY;
-    }
+    const char *file = NULL;
+    void *state = NULL;
+    const kerb_io_result begun = kerb_io_parse_begin(name, text && track, sizeof(track_parse), &err, &file, &state, error);
+    if (begun != KERB_IO_OK) return begun;
+    track_parse *p = state;
     kerb_io_ini ini;
     memset(&ini, 0, sizeof ini);
     ini.text = text;

@@ -24,7 +24,7 @@ double kerb_assist_stability_torque(const kerb_car_model *model, double strength
      * tyres can hold on this surface (|r| <= mu g / v). */
     const double g = model->def.body.gravity;
     const double limit = friction * g / fabs(v_long);
-    const double target = kerb_clamp(v_long * tan(steer_angle) / model->wheelbase, -limit, limit);
+    const double target = kerb_clamp(v_long * kerb_tan(steer_angle) / model->wheelbase, -limit, limit);
     /* Removes `strength` of the yaw-rate error per 0.15 s, never more than
      * all of it in one step (which would make it an unstable controller). */
     const double rate = kerb_min(strength / 0.15, 1.0 / h);

@@ -74,7 +74,8 @@ kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
         return KERB_ERROR_UNINITIALIZED;
     if (!kerb_is_finite(speed)) return KERB_ERROR_INVALID_STATE;
     const kerb_car_model *m = car->model;
-    const double c = cos(car->body.heading), s = sin(car->body.heading);
+    double c, s;
+    kerb_sincos(car->body.heading, &s, &c);
     car->body.velocity = kerb_v2(speed * c, speed * s);
     car->body.yaw_rate = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -142,11 +143,14 @@ static kerb_result check_surfaces(const kerb_surface_contact *s) {
 }
 
 /* Gear requests, the automatic box and the shift timer. */
-static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
+static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
     const kerb_gearbox_def *g = &car->model->def.gearbox;
     if (car->shift_timer > 0.0) {
         car->shift_timer -= h;
-        if (car->shift_timer <= 0.0) {
+        /* The shift ends at the step boundary nearest its true end. Waiting
+         * until the timer has run out instead makes every shift up to a step
+         * longer at coarse steps (0.2 s took 13 steps at 60 Hz). */
+        if (car->shift_timer <= 0.5 * h) {
             car->shift_timer = 0.0;
             car->gear = car->target_gear;
         }
@@ -161,11 +165,17 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
          * on the engine's own speed too (the tyres' driving slip lets it run
          * a little ahead of the road), as long as the next gear's road
          * speed stays clear of the downshift point. */
-        const double v_forward = kerb_car_local_velocity(car).x;
         double rpm = v_forward / drive_radius(m) * ratio * KERB_RPM_PER_RAD_S;
-        if (car->gear >= 1 && car->gear < g->gear_count && car->clutch_slip == 0.0 && car->engine_rpm > rpm) {
+        /* Decide on the speeds at mid-step, ahead of now by half a step at
+         * the current acceleration: the box then catches a crossing within
+         * the step as often early as late. Deciding on the speeds at the
+         * step's start always shifted late, which at 60 Hz held each gear
+         * about 8 ms too long and added to the speed at every shift. */
+        const double ahead = 0.5 * h * car->acceleration_local.x / drive_radius(m) * ratio * KERB_RPM_PER_RAD_S;
+        rpm += ahead;
+        if (car->gear >= 1 && car->gear < g->gear_count && car->clutch_slip == 0.0 && car->engine_rpm + ahead > rpm) {
             const double next_rpm = rpm * g->gear_ratios[car->gear] / g->gear_ratios[car->gear - 1];
-            if (next_rpm > g->downshift_rpm + g->auto_hysteresis_rpm) rpm = car->engine_rpm;
+            if (next_rpm > g->downshift_rpm + g->auto_hysteresis_rpm) rpm = car->engine_rpm + ahead;
         }
         want = kerb_gearbox_automatic_gear(g, car->gear, rpm);
     } else {
@@ -176,7 +186,7 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double h) {
          * forward, or first while rolling back): the request waits until the
          * speed allows it. */
         if (want != KERB_GEAR_NEUTRAL && want != car->gear) {
-            const double rpm = kerb_rpm_from_wheel_spin(kerb_car_local_velocity(car).x / drive_radius(car->model),
+            const double rpm = kerb_rpm_from_wheel_spin(v_forward / drive_radius(car->model),
                                                         kerb_gearbox_ratio(g, want), g->final_drive_ratio);
             if (rpm > car->model->def.engine.limiter_rpm || rpm < -car->model->def.engine.idle_rpm) want = car->gear;
         }
@@ -205,7 +215,8 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     in.steer = kerb_clamp(in.steer, -1.0, 1.0);
     in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
 
-    const double c = cos(car->body.heading), s = sin(car->body.heading);
+    double c, s;
+    kerb_sincos(car->body.heading, &s, &c);
     const kerb_vec2 v_local = kerb_v2_unrotate(car->body.velocity, c, s);
     const double speed = kerb_v2_length(v_local);
 
@@ -269,7 +280,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
 
     /* Gearbox and engine. */
-    update_gearbox(car, &in, h);
+    update_gearbox(car, &in, v_local.x, h);
     const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
     const double driven_spin =
         m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
@@ -277,11 +288,12 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_engine_coupling eng;
     kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle, car->engine_rpm, h, &eng);
     /* Peak force of each tyre now, for the assists. */
-    double peak[KERB_WHEEL_COUNT], driven_peak = 0.0, all_peak = 0.0;
+    double peak[KERB_WHEEL_COUNT], friction_load[KERB_WHEEL_COUNT], driven_peak = 0.0, all_peak = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
         const double grip = d->assists.grip_multiplier * (surf ? surf->grip[i] : 1.0);
         const double mu_n = kerb_tyre_effective_friction(tyre, load[i], grip) * load[i];
+        friction_load[i] = mu_n;
         /* What the friction circle leaves for braking or driving once the
          * cornering force of the last step is served: assists that keep a
          * cornering car on its line. */
@@ -341,11 +353,11 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         const int axle = i / 2;
         kerb_wheel_state *w = &car->wheels[i];
         const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
-        const kerb_vec2 r = kerb_model_wheel_offset(m, i);
+        const kerb_vec2 r = m->wheel_offset[i];
         /* Contact-patch velocity: v + omega x r, in car axes, then wheel
          * axes; now (the tyre's slip) and predicted for the step's end. */
-        const double cw = steer[i] == 0.0 ? 1.0 : cos(steer[i]);
-        const double sw = steer[i] == 0.0 ? 0.0 : sin(steer[i]);
+        double cw = 1.0, sw = 0.0;
+        if (steer[i] != 0.0) kerb_sincos(steer[i], &sw, &cw);
         wheel_c[i] = cw;
         wheel_s[i] = sw;
         const kerb_vec2 vp = kerb_v2(v_pred.x - car->body.yaw_rate * r.y, v_pred.y + car->body.yaw_rate * r.x);
@@ -357,7 +369,12 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         kerb_wheel_solve_in *wn = &wi[i];
         wn->tyre = tyre;
         wn->peak_ratio = m->peak_slip_ratio[axle];
+        wn->peak_angle = m->peak_slip_angle[axle];
         wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
+        wn->inv_peak_ratio = m->inv_peak_slip_ratio[axle];
+        wn->inv_tan_peak_angle = m->inv_tan_peak_slip_angle[axle];
+        wn->peak_scale = m->tyre_peak_scale[axle];
+        wn->mu_n = friction_load[i];
         wn->telemetry = telemetry;
         wn->spin = w->spin;
         wn->inertia = tyre->wheel_inertia;
@@ -380,7 +397,6 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         wn->load = load[i];
         w->surface_grip = surf ? surf->grip[i] : 1.0;
         w->surface_rolling = surf ? surf->rolling[i] : 1.0;
-        wn->friction_scale = d->assists.grip_multiplier * w->surface_grip;
         wn->offset = r;
         wn->cos_steer = cw;
         wn->sin_steer = sw;
@@ -436,9 +452,10 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     }
     if (lsd_slipping) kerb_wheels_solve(wi, &par, wo, transfer);
 
+    kerb_vec2 wheel_force_local[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         kerb_wheel_state *w = &car->wheels[i];
-        const kerb_vec2 r = kerb_model_wheel_offset(m, i);
+        const kerb_vec2 r = m->wheel_offset[i];
         w->spin = wo[i].spin;
         w->force_long = wo[i].force_long;
         w->force_lat = wo[i].force_lat;
@@ -458,8 +475,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         /* Force in car axes, its moment about the CG, then world axes. */
         const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), wheel_c[i], wheel_s[i]);
         total_torque += r.x * f_local.y - r.y * f_local.x;
-        out->wheel_force[i] = kerb_v2_rotate(f_local, c, s);
-        out->wheel_point[i] = kerb_v2_add(car->body.position, kerb_v2_rotate(r, c, s));
+        wheel_force_local[i] = f_local;
         total_force = kerb_v2_add(total_force, f_local);
     }
 
@@ -476,9 +492,24 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     car->acceleration_local.x += blend * (acc.x - car->acceleration_local.x);
     car->acceleration_local.y += blend * (acc.y - car->acceleration_local.y);
 
-    out->resistance_force = kerb_v2_rotate(res_local, c, s);
+    /* World axes at the middle of the step: the car turns while the forces
+     * act, and their mean direction is the mid-step heading (the yaw rate
+     * after this step's torque, as the integrator turns the car with it).
+     * Taking the start's heading instead tilts a cornering force forward by
+     * half a step's turn, a spurious thrust of m v omega^2 h / 2 that made
+     * a car in a steady turn faster at coarse steps. */
+    double turn_s_mid, turn_c_mid;
+    kerb_sincos(0.5 * h * (car->body.yaw_rate + h * total_torque / bd->yaw_inertia), &turn_s_mid, &turn_c_mid);
+    const double c_mid = c * turn_c_mid - s * turn_s_mid, s_mid = s * turn_c_mid + c * turn_s_mid;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        /* The patch turned the same way, so each force's moment stays the
+         * one summed in car axes. */
+        out->wheel_force[i] = kerb_v2_rotate(wheel_force_local[i], c_mid, s_mid);
+        out->wheel_point[i] = kerb_v2_add(car->body.position, kerb_v2_rotate(m->wheel_offset[i], c_mid, s_mid));
+    }
+    out->resistance_force = kerb_v2_rotate(res_local, c_mid, s_mid);
     out->yaw_torque = yaw_assist;
-    out->total_force = kerb_v2_rotate(total_force, c, s);
+    out->total_force = kerb_v2_rotate(total_force, c_mid, s_mid);
     out->total_torque = total_torque;
     car->time += h;
 }
@@ -534,22 +565,25 @@ kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt)
 
 kerb_vec2 kerb_car_wheel_position(const kerb_car *car, int wheel) {
     if (!car_ok(car) || wheel < 0 || wheel >= KERB_WHEEL_COUNT) return kerb_v2(0.0, 0.0);
-    const kerb_vec2 r = kerb_model_wheel_offset(car->model, wheel);
-    return kerb_v2_add(car->body.position,
-                       kerb_v2_rotate(r, cos(car->body.heading), sin(car->body.heading)));
+    const kerb_vec2 r = car->model->wheel_offset[wheel];
+    double c, s;
+    kerb_sincos(car->body.heading, &s, &c);
+    return kerb_v2_add(car->body.position, kerb_v2_rotate(r, c, s));
 }
 
 double kerb_car_speed(const kerb_car *car) { return car ? kerb_v2_length(car->body.velocity) : 0.0; }
 
 kerb_vec2 kerb_car_local_velocity(const kerb_car *car) {
     if (!car) return kerb_v2(0.0, 0.0);
-    return kerb_v2_unrotate(car->body.velocity, cos(car->body.heading), sin(car->body.heading));
+    double c, s;
+    kerb_sincos(car->body.heading, &s, &c);
+    return kerb_v2_unrotate(car->body.velocity, c, s);
 }
 
 double kerb_car_sideslip(const kerb_car *car) {
     const kerb_vec2 v = kerb_car_local_velocity(car);
     if (v.x == 0.0 && v.y == 0.0) return 0.0;
-    return atan2(v.y, v.x);
+    return kerb_atan2(v.y, v.x);
 }
 
 static uint64_t fnv(uint64_t h, const void *data, size_t n) {

@@ -68,14 +68,17 @@ static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
     p->vden = kerb_max(fabs(in->v_long0), KERB_SLIP_SPEED_FLOOR);
     const double kappa0 = (in->spin * R - in->v_long0) / p->vden;
     p->tan_alpha0 = in->v_lat0 / p->vden;
-    const double eps_k = 1e-4 * in->peak_ratio, eps_a = 1e-4 * in->tan_peak_angle;
-    const double ke = fabs(kappa0) > eps_k ? kappa0 : (kappa0 < 0.0 ? -eps_k : eps_k);
-    const double ae = fabs(p->tan_alpha0) > eps_a ? p->tan_alpha0 : (p->tan_alpha0 < 0.0 ? -eps_a : eps_a);
-    const kerb_vec2 f0 = kerb_tyre_force_combined_tan(in->tyre, ke, ae, in->load, in->friction_scale,
-                                                      in->peak_ratio, in->tan_peak_angle);
-    p->stiff_long = f0.x / (ke * p->vden);
-    p->stiff_lat = -f0.y / (ae * p->vden);
-    p->mu_n = kerb_tyre_effective_friction(in->tyre, in->load, in->friction_scale) * in->load;
+    /* Normalised slips (1 at each direction's peak), floored away from 0. */
+    double sx = kappa0 * in->inv_peak_ratio, sy = p->tan_alpha0 * in->inv_tan_peak_angle;
+    if (fabs(sx) < 1e-4) sx = sx < 0.0 ? -1e-4 : 1e-4;
+    if (fabs(sy) < 1e-4) sy = sy < 0.0 ? -1e-4 : 1e-4;
+    double gx, gy;
+    kerb_tyre_secant(in->tyre, sx, sy, in->peak_ratio, in->peak_angle, in->peak_scale, &gx, &gy);
+    /* K = F / slip velocity: mu*N * g * (slip / peak) / (slip * vden). */
+    const double per_speed = in->load > 0.0 ? in->mu_n / p->vden : 0.0;
+    p->stiff_long = per_speed * gx * in->inv_peak_ratio;
+    p->stiff_lat = per_speed * gy * in->inv_tan_peak_angle;
+    p->mu_n = in->mu_n;
 }
 
 /* Brakes are friction: they slow a spin toward zero but never past it. If
@@ -113,36 +116,30 @@ static double release_spin(double hold_torque, double tyre_torque, double brake,
 #define N_FORCES (2 * KERB_WHEEL_COUNT)
 #define MAX_RANK 6 /* body x, y, yaw, a shared spin per axle, the engine */
 
-/* Solves the r x r system c z = b in place by Gaussian elimination with
- * partial pivoting (r <= MAX_RANK). The system is symmetric but, with the
- * engine's term, not always positive definite. */
+/* Solves the symmetric r x r system c z = b in place (r <= MAX_RANK) by
+ * LDL^T factorisation, without pivoting. That is safe here: every row but
+ * the engine's has a positive weight, so the leading block is positive
+ * definite, and the engine's row, which the caller puts last, only makes
+ * the last pivot negative (c has one negative eigenvalue when the engine's
+ * correction is in, as its weight is). Only the lower triangle is read. */
 static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK]) {
+    double d[MAX_RANK];
     for (int j = 0; j < r; ++j) {
-        int pivot = j;
-        for (int i = j + 1; i < r; ++i)
-            if (fabs(c[i][j]) > fabs(c[pivot][j])) pivot = i;
-        if (pivot != j) {
-            for (int k = 0; k < r; ++k) {
-                const double t = c[j][k];
-                c[j][k] = c[pivot][k];
-                c[pivot][k] = t;
-            }
-            const double t = b[j];
-            b[j] = b[pivot];
-            b[pivot] = t;
-        }
-        const double d = c[j][j] != 0.0 ? c[j][j] : 1e-300;
+        double dj = c[j][j];
+        for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
+        d[j] = dj != 0.0 ? dj : 1e-300;
+        const double inv = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
-            const double f = c[i][j] / d;
-            for (int k = j; k < r; ++k) c[i][k] -= f * c[j][k];
-            b[i] -= f * b[j];
+            double v = c[i][j];
+            for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k] * d[k];
+            c[i][j] = v * inv; /* L, below the diagonal */
         }
     }
-    for (int i = r - 1; i >= 0; --i) {
-        double v = b[i];
-        for (int k = i + 1; k < r; ++k) v -= c[i][k] * b[k];
-        b[i] = v / (c[i][i] != 0.0 ? c[i][i] : 1e-300);
-    }
+    for (int i = 1; i < r; ++i)
+        for (int k = 0; k < i; ++k) b[i] -= c[i][k] * b[k];
+    for (int i = 0; i < r; ++i) b[i] /= d[i];
+    for (int i = r - 2; i >= 0; --i)
+        for (int k = i + 1; k < r; ++k) b[i] -= c[k][i] * b[k];
 }
 
 /* The wheels' spins as degrees of freedom: a free wheel is one, an axle
@@ -344,22 +341,35 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         inv_d[k] = 1.0 / diag[k];
         y[k] = slip[k] * inv_d[k];
     }
+    /* Rows past the body's three only touch forces along the wheels (even
+     * entries): their products skip the rest. */
+    double ud[MAX_RANK][N_FORCES];
     for (int a = 0; a < rank; ++a) {
-        for (int b2 = 0; b2 <= a; ++b2) {
-            double v = 0.0;
-            for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * inv_d[k] * u[b2][k];
-            cm[a][b2] = cm[b2][a] = v;
+        for (int k = 0; k < N_FORCES; ++k) ud[a][k] = u[a][k] * inv_d[k];
+        double v = 0.0;
+        if (a < 3) {
+            for (int b2 = 0; b2 <= a; ++b2) {
+                double c = 0.0;
+                for (int k = 0; k < N_FORCES; ++k) c += ud[a][k] * u[b2][k];
+                cm[a][b2] = c;
+            }
+            for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * y[k];
+        } else {
+            for (int b2 = 0; b2 <= a; ++b2) {
+                double c = 0.0;
+                for (int k = 0; k < N_FORCES; k += 2) c += ud[a][k] * u[b2][k];
+                cm[a][b2] = c;
+            }
+            for (int k = 0; k < N_FORCES; k += 2) v += u[a][k] * y[k];
         }
         cm[a][a] += 1.0 / w[a];
-        double v = 0.0;
-        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * y[k];
         z[a] = v;
     }
     solve_small(rank, cm, z);
     for (int k = 0; k < N_FORCES; ++k) {
         double v = 0.0;
-        for (int a = 0; a < rank; ++a) v += u[a][k] * z[a];
-        f[k] = y[k] - inv_d[k] * v;
+        for (int a = 0; a < rank; ++a) v += ud[a][k] * z[a];
+        f[k] = y[k] - v;
     }
 
     /* The friction circle bounds each tyre's force (combined slip). */
@@ -427,6 +437,6 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         /* Slip ratio after the step, for telemetry and the assists: the
          * wheel's new spin against the patch's velocity after all forces. */
         out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after[i]) / p[i].vden;
-        out[i].slip_angle = in[i].telemetry ? atan(p[i].tan_alpha0) : 0.0;
+        out[i].slip_angle = in[i].telemetry ? kerb_atan(p[i].tan_alpha0) : 0.0;
     }
 }

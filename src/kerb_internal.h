@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "kerb/kerb.h"
+#include "kerb_math.h"
 
 #define KERB_PI 3.14159265358979323846
 #define KERB_RPM_PER_RAD_S (60.0 / (2.0 * KERB_PI))
@@ -68,6 +69,17 @@ kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ra
                                        double load, double friction_scale, double peak_ratio,
                                        double tan_peak_angle);
 
+/* 1 / the Pacejka curves' values at their peaks, along [0] and across [1]
+ * (1 for the simple curve): the factor that makes the peak exactly mu*N. */
+void kerb_tyre_peak_scales(const kerb_tyre_def *tyre, double peak_ratio, double peak_angle, double scale[2]);
+
+/* The step's form of the combined curve: for normalised slips sx, sy (1 at
+ * each direction's peak) the force per unit normalised slip, as a share of
+ * mu*N: F_long = mu*N * gx * sx, F_lat = -mu*N * gy * sy. Both 0 at zero
+ * slip. scale from kerb_tyre_peak_scales(); peak_angle in rad. */
+void kerb_tyre_secant(const kerb_tyre_def *tyre, double sx, double sy, double peak_ratio, double peak_angle,
+                      const double scale[2], double *gx, double *gy);
+
 /* Integrates the rigid body over h with semi-implicit Euler (body.c). */
 void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
                          kerb_vec2 force, double torque, double h);
@@ -100,7 +112,10 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
 
 typedef struct kerb_wheel_solve_in {
     const kerb_tyre_def *tyre;
-    double peak_ratio, tan_peak_angle; /* from the model */
+    double peak_ratio, peak_angle, tan_peak_angle; /* from the model (angle in rad) */
+    double inv_peak_ratio, inv_tan_peak_angle;
+    const double *peak_scale; /* the model's tyre_peak_scale of the wheel's axle */
+    double mu_n;          /* friction after load sensitivity and surface, times load (N) */
     int telemetry;        /* also compute the slip angle in radians */
     double spin;          /* rad/s at the start of the step */
     double inertia;       /* the wheel's own (kg*m^2) */
@@ -110,7 +125,6 @@ typedef struct kerb_wheel_solve_in {
     double v_long0, v_lat0; /* contact-patch velocity in wheel axes now (m/s): the slip the tyre has */
     double v_long, v_lat; /* the same at the end of the step before the tyre forces act (m/s) */
     double load;          /* N */
-    double friction_scale;
     kerb_vec2 offset;     /* contact patch from the centre of mass, car axes (m) */
     double cos_steer, sin_steer; /* the wheel's direction in car axes */
 } kerb_wheel_solve_in;

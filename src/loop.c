@@ -191,7 +191,8 @@ kerb_body_state kerb_body_state_lerp(const kerb_body_state *a, const kerb_body_s
 }
 
 static void pose_wheel_positions(const kerb_car_model *model, kerb_car_pose *pose) {
-    const double c = cos(pose->heading), s = sin(pose->heading);
+    double c, s;
+    kerb_sincos(pose->heading, &s, &c);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_vec2 offset = kerb_model_wheel_offset(model, i);
         pose->wheel_position[i] = kerb_v2_add(pose->position, kerb_v2_rotate(offset, c, s));

@@ -48,12 +48,12 @@ double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
     for (int i = 0; i < (int)(hz * 120.0); ++i) {
         const kerb_vec2 p = kerb_v2(car.body.position.x, car.body.position.y - radius);
         const double dist = kerb_v2_length(p);
-        const double tangent = atan2(p.y, p.x) + 0.5 * KERB_PI;
+        const double tangent = kerb_atan2(p.y, p.x) + 0.5 * KERB_PI;
         const double speed = kerb_car_speed(&car);
-        const double course = speed > 0.5 ? atan2(car.body.velocity.y, car.body.velocity.x) : car.body.heading;
+        const double course = speed > 0.5 ? kerb_atan2(car.body.velocity.y, car.body.velocity.x) : car.body.heading;
         const double radial_error = dist - radius; /* > 0: drifting wide */
         const double course_error = wrap_angle(course - tangent);
-        const double angle = atan(L / radius) + 0.08 * radial_error - 0.8 * course_error;
+        const double angle = kerb_atan(L / radius) + 0.08 * radial_error - 0.8 * course_error;
         in.steer = kerb_clamp(angle / model->def.steering.max_angle, -1.0, 1.0);
         if (radial_error < 0.5) target += 0.15 * dt;
         else target -= 0.3 * dt;

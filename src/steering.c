@@ -11,11 +11,11 @@ void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase
     if (angle != 0.0 && steering->ackermann > 0.0) {
         /* Both wheels point at one turn centre on the rear axle line:
          * tan(inner) = L / (R - t/2), tan(outer) = L / (R + t/2), R = L / tan(angle). */
-        const double radius = wheelbase / tan(fabs(angle));
+        const double radius = wheelbase / kerb_tan(fabs(angle));
         /* atan2 keeps the inner angle sensible even when the turn centre
          * falls inside the track (extreme lock on a short car). */
-        const double inner = kerb_min(atan2(wheelbase, radius - 0.5 * track), 1.5);
-        const double outer = atan(wheelbase / (radius + 0.5 * track));
+        const double inner = kerb_min(kerb_atan2(wheelbase, radius - 0.5 * track), 1.5);
+        const double outer = kerb_atan(wheelbase / (radius + 0.5 * track));
         const double a = steering->ackermann;
         const double in = (1.0 - a) * fabs(angle) + a * inner;
         const double out = (1.0 - a) * fabs(angle) + a * outer;
@@ -32,10 +32,13 @@ void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase
 }
 
 double kerb_cornering_radius(double wheelbase, double steer_angle) {
-    const double s = sin(steer_angle);
+    double s, c;
+    kerb_sincos(steer_angle, &s, &c);
     return s == 0.0 ? INFINITY : wheelbase / s;
 }
 
 double kerb_cornering_yaw_rate(double speed, double wheelbase, double steer_angle) {
-    return speed * sin(steer_angle) / wheelbase;
+    double s, c;
+    kerb_sincos(steer_angle, &s, &c);
+    return speed * s / wheelbase;
 }

@@ -7,7 +7,7 @@ double kerb_tyre_slip_ratio(double wheel_spin, double radius, double v_long) {
 }
 
 double kerb_tyre_slip_angle(double v_long, double v_lat) {
-    return atan(v_lat / kerb_max(fabs(v_long), KERB_SLIP_SPEED_FLOOR));
+    return kerb_atan(v_lat / kerb_max(fabs(v_long), KERB_SLIP_SPEED_FLOOR));
 }
 
 double kerb_tyre_simple_shape(double x, double slide_ratio) {
@@ -21,7 +21,9 @@ double kerb_tyre_simple_shape(double x, double slide_ratio) {
 
 static double pacejka_shape(const kerb_pacejka_coefficients *p, double x) {
     const double bx = p->b * x;
-    return sin(p->c * atan(bx - p->e * (bx - atan(bx))));
+    double s, c;
+    kerb_sincos(p->c * kerb_atan(bx - p->e * (bx - kerb_atan(bx))), &s, &c);
+    return s;
 }
 
 double kerb_tyre_pacejka_peak_slip(const kerb_pacejka_coefficients *p, double x_max) {
@@ -53,15 +55,40 @@ double kerb_tyre_effective_friction(const kerb_tyre_def *tyre, double load, doub
     return tyre->friction * scale * kerb_clamp(sens, 0.2, 2.0);
 }
 
+void kerb_tyre_peak_scales(const kerb_tyre_def *tyre, double peak_ratio, double peak_angle, double scale[2]) {
+    scale[0] = scale[1] = 1.0;
+    if (tyre->model != KERB_TYRE_PACEJKA) return;
+    /* Scale so the curve's maximum is exactly mu*N whatever C and E are. */
+    const double top_long = pacejka_shape(&tyre->pacejka_longitudinal, peak_ratio);
+    const double top_lat = pacejka_shape(&tyre->pacejka_lateral, peak_angle);
+    scale[0] = 1.0 / (top_long > 1e-9 ? top_long : 1.0);
+    scale[1] = 1.0 / (top_lat > 1e-9 ? top_lat : 1.0);
+}
+
 /* Normalised force (0..1 of mu*N) at combined normalised slip s for one direction. */
-static double direction_shape(const kerb_tyre_def *tyre, int lateral, double s, double peak) {
+static double direction_shape(const kerb_tyre_def *tyre, int lateral, double s, double peak, double scale) {
     if (tyre->model == KERB_TYRE_PACEJKA) {
         const kerb_pacejka_coefficients *p = lateral ? &tyre->pacejka_lateral : &tyre->pacejka_longitudinal;
-        /* Scale so the curve's maximum is exactly mu*N whatever C and E are. */
-        const double top = pacejka_shape(p, peak);
-        return pacejka_shape(p, s * peak) / (top > 1e-9 ? top : 1.0);
+        return pacejka_shape(p, s * peak) * scale;
     }
     return kerb_tyre_simple_shape(s, tyre->slide_friction_ratio);
+}
+
+void kerb_tyre_secant(const kerb_tyre_def *tyre, double sx, double sy, double peak_ratio, double peak_angle,
+                      const double scale[2], double *gx, double *gy) {
+    const double s = sqrt(sx * sx + sy * sy);
+    if (!(s > 0.0)) {
+        *gx = *gy = 0.0;
+        return;
+    }
+    const double inv_s = 1.0 / s;
+    if (tyre->model == KERB_TYRE_PACEJKA) {
+        *gx = direction_shape(tyre, 0, s, peak_ratio, scale[0]) * inv_s;
+        *gy = direction_shape(tyre, 1, s, peak_angle, scale[1]) * inv_s;
+    } else {
+        /* The simple curve is one shape in both directions. */
+        *gx = *gy = kerb_tyre_simple_shape(s, tyre->slide_friction_ratio) * inv_s;
+    }
 }
 
 kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle,
@@ -78,17 +105,19 @@ kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ra
     const double s = sqrt(sx * sx + sy * sy);
     if (s <= 0.0) return f;
     const double mu_n = kerb_tyre_effective_friction(tyre, load, friction_scale) * load;
-    const double peak_angle = tyre->model == KERB_TYRE_PACEJKA ? atan(tan_peak_angle) : 0.0;
-    f.x = mu_n * direction_shape(tyre, 0, s, peak_ratio) * sx / s;
-    f.y = -mu_n * direction_shape(tyre, 1, s, peak_angle) * sy / s;
+    const double peak_angle = tyre->model == KERB_TYRE_PACEJKA ? kerb_atan(tan_peak_angle) : 0.0;
+    double scale[2];
+    kerb_tyre_peak_scales(tyre, peak_ratio, peak_angle, scale);
+    f.x = mu_n * direction_shape(tyre, 0, s, peak_ratio, scale[0]) * sx / s;
+    f.y = -mu_n * direction_shape(tyre, 1, s, peak_angle, scale[1]) * sy / s;
     return f;
 }
 
 kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
                                          double slip_angle, double load, double friction_scale,
                                          double peak_ratio, double peak_angle) {
-    return kerb_tyre_force_combined_tan(tyre, slip_ratio, tan(kerb_clamp(slip_angle, -1.5, 1.5)), load,
-                                        friction_scale, peak_ratio, tan(peak_angle));
+    return kerb_tyre_force_combined_tan(tyre, slip_ratio, kerb_tan(kerb_clamp(slip_angle, -1.5, 1.5)), load,
+                                        friction_scale, peak_ratio, kerb_tan(peak_angle));
 }
 
 void kerb_tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {

@@ -18,7 +18,7 @@ function(kerb_add_test name)
 endfunction()
 
 # Core (one per part of the car).
-foreach(part engine gearbox driveline tyre load resistance brakes steering car body validation track report)
+foreach(part math engine gearbox driveline tyre load resistance brakes steering car body validation track report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${part}.c)
     kerb_add_test(test_${part} SOURCES test_${part}.c LIBS m)
   endif()

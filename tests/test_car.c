@@ -151,6 +151,36 @@ static void launch_converges_60_vs_1000_hz(void **state) {
     assert_rel(a.body.position.x, b.body.position.x, 0.01);
 }
 
+/* A car turning steadily, each rate with one internal step per step: the
+ * forces act along the car's mid-step heading, so a coarse step adds no
+ * spurious thrust (m v omega^2 h / 2 with the start's heading, which made
+ * the 60 Hz car 0.12 m/s faster than the 1000 Hz one after 10 s). */
+static kerb_car steady_turn(int hz) {
+    kerb_car_def def = kerb_corvette_c5_def();
+    def.max_substep = 1.0 / hz;
+    const kerb_car_model m = kt_model(def);
+    kerb_car c = kt_car(&m);
+    assert_int_equal(kerb_car_set_rolling(&c, 30.0), KERB_OK);
+    kt_run(&c, &(kerb_car_input){0.3, 0.0, 0.0, 0.0, KERB_GEAR_AUTOMATIC}, hz, 1.0);
+    kt_run(&c, &(kerb_car_input){0.3, 0.0, 0.3, 0.0, KERB_GEAR_AUTOMATIC}, hz, 9.0);
+    c.model = NULL; /* the model is local: only the state is returned */
+    return c;
+}
+
+static void steady_turn_converges_60_vs_1000_hz(void **state) {
+    (void)state;
+    const kerb_car coarse = steady_turn(60), fine = steady_turn(1000);
+    const double dv = hypot(coarse.body.velocity.x, coarse.body.velocity.y) -
+                      hypot(fine.body.velocity.x, fine.body.velocity.y);
+    const double dp = hypot(coarse.body.position.x - fine.body.position.x,
+                            coarse.body.position.y - fine.body.position.y);
+    print_message("steady turn, 60 vs 1000 Hz after 10 s: speed %+.4f m/s, position %.3f m, heading %+.4f rad\n",
+                  dv, dp, coarse.body.heading - fine.body.heading);
+    assert_true(fabs(fine.body.yaw_rate) > 0.2); /* it is turning */
+    assert_near(dv, 0.0, 0.02);
+    assert_near(dp, 0.0, 1.0); /* about 300 m of arc */
+}
+
 static void same_run_is_bit_identical(void **state) {
     (void)state;
     const kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -178,6 +208,7 @@ int main(void) {
         cmocka_unit_test(braked_wheels_never_outrun_the_road),
         cmocka_unit_test(coasting_slows_monotonically),
         cmocka_unit_test(launch_converges_60_vs_1000_hz),
+        cmocka_unit_test(steady_turn_converges_60_vs_1000_hz),
         cmocka_unit_test(same_run_is_bit_identical),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -67,6 +67,81 @@ static void manual_shift_takes_time_without_torque(void **state) {
     assert_true(c.wheels[KERB_WHEEL_REAR_LEFT].drive_torque > 0.0);
 }
 
+/* A shift lasts shift_time at any step rate, to the nearest step: counting
+ * the steps with no drive torque at 60, 120, 240 and 1000 Hz. (Waiting for
+ * the timer to run out made 0.2 s take 13 steps at 60 Hz.) */
+static void shift_lasts_shift_time_at_any_rate(void **state) {
+    (void)state;
+    const int rates[4] = {60, 120, 240, 1000};
+    for (int r = 0; r < 4; ++r) {
+        kerb_car_def def = kerb_corvette_c5_def();
+        def.max_substep = 1.0 / rates[r];
+        kerb_car_model m = kt_model(def);
+        kerb_car c = kt_car(&m);
+        kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+        in.gear = 1;
+        kt_run(&c, &in, rates[r], 1.0);
+        in.gear = 2;
+        long neutral_steps = 0;
+        for (int k = 0; k < rates[r]; ++k) {
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / rates[r]), KERB_OK);
+            if (c.wheels[KERB_WHEEL_REAR_LEFT].drive_torque == 0.0) ++neutral_steps;
+        }
+        assert_int_equal(c.gear, 2);
+        assert_int_equal(neutral_steps, lround(def.gearbox.shift_time * rates[r]));
+    }
+}
+
+/* The automatic shifts up where the engine crosses upshift_rpm, not a step
+ * late. At 60 Hz a crossing lands anywhere within a step, so the test
+ * averages over starts spread across several steps' worth of speed: the
+ * engine speed at the start of the step in which the box shifts must
+ * straddle upshift_rpm, with a mean close to it. Deciding on the speed at
+ * the step's start instead only ever shifts past it, by half a step's rise
+ * on average. */
+static double rpm_before_upshift(double start_speed, double *rise) {
+    const int hz = 60;
+    kerb_car_def def = kerb_corvette_c5_def();
+    def.max_substep = 1.0 / hz;
+    def.gearbox.shift_time = 0.0;
+    kerb_car_model m = kt_model(def);
+    kerb_car c = kt_car(&m);
+    assert_int_equal(kerb_car_set_rolling(&c, start_speed), KERB_OK);
+    assert_int_equal(c.gear, 1);
+    const kerb_car_input in = kt_input(0.6, 0.0, 0.0);
+    double previous = c.engine_rpm;
+    for (int k = 0; k < 10 * hz; ++k) {
+        const double rpm = c.engine_rpm;
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
+        if (c.gear == 2) {
+            *rise = rpm - previous;
+            return rpm;
+        }
+        previous = rpm;
+    }
+    fail_msg("no upshift in 10 s");
+    return 0.0;
+}
+
+static void automatic_upshift_is_not_late(void **state) {
+    (void)state;
+    const double up = kerb_corvette_c5_def().gearbox.upshift_rpm;
+    const int runs = 24;
+    double mean = 0.0, rise = 0.0, lowest = 1e9;
+    for (int k = 0; k < runs; ++k) {
+        double r;
+        const double rpm = rpm_before_upshift(8.0 + 0.01 * k, &r);
+        mean += rpm / runs;
+        rise += r / runs;
+        if (rpm < lowest) lowest = rpm;
+    }
+    print_message("engine speed before the upshift at 60 Hz: mean %.2f rpm, lowest %.2f (upshift_rpm %.0f, "
+                  "rise per step %.2f rpm)\n", mean, lowest, up, rise);
+    assert_true(rise > 4.0);
+    assert_true(lowest < up);                     /* some shifts come before the crossing */
+    assert_true(fabs(mean - up) < 0.2 * rise);    /* and on average at it */
+}
+
 static void automatic_shifts_up_through_the_box(void **state) {
     (void)state;
     kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -146,6 +221,8 @@ int main(void) {
         cmocka_unit_test(ratios_signed),
         cmocka_unit_test(automatic_never_hunts),
         cmocka_unit_test(manual_shift_takes_time_without_torque),
+        cmocka_unit_test(shift_lasts_shift_time_at_any_rate),
+        cmocka_unit_test(automatic_upshift_is_not_late),
         cmocka_unit_test(automatic_shifts_up_through_the_box),
         cmocka_unit_test(sequential_shifting),
         cmocka_unit_test(box_refuses_gears_the_speed_forbids),

@@ -366,6 +366,16 @@ typedef struct kerb_car_model {
     double tan_peak_slip_angle[2];
     /** Driven axles: torque share of front [0] and rear [1]. */
     double axle_drive_share[2];
+    /** Each wheel's contact patch from the centre of mass, car axes (m);
+     *  the same as kerb_model_wheel_offset(). */
+    kerb_vec2 wheel_offset[KERB_WHEEL_COUNT];
+    /** 1 / peak_slip_ratio and 1 / tan_peak_slip_angle, front and rear: the
+     *  step normalises slips with them. */
+    double inv_peak_slip_ratio[2], inv_tan_peak_slip_angle[2];
+    /** Pacejka tyres: 1 / the pure curve's value at its peak, along [a][0]
+     *  and across [a][1] the wheel, so that the peak is exactly mu * N (1 for
+     *  the simple curve). */
+    double tyre_peak_scale[2][2];
     uint32_t magic; /**< set by kerb_car_model_init() */
 } kerb_car_model;
 

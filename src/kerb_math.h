@@ -1,0 +1,156 @@
+/* kerb's own sine, cosine, tangent and arctangent, for the step.
+ *
+ * Why not libm: the step calls these a dozen times per sub-step, and glibc's
+ * versions save and restore the rounding mode on every call, which made them
+ * a fifth of the step's time. These are plain double arithmetic with no
+ * branches on the rounding mode and no tables beyond nine constants, so they
+ * inline, cost a few tens of cycles, and give the same bits with every C99
+ * compiler and C library that follows IEEE 754 double arithmetic (kerb is
+ * built with -ffp-contract=off): a replay is then bit-identical across
+ * platforms, which libm does not promise.
+ *
+ * Accuracy: within 2 ulp of libm (3 for the tangent) over the ranges the
+ * step uses and well beyond (test_math checks it). Sine is exactly odd and
+ * cosine exactly even. Arguments beyond 1e5 rad, which a
+ * step never makes (headings are kept in (-pi, pi]), fall back to libm.
+ *
+ * Method: sine and cosine reduce x by multiples of pi/2 (pi/2 split into
+ * three parts so the reduction is exact for |x| < 1e5) and sum their Taylor
+ * series on |r| <= pi/4 to 1e-17. The arctangent folds |x| > 1 onto 1/|x|,
+ * takes the nearest c = k/8 and sums the series of atan((x - c)/(1 + x c)),
+ * whose argument is at most 1/16, onto atan(c) (held as two doubles). */
+#ifndef KERB_MATH_H
+#define KERB_MATH_H
+
+#include <math.h>
+
+/* pi/2 in three parts of 33, 33 and 53 bits: k * part is exact for k < 2^20. */
+#define KERB_PIO2_1 1.5707963267341256
+#define KERB_PIO2_2 6.077100506303966e-11
+#define KERB_PIO2_3 2.0222662487959506e-21
+/* pi/2 as a double and what it leaves out. */
+#define KERB_PIO2_HI 1.5707963267948966
+#define KERB_PIO2_LO 6.123233995736766e-17
+#define KERB_TWO_OVER_PI 0.6366197723675814
+#define KERB_MATH_REDUCE_LIMIT 1e5
+
+/* sin and cos of r, |r| <= pi/4 (Taylor series to r^17 and r^18). */
+static inline double kerb_sin_kernel(double r) {
+    const double z = r * r;
+    double p = 1.0 / 355687428096000.0; /* 1/17! */
+    p = p * z - 1.0 / 1307674368000.0;  /* 1/15! */
+    p = p * z + 1.0 / 6227020800.0;     /* 1/13! */
+    p = p * z - 1.0 / 39916800.0;       /* 1/11! */
+    p = p * z + 1.0 / 362880.0;         /* 1/9! */
+    p = p * z - 1.0 / 5040.0;
+    p = p * z + 1.0 / 120.0;
+    p = p * z - 1.0 / 6.0;
+    return r + r * z * p;
+}
+
+static inline double kerb_cos_kernel(double r) {
+    const double z = r * r;
+    double p = -1.0 / 6402373705728000.0; /* 1/18! */
+    p = p * z + 1.0 / 20922789888000.0;   /* 1/16! */
+    p = p * z - 1.0 / 87178291200.0;      /* 1/14! */
+    p = p * z + 1.0 / 479001600.0;        /* 1/12! */
+    p = p * z - 1.0 / 3628800.0;          /* 1/10! */
+    p = p * z + 1.0 / 40320.0;
+    p = p * z - 1.0 / 720.0;
+    p = p * z + 1.0 / 24.0;
+    /* 1 - z/2 + z^2 p, with the large terms added last. */
+    return 1.0 - (0.5 * z - z * z * p);
+}
+
+/* *s = sin x, *c = cos x. */
+static inline void kerb_sincos(double x, double *s, double *c) {
+    if (!(fabs(x) <= KERB_MATH_REDUCE_LIMIT)) { /* also NaN and infinity */
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    /* Reduce |x| and restore the sign after: sine is then exactly odd and
+     * cosine exactly even, so mirrored manoeuvres stay mirrored. */
+    const double ax = fabs(x);
+    double r = ax;
+    int quadrant = 0;
+    if (ax > 0.7853981633974483) {
+        const double k = floor(ax * KERB_TWO_OVER_PI + 0.5);
+        r = ((ax - k * KERB_PIO2_1) - k * KERB_PIO2_2) - k * KERB_PIO2_3;
+        quadrant = (int)k & 3;
+    }
+    const double sr = kerb_sin_kernel(r), cr = kerb_cos_kernel(r);
+    double sv, cv;
+    switch (quadrant) {
+    case 0: sv = sr; cv = cr; break;
+    case 1: sv = cr; cv = -sr; break;
+    case 2: sv = -sr; cv = -cr; break;
+    default: sv = -cr; cv = sr; break;
+    }
+    *s = x < 0.0 ? -sv : sv;
+    *c = cv;
+}
+
+static inline double kerb_tan(double x) {
+    double s, c;
+    kerb_sincos(x, &s, &c);
+    return s / c;
+}
+
+static inline double kerb_atan(double x) {
+    if (x != x) return x;
+    const double ax = fabs(x);
+    /* atan(k/8) in two parts, k = 0..8. */
+    static const double hi[9] = {0.0,
+                                 0.12435499454676144,
+                                 0.24497866312686414,
+                                 0.35877067027057225,
+                                 0.4636476090008061,
+                                 0.5585993153435624,
+                                 0.6435011087932844,
+                                 0.7188299996216245,
+                                 0.7853981633974483};
+    static const double lo[9] = {0.0,
+                                 -3.1253241424539383e-18,
+                                 1.0698755618734451e-17,
+                                 -2.4623815582638635e-17,
+                                 2.2698777452961687e-17,
+                                 -5.4556305485916264e-18,
+                                 1.5834785051444286e-17,
+                                 -2.1478388444456983e-17,
+                                 3.061616997868383e-17};
+    const int inverted = ax > 1.0;
+    const double a = inverted ? 1.0 / ax : ax; /* 1/inf = 0: atan(inf) = pi/2 */
+    const int k = (int)(a * 8.0 + 0.5);
+    const double ck = 0.125 * k;
+    const double t = (a - ck) / (1.0 + a * ck);
+    const double z = t * t;
+    double p = 1.0 / 15.0;
+    p = -p * z + 1.0 / 13.0;
+    p = -p * z + 1.0 / 11.0;
+    p = -p * z + 1.0 / 9.0;
+    p = -p * z + 1.0 / 7.0;
+    p = -p * z + 1.0 / 5.0;
+    p = -p * z + 1.0 / 3.0;
+    const double series = t - t * z * p; /* atan t */
+    double r = hi[k] + (series + lo[k]);
+    if (inverted) r = KERB_PIO2_HI - (r - KERB_PIO2_LO);
+    return x < 0.0 ? -r : r;
+}
+
+/* atan2(y, x) in [-pi, pi]. */
+static inline double kerb_atan2(double y, double x) {
+    /* Infinities, NaN and the origin's signed zeros: as libm has them. */
+    if (!isfinite(x) || !isfinite(y) || (x == 0.0 && y == 0.0)) return atan2(y, x);
+    if (fabs(y) > fabs(x)) {
+        /* Nearer the y axis: +-pi/2 - atan(x/y), whose argument is <= 1. */
+        const double q = kerb_atan(x / y);
+        return y > 0.0 ? KERB_PIO2_HI - (q - KERB_PIO2_LO) : -KERB_PIO2_HI - (q + KERB_PIO2_LO);
+    }
+    const double r = kerb_atan(y / x);
+    if (x > 0.0) return r;
+    /* Left half-plane: atan(y/x) +- pi, the sign of y (and of a zero y) deciding. */
+    return signbit(y) ? (r - 2.0 * KERB_PIO2_LO) - 2.0 * KERB_PIO2_HI : (r + 2.0 * KERB_PIO2_LO) + 2.0 * KERB_PIO2_HI;
+}
+
+#endif

@@ -414,9 +414,16 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     par.engine_inertia = eng.reflected_inertia;
     for (int axle = 0; axle < 2; ++axle)
         par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+    /* A limited-slip axle is a clutch: held together while the torque it
+     * must move stays within its limit, slipping with the limit's torque
+     * moved to the slower wheel past it. Which of the two holds is found by
+     * trying one and checking it: first the state the last step ended in
+     * (an axle slipping through a long corner is tried slipping, and stays
+     * so while its wheels keep turning apart the same way), else held. */
     double transfer[2], lsd_limit[2] = {0.0, 0.0};
-    int lsd_slipping = 0;
-    if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
+    int slip_dir[2] = {0, 0}, slip_kept[2] = {0, 0};
+    const int lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
+    if (lsd) {
         for (int axle = 0; axle < 2; ++axle) {
             if (!par.axle_locked[axle]) continue;
             const double axle_torque = fabs(eng.axle_torque) * m->axle_drive_share[axle];
@@ -424,12 +431,14 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
                                        d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
             /* Bringing two wheels that turn apart back together within the
              * step takes torque too: if that alone is past the limit, the
-             * axle stays apart this step, the limit's torque moved to the
-             * slower wheel. */
+             * axle stays apart this step. */
             const double i0 = wi[2 * axle].inertia, i1 = wi[2 * axle + 1].inertia;
             const double gap = wi[2 * axle + 1].spin - wi[2 * axle].spin;
-            if (i0 * i1 / (i0 + i1) * fabs(gap) / h > lsd_limit[axle]) {
-                const double moved = kerb_sign(gap) * lsd_limit[axle];
+            const int last = car->differential_slip[axle];
+            if (i0 * i1 / (i0 + i1) * fabs(gap) / h > lsd_limit[axle]) slip_dir[axle] = gap > 0.0 ? 1 : -1;
+            else if (last != 0 && gap * last > 0.0) slip_dir[axle] = slip_kept[axle] = last;
+            if (slip_dir[axle] != 0) {
+                const double moved = slip_dir[axle] * lsd_limit[axle];
                 wi[2 * axle].drive_torque += moved;
                 wi[2 * axle + 1].drive_torque -= moved;
                 par.axle_locked[axle] = 0;
@@ -437,20 +446,34 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         }
     }
     kerb_wheels_solve(wi, &par, wo, transfer);
-    for (int axle = 0; axle < 2; ++axle) {
+    int resolve = 0;
+    for (int axle = 0; lsd && axle < 2; ++axle) {
+        if (slip_kept[axle]) {
+            /* Tried slipping: if the wheels' spins crossed, the clutch held
+             * them within the step. */
+            const double gap = wo[2 * axle + 1].spin - wo[2 * axle].spin;
+            if (gap * slip_dir[axle] >= 0.0) continue;
+            const double moved = slip_dir[axle] * lsd_limit[axle];
+            wi[2 * axle].drive_torque -= moved;
+            wi[2 * axle + 1].drive_torque += moved;
+            par.axle_locked[axle] = 1;
+            slip_dir[axle] = 0;
+            resolve = 1;
+            continue;
+        }
         /* Held together, the axle's differential may not move more than its
          * limit: past it the wheels turn apart, the limit moved to the side
          * that grips. */
-        if (d->driveline.differential != KERB_DIFF_LIMITED_SLIP || !par.axle_locked[axle] ||
-            fabs(transfer[axle]) <= lsd_limit[axle])
-            continue;
-        const double moved = kerb_sign(transfer[axle]) * lsd_limit[axle];
+        if (!par.axle_locked[axle] || fabs(transfer[axle]) <= lsd_limit[axle]) continue;
+        slip_dir[axle] = transfer[axle] > 0.0 ? 1 : -1;
+        const double moved = slip_dir[axle] * lsd_limit[axle];
         wi[2 * axle].drive_torque += moved;
         wi[2 * axle + 1].drive_torque -= moved;
         par.axle_locked[axle] = 0;
-        lsd_slipping = 1;
+        resolve = 1;
     }
-    if (lsd_slipping) kerb_wheels_solve(wi, &par, wo, transfer);
+    if (resolve) kerb_wheels_solve(wi, &par, wo, transfer);
+    for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
 
     kerb_vec2 wheel_force_local[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -468,8 +491,9 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         w->brake_torque = wi[i].brake_torque;
         w->rotation += h * w->spin;
         if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
-            w->rotation = fmod(w->rotation, 2.0 * KERB_PI);
-            if (w->rotation < 0.0) w->rotation += 2.0 * KERB_PI;
+            /* Back into [0, 2 pi): a turn or two per step at most. */
+            w->rotation -= 2.0 * KERB_PI * floor(w->rotation * (0.5 / KERB_PI));
+            if (!(w->rotation >= 0.0 && w->rotation < 2.0 * KERB_PI)) w->rotation = 0.0;
         }
 
         /* Force in car axes, its moment about the CG, then world axes. */
@@ -522,16 +546,18 @@ kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
     if (!body || !out) return KERB_ERROR_NULL_ARGUMENT;
     if ((r = check_body(body)) != KERB_OK) return r;
     if ((r = check_surfaces(surfaces)) != KERB_OK) return r;
-    kerb_car next = *car;
-    next.body = *body;
+    /* Stepped in place; the copy puts the car back if the step fails. */
+    const kerb_car before = *car;
+    car->body = *body;
     kerb_car_forces f;
-    car_substep(&next, input, surfaces, dt, 1, &f);
+    car_substep(car, input, surfaces, dt, 1, &f);
     /* A body state that is finite but absurd (say 1e160 m/s) can still
      * overflow the forces: refuse it rather than store NaN. */
     if (!kerb_is_finite(f.total_force.x) || !kerb_is_finite(f.total_force.y) ||
-        !kerb_is_finite(f.total_torque) || !car_state_finite(&next))
+        !kerb_is_finite(f.total_torque) || !car_state_finite(car)) {
+        *car = before;
         return KERB_ERROR_INVALID_STATE;
-    *car = next;
+    }
     *out = f;
     return KERB_OK;
 }
@@ -547,15 +573,18 @@ kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
     int n = (int)ceil(dt / d->max_substep - 1e-9);
     if (n < 1) n = 1;
     const double h = dt / n;
-    kerb_car next = *car;
+    /* Stepped in place; the copy puts the car back if the step fails. */
+    const kerb_car before = *car;
     for (int i = 0; i < n; ++i) {
         kerb_car_forces f;
-        car_substep(&next, input, surfaces, h, i == n - 1, &f);
-        kerb_body_integrate(&next.body, d->body.mass, d->body.yaw_inertia, f.total_force,
+        car_substep(car, input, surfaces, h, i == n - 1, &f);
+        kerb_body_integrate(&car->body, d->body.mass, d->body.yaw_inertia, f.total_force,
                             f.total_torque, h);
     }
-    if (check_body(&next.body) != KERB_OK || !car_state_finite(&next)) return KERB_ERROR_INVALID_STATE;
-    *car = next;
+    if (check_body(&car->body) != KERB_OK || !car_state_finite(car)) {
+        *car = before;
+        return KERB_ERROR_INVALID_STATE;
+    }
     return KERB_OK;
 }
 
@@ -613,6 +642,7 @@ uint64_t kerb_car_checksum(const kerb_car *car) {
                               car->time};
     h = fnv(h, scalars, sizeof scalars);
     h = fnv(h, &car->gear, sizeof car->gear);
+    h = fnv(h, car->differential_slip, sizeof car->differential_slip);
     h = fnv(h, &car->target_gear, sizeof car->target_gear);
     return h;
 }

@@ -54,7 +54,7 @@ typedef struct wheel_prep {
     double hold_torque;   /* signed torque that stops its spin within the step (N*m) */
     double brake;         /* brake torque on it, or on its locked axle (N*m) */
     double brake_inertia; /* the inertia the brake acts on (kg*m^2) */
-    double vden;       /* |v_long| floored (m/s) */
+    double inv_vden;   /* 1 / |v_long|, floored (1/(m/s)) */
     double tan_alpha0; /* tangent of the slip angle now */
     double stiff_long, stiff_lat; /* secant stiffness (N per m/s of slip) */
     double mu_n;       /* friction times load (N) */
@@ -65,9 +65,9 @@ typedef struct wheel_prep {
  * curve's initial slope. */
 static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
     const double R = in->tyre->radius;
-    p->vden = kerb_max(fabs(in->v_long0), KERB_SLIP_SPEED_FLOOR);
-    const double kappa0 = (in->spin * R - in->v_long0) / p->vden;
-    p->tan_alpha0 = in->v_lat0 / p->vden;
+    p->inv_vden = 1.0 / kerb_max(fabs(in->v_long0), KERB_SLIP_SPEED_FLOOR);
+    const double kappa0 = (in->spin * R - in->v_long0) * p->inv_vden;
+    p->tan_alpha0 = in->v_lat0 * p->inv_vden;
     /* Normalised slips (1 at each direction's peak), floored away from 0. */
     double sx = kappa0 * in->inv_peak_ratio, sy = p->tan_alpha0 * in->inv_tan_peak_angle;
     if (fabs(sx) < 1e-4) sx = sx < 0.0 ? -1e-4 : 1e-4;
@@ -75,7 +75,7 @@ static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
     double gx, gy;
     kerb_tyre_secant(in->tyre, sx, sy, in->peak_ratio, in->peak_angle, in->peak_scale, &gx, &gy);
     /* K = F / slip velocity: mu*N * g * (slip / peak) / (slip * vden). */
-    const double per_speed = in->load > 0.0 ? in->mu_n / p->vden : 0.0;
+    const double per_speed = in->load > 0.0 ? in->mu_n * p->inv_vden : 0.0;
     p->stiff_long = per_speed * gx * in->inv_peak_ratio;
     p->stiff_lat = per_speed * gy * in->inv_tan_peak_angle;
     p->mu_n = in->mu_n;
@@ -154,7 +154,7 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK])
 typedef struct spin_dofs {
     int count;
     int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel, -1 if held */
-    double inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
+    double inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
     double wheels_inertia[KERB_WHEEL_COUNT]; /* the wheels' own, without the engine */
     double beta;
 } spin_dofs;
@@ -174,7 +174,8 @@ static void dofs_finish(spin_dofs *d, double engine_inertia) {
     }
     double cg = 0.0;
     for (int k = 0; k < d->count; ++k) {
-        d->g[k] = d->weight[k] / d->inertia[k];
+        d->inv_inertia[k] = 1.0 / d->inertia[k];
+        d->g[k] = d->weight[k] * d->inv_inertia[k];
         cg += d->weight[k] * d->g[k];
     }
     d->beta = engine_inertia > 0.0 ? engine_inertia / (1.0 + engine_inertia * cg) : 0.0;
@@ -184,7 +185,7 @@ static void dofs_finish(spin_dofs *d, double engine_inertia) {
 static void dofs_apply_inverse(const spin_dofs *d, const double *q, double *x) {
     double gq = 0.0;
     for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
-    for (int k = 0; k < d->count; ++k) x[k] = q[k] / d->inertia[k] - d->beta * d->g[k] * gq;
+    for (int k = 0; k < d->count; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
 }
 
 static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int locked_axle[2],
@@ -240,7 +241,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     int held[KERB_WHEEL_COUNT], axle_held[2] = {0, 0};
     double braked_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < dofs.count; ++k)
-        braked_inertia[k] = 1.0 / (1.0 / dofs.inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
+        braked_inertia[k] = 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
         if (dofs.of_wheel[i0] == dofs.of_wheel[i1]) {
@@ -293,7 +294,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    (negative: it is the Sherman-Morrison correction above). So
      *    (1/K + A) = D + U W U^T with U only 8 x r (r <= 6), and the Woodbury
      *    identity solves it through an r x r system: cheap, and exact. */
-    double u[MAX_RANK][N_FORCES], w[MAX_RANK], diag[N_FORCES], spin_c[N_FORCES], f[N_FORCES], slip[N_FORCES];
+    double u[MAX_RANK][N_FORCES], w[MAX_RANK], inv_d[N_FORCES], spin_c[N_FORCES], f[N_FORCES], slip[N_FORCES];
     int rank = 3;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_vec2 r = in[i].offset;
@@ -310,12 +311,14 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         const int k = dofs.of_wheel[i];
         const int alone = k >= 0 && (i % 2 == 0 ? dofs.of_wheel[i + 1] != k : dofs.of_wheel[i - 1] != k);
         const double R = in[i].tyre->radius;
-        spin_c[kl] = alone ? h * R * R / dofs.inertia[k] : 0.0;
+        spin_c[kl] = alone ? h * R * R * dofs.inv_inertia[k] : 0.0;
         spin_c[kt] = 0.0;
         /* A tyre without stiffness (a lifted wheel) gets a huge compliance:
          * its force comes out zero. */
-        diag[kl] = 1.0 / kerb_max(p[i].stiff_long, 1e-9) + spin_c[kl];
-        diag[kt] = 1.0 / kerb_max(p[i].stiff_lat, 1e-9);
+        /* D^-1 directly: 1 / (1/K + c) = K / (1 + K c). */
+        const double k_long = kerb_max(p[i].stiff_long, 1e-9);
+        inv_d[kl] = k_long / (1.0 + k_long * spin_c[kl]);
+        inv_d[kt] = kerb_max(p[i].stiff_lat, 1e-9);
     }
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
@@ -325,7 +328,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
         u[rank][2 * i0] = in[i0].tyre->radius;
         u[rank][2 * i1] = in[i1].tyre->radius;
-        w[rank] = h / dofs.inertia[k];
+        w[rank] = h * dofs.inv_inertia[k];
         ++rank;
     }
     if (dofs.beta > 0.0) {
@@ -336,9 +339,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         ++rank;
     }
     /* y = D^-1 s;  c = W^-1 + U^T D^-1 U;  z = c^-1 U^T y;  F = y - D^-1 U z. */
-    double inv_d[N_FORCES], y[N_FORCES], cm[MAX_RANK][MAX_RANK], z[MAX_RANK];
+    double y[N_FORCES], cm[MAX_RANK][MAX_RANK], z[MAX_RANK];
     for (int k = 0; k < N_FORCES; ++k) {
-        inv_d[k] = 1.0 / diag[k];
         y[k] = slip[k] * inv_d[k];
     }
     /* Rows past the body's three only touch forces along the wheels (even
@@ -436,7 +438,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         out[i].force_lat = f[2 * i + 1];
         /* Slip ratio after the step, for telemetry and the assists: the
          * wheel's new spin against the patch's velocity after all forces. */
-        out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after[i]) / p[i].vden;
+        out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after[i]) * p[i].inv_vden;
         out[i].slip_angle = in[i].telemetry ? kerb_atan(p[i].tan_alpha0) : 0.0;
     }
 }

@@ -110,7 +110,9 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.assists.stability = 0.0;
     d.assists.grip_multiplier = 1.0;
 
-    d.max_substep = 1.0 / 120.0;
+    /* One internal step per 60 Hz frame: the lap at 60 Hz ends within
+     * 0.2 m of the 1000 Hz run (determinism_convergence). */
+    d.max_substep = 1.0 / 60.0;
     return d;
 }
 

@@ -178,6 +178,39 @@ static void limited_slip_closes_a_gap_only_as_fast_as_its_limit(void **state) {
     }
 }
 
+/* The limited-slip clutch starts each step from the state the last one
+ * ended in. That must only save work: a run where that memory is wiped
+ * before every step (so every step first tries the axle held together, then
+ * slipping if the held axle moves more than the limit) follows the same
+ * path, to within what the two orders decide differently in the odd step at
+ * the boundary between holding and slipping (about a millimetre here). Power-on cornering and a slalom, where the axle slips for long
+ * stretches and also locks again. */
+static void limited_slip_memory_changes_nothing(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car warm = kt_car(&m), cold = kt_car(&m);
+    long slipping = 0, changes = 0;
+    int last = 0;
+    for (int k = 0; k < 60 * 20; ++k) {
+        const double t = k / 60.0;
+        const kerb_car_input in = kt_input(t < 10.0 ? 0.8 : 0.5 + 0.5 * sin(t), 0.0,
+                                           t < 10.0 ? 0.5 : 0.8 * sin(1.7 * t));
+        cold.differential_slip[0] = cold.differential_slip[1] = 0;
+        assert_int_equal(kerb_car_step(&warm, &in, 1.0 / 60.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&cold, &in, 1.0 / 60.0), KERB_OK);
+        const int now = warm.differential_slip[1];
+        if (now != 0) ++slipping;
+        if (now != last) ++changes;
+        last = now;
+    }
+    const double dp = hypot(warm.body.position.x - cold.body.position.x, warm.body.position.y - cold.body.position.y);
+    print_message("rear differential slipping in %ld of 1200 steps, %ld changes; warm and cold start %.3g m apart\n",
+                  slipping, changes, dp);
+    assert_true(slipping > 100 && changes > 4); /* both states were visited */
+    assert_true(dp < 0.01); /* after about 500 m */
+    assert_near(warm.body.heading, cold.body.heading, 1e-4);
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -228,6 +261,7 @@ int main(void) {
         cmocka_unit_test(differentials_on_split_friction),
         cmocka_unit_test(traction_control_limits_wheelspin),
         cmocka_unit_test(limited_slip_closes_a_gap_only_as_fast_as_its_limit),
+        cmocka_unit_test(limited_slip_memory_changes_nothing),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

@@ -129,7 +129,7 @@ static void automatic_upshift_is_not_late(void **state) {
     const int runs = 24;
     double mean = 0.0, rise = 0.0, lowest = 1e9;
     for (int k = 0; k < runs; ++k) {
-        double r;
+        double r = 0.0;
         const double rpm = rpm_before_upshift(8.0 + 0.01 * k, &r);
         mean += rpm / runs;
         rise += r / runs;

@@ -463,6 +463,11 @@ struct kerb_car {
     double shift_timer;     /**< time left in the current shift (s) */
     double steer_angle;     /**< steering's road-wheel angle (rad), before Ackermann */
     kerb_vec2 acceleration_local; /**< filtered body acceleration, car axes (m/s^2) */
+    /** Limited-slip differential of the front [0] and rear [1] axle, as the
+     *  last step left it: 0 held together, +1 slipping with the right wheel
+     *  turning faster (its limit torque moved to the left wheel), -1 the
+     *  other way. The next step starts from it. */
+    int differential_slip[2];
     double time;            /**< simulated time (s) */
     uint32_t magic;         /**< set by kerb_car_init() */
 };

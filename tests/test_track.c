@@ -50,6 +50,57 @@ static void bounds_change_nothing_but_speed(void **state) {
         }
 }
 
+/* Bands give the same answer as testing every edge, on concave star-shaped
+ * zones with many vertices, overlapping, at random points and exactly on
+ * vertices. */
+static void bands_change_nothing_but_speed(void **state) {
+    (void)state;
+    static kerb_track stars;
+    memset(&stars, 0, sizeof stars);
+    stars.default_surface = KERB_SURFACE_ASPHALT;
+    uint64_t seed = 7;
+    for (int z = 0; z < 12; ++z) {
+        kerb_vec2 pts[90];
+        const int n = 5 + 7 * z;
+        const double cx = 30.0 * (z % 4), cy = 25.0 * (z / 4);
+        for (int i = 0; i < n; ++i) {
+            seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+            const double r = (i % 2 ? 8.0 : 20.0) * (0.6 + 0.4 * (double)(seed >> 11) / 9007199254740992.0);
+            const double a = 2.0 * KT_PI * i / n;
+            pts[i].x = cx + r * cos(a);
+            pts[i].y = cy + r * sin(a);
+        }
+        add_zone(&stars, (kerb_surface_type)(1 + z % 4), pts, n);
+    }
+    kerb_track banded = stars;
+    kerb_track_update_bounds(&banded);
+    assert_true(banded.bounds_valid);
+    assert_true(banded.band_edge_count > 0);
+    long differ = 0, checked = 0;
+    for (double x = -30.0; x <= 120.0; x += 0.37)
+        for (double y = -30.0; y <= 80.0; y += 0.29) {
+            const kerb_vec2 p = {x, y};
+            differ += kerb_track_surface_at(&banded, p) != kerb_track_surface_at(&stars, p);
+            ++checked;
+        }
+    for (int i = 0; i < stars.point_count; ++i) {
+        differ += kerb_track_surface_at(&banded, stars.points[i]) != kerb_track_surface_at(&stars, stars.points[i]);
+        ++checked;
+    }
+    print_message("%ld points, %ld differ; %d band edges for %d polygon edges\n", checked, differ,
+                  banded.band_edge_count, stars.point_count);
+    assert_int_equal(differ, 0);
+    /* A full edge list falls back to testing every edge. */
+    kerb_track full = stars;
+    kerb_track_update_bounds(&full);
+    full.band_edge_count = KERB_TRACK_MAX_BAND_EDGES;
+    for (int z = 0; z < full.zone_count; ++z) full.zones[z].band_start[0] = -1;
+    for (double x = -30.0; x <= 120.0; x += 1.3) {
+        const kerb_vec2 p = {x, 20.0};
+        assert_int_equal(kerb_track_surface_at(&full, p), kerb_track_surface_at(&stars, p));
+    }
+}
+
 static void surfaces_under_each_wheel(void **state) {
     (void)state;
     kerb_car_model m = kt_model(kerb_corvette_c5_def());
@@ -69,6 +120,7 @@ int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(zones_and_default),
         cmocka_unit_test(bounds_change_nothing_but_speed),
+        cmocka_unit_test(bands_change_nothing_but_speed),
         cmocka_unit_test(surfaces_under_each_wheel),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -18,6 +18,10 @@ extern "C" {
 #define KERB_TRACK_MAX_WALLS 64
 #define KERB_TRACK_MAX_ZONES 128
 #define KERB_TRACK_MAX_GRID 16
+/** Horizontal bands each zone's edges are sorted into, for fast lookups. */
+#define KERB_TRACK_ZONE_BANDS 16
+/** Room for the bands' edge lists, all zones together. */
+#define KERB_TRACK_MAX_BAND_EDGES 16384
 
 /** Built-in surfaces. Factors multiply tyre friction and rolling resistance. */
 typedef enum kerb_surface_type {
@@ -60,6 +64,13 @@ typedef struct kerb_track_zone {
     kerb_surface_type surface;
     /** Bounding box of the polygon (m), filled by kerb_track_update_bounds(). */
     kerb_vec2 bounds_min, bounds_max;
+    /** Filled by kerb_track_update_bounds(): the polygon's bounding box is
+     *  cut into KERB_TRACK_ZONE_BANDS equal horizontal bands, and band b's
+     *  edges (each edge i runs from point i-1 to point i of the span, edge
+     *  0 from the last point) are kerb_track.band_edges[band_start[b]] up
+     *  to band_start[b + 1]. band_start[0] < 0: no bands (the lookup then
+     *  tests every edge). */
+    int band_start[KERB_TRACK_ZONE_BANDS + 1];
 } kerb_track_zone;
 
 /** A start slot: pose of a car's centre of mass. */
@@ -80,14 +91,19 @@ typedef struct kerb_track {
     int grid_count;
     kerb_surface_type default_surface; /**< surface outside every zone */
     char name[64];
-    /** Set by kerb_track_update_bounds(): the zones' bounding boxes are
-     *  current, so surface lookups skip zones far from the point. Clear it
-     *  (or call the function again) after changing points or zones. */
+    /** Set by kerb_track_update_bounds(): the zones' bounding boxes and
+     *  bands are current, so surface lookups skip zones far from the point
+     *  and test only the edges at its height. Clear it (or call the function
+     *  again) after changing points or zones. */
     int bounds_valid;
+    /** The zones' band edge lists (edge indices within each zone). */
+    int band_edges[KERB_TRACK_MAX_BAND_EDGES];
+    int band_edge_count;
 } kerb_track;
 
-/** Computes every zone's bounding box and sets bounds_valid; kerb_io does
- *  this for tracks it reads. Lookups are correct without it, only slower. */
+/** Computes every zone's bounding box and bands and sets bounds_valid;
+ *  kerb_io does this for tracks it reads. Lookups give the same answers
+ *  without it, only slower. */
 KERB_API void kerb_track_update_bounds(kerb_track *track);
 
 /** Surface under a world point (m). */

@@ -15,8 +15,8 @@
  * step never makes (headings are kept in (-pi, pi]), fall back to libm.
  *
  * Method: sine and cosine reduce x by multiples of pi/2 (pi/2 split into
- * three parts so the reduction is exact for |x| < 1e5) and sum their Taylor
- * series on |r| <= pi/4 to 1e-17. The arctangent folds |x| > 1 onto 1/|x|,
+ * three parts so the reduction is exact for |x| < 1e5) and evaluate fitted
+ * polynomials on |r| <= pi/4. The arctangent folds |x| > 1 onto 1/|x|,
  * takes the nearest c = k/8 and sums the series of atan((x - c)/(1 + x c)),
  * whose argument is at most 1/16, onto atan(c) (held as two doubles). */
 #ifndef KERB_MATH_H
@@ -34,30 +34,29 @@
 #define KERB_TWO_OVER_PI 0.6366197723675814
 #define KERB_MATH_REDUCE_LIMIT 1e5
 
-/* sin and cos of r, |r| <= pi/4 (Taylor series to r^17 and r^18). */
+/* sin and cos of r, |r| <= pi/4: sin r = r + r^3 P(r^2) and
+ * cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q of degree 5 fitted to the
+ * exact functions over the interval (Chebyshev least squares, 40 digits):
+ * their error, below 2e-17 relative, is under a fifth of an ulp. */
 static inline double kerb_sin_kernel(double r) {
     const double z = r * r;
-    double p = 1.0 / 355687428096000.0; /* 1/17! */
-    p = p * z - 1.0 / 1307674368000.0;  /* 1/15! */
-    p = p * z + 1.0 / 6227020800.0;     /* 1/13! */
-    p = p * z - 1.0 / 39916800.0;       /* 1/11! */
-    p = p * z + 1.0 / 362880.0;         /* 1/9! */
-    p = p * z - 1.0 / 5040.0;
-    p = p * z + 1.0 / 120.0;
-    p = p * z - 1.0 / 6.0;
+    double p = 1.5918129294866608e-10;
+    p = p * z - 2.5051131845003624e-08;
+    p = p * z + 2.755731610255244e-06;
+    p = p * z - 0.00019841269836758574;
+    p = p * z + 0.008333333333330948;
+    p = p * z - 0.16666666666666666;
     return r + r * z * p;
 }
 
 static inline double kerb_cos_kernel(double r) {
     const double z = r * r;
-    double p = -1.0 / 6402373705728000.0; /* 1/18! */
-    p = p * z + 1.0 / 20922789888000.0;   /* 1/16! */
-    p = p * z - 1.0 / 87178291200.0;      /* 1/14! */
-    p = p * z + 1.0 / 479001600.0;        /* 1/12! */
-    p = p * z - 1.0 / 3628800.0;          /* 1/10! */
-    p = p * z + 1.0 / 40320.0;
-    p = p * z - 1.0 / 720.0;
-    p = p * z + 1.0 / 24.0;
+    double p = -1.1382632425521717e-11;
+    p = p * z + 2.08761462684032e-09;
+    p = p * z - 2.7557317271729793e-07;
+    p = p * z + 2.480158729876569e-05;
+    p = p * z - 0.0013888888888887398;
+    p = p * z + 0.041666666666666664;
     /* 1 - z/2 + z^2 p, with the large terms added last. */
     return 1.0 - (0.5 * z - z * z * p);
 }

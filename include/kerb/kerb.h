@@ -331,8 +331,8 @@ typedef struct kerb_car_def {
     /** Longest internal step (s, KERB_MIN_SUBSTEP..KERB_MAX_DT):
      *  kerb_car_step() splits a longer dt into equal sub-steps no longer than
      *  this. The tyres are solved implicitly, so this is a matter of accuracy,
-     *  not stability: 1/120 s keeps a 60 Hz game within a metre of the
-     *  1000 Hz answer over a 30 s lap. */
+     *  not stability: the C5 preset's 1/60 s (one step per 60 Hz frame)
+     *  ends a 30 s lap within 0.2 m of the 1000 Hz answer. */
     double max_substep;
 } kerb_car_def;
 

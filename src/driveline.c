@@ -58,6 +58,7 @@ typedef struct wheel_prep {
     double tan_alpha0; /* tangent of the slip angle now */
     double stiff_long, stiff_lat; /* secant stiffness (N per m/s of slip) */
     double mu_n;       /* friction times load (N) */
+    double sx0;        /* normalised slip ratio now (1 at the peak), floored away from 0 */
 } wheel_prep;
 
 /* The tyre's secant stiffness K = curve force / slip at the slip the wheel
@@ -73,6 +74,7 @@ static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
     if (fabs(sx) < 1e-4) sx = sx < 0.0 ? -1e-4 : 1e-4;
     if (fabs(sy) < 1e-4) sy = sy < 0.0 ? -1e-4 : 1e-4;
     double gx, gy;
+    p->sx0 = sx;
     kerb_tyre_secant(in->tyre, sx, sy, in->peak_ratio, in->peak_angle, in->peak_scale, &gx, &gy);
     /* K = F / slip velocity: mu*N * g * (slip / peak) / (slip * vden). */
     const double per_speed = in->load > 0.0 ? in->mu_n * p->inv_vden : 0.0;
@@ -374,11 +376,28 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         f[k] = y[k] - v;
     }
 
-    /* The friction circle bounds each tyre's force (combined slip). */
+    /* The friction circle bounds each tyre's force (combined slip). A wheel
+     * already past its peak whose slip keeps growing through the step (it
+     * spins up or locks) is bounded by the curve itself at the slip the
+     * step ends with: its stiffness was taken at the start, where the
+     * falling curve is higher, and alone would let it hold nearly its peak
+     * force through a 60 Hz launch instead of sliding (the launch ended
+     * 2.5 m ahead of the 1000 Hz run after 20 s; now 0.03 m). The end slip
+     * comes free from the solve: it is F / K in each direction. */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        const double mag = sqrt(f[2 * i] * f[2 * i] + f[2 * i + 1] * f[2 * i + 1]);
-        if (mag > p[i].mu_n) {
-            const double sc = p[i].mu_n / mag;
+        const double fl = f[2 * i], ft = f[2 * i + 1];
+        const double mag = sqrt(fl * fl + ft * ft);
+        double limit = p[i].mu_n;
+        const double sx = fl / kerb_max(p[i].stiff_long, 1e-9) * p[i].inv_vden * in[i].inv_peak_ratio;
+        if (fabs(p[i].sx0) > 1.0 && fabs(sx) > fabs(p[i].sx0) && limit > 0.0) {
+            const double sy = -ft / kerb_max(p[i].stiff_lat, 1e-9) * p[i].inv_vden * in[i].inv_tan_peak_angle;
+            double gx, gy;
+            kerb_tyre_secant(in[i].tyre, sx, sy, in[i].peak_ratio, in[i].peak_angle, in[i].peak_scale, &gx, &gy);
+            const double cx = gx * sx, cy = gy * sy;
+            limit = kerb_min(limit, p[i].mu_n * sqrt(cx * cx + cy * cy));
+        }
+        if (mag > limit) {
+            const double sc = limit / mag;
             f[2 * i] *= sc;
             f[2 * i + 1] *= sc;
         }

@@ -148,7 +148,9 @@ static void launch_converges_60_vs_1000_hz(void **state) {
     kt_run(&b, &in, 1000.0, 10.0);
     print_message("10 s launch: %.3f m at 60 Hz, %.3f m at 1000 Hz\n", a.body.position.x, b.body.position.x);
     assert_true(b.body.position.x > 100.0);
-    assert_rel(a.body.position.x, b.body.position.x, 0.01);
+    /* 0.8 % apart before a spinning wheel past its peak was held to the
+     * curve at the step's end slip; 0.02 % now. */
+    assert_rel(a.body.position.x, b.body.position.x, 0.002);
 }
 
 /* A car turning steadily, each rate with one internal step per step: the

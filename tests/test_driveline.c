@@ -211,6 +211,38 @@ static void limited_slip_memory_changes_nothing(void **state) {
     assert_near(warm.body.heading, cold.body.heading, 1e-4);
 }
 
+/* A wheel spinning up past its tyre's peak slides on the falling curve at
+ * 60 Hz as at 1000 Hz: the rear tyres' driving force 0.1 s into a
+ * full-throttle launch, deep in wheelspin (slip ratio ~6), agrees within
+ * 3 %. Taking the stiffness only at the step's start held it near the
+ * peak instead, 23 % too strong at 60 Hz. */
+static double rear_force_in_wheelspin(int hz, double *slip, double *peak) {
+    kerb_car_def def = kerb_corvette_c5_def();
+    def.max_substep = 1.0 / hz;
+    const kerb_car_model m = kt_model(def);
+    kerb_car c = kt_car(&m);
+    const kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+    kt_run(&c, &in, hz, 0.1);
+    *slip = c.wheels[KERB_WHEEL_REAR_LEFT].slip_ratio;
+    /* What the two tyres would give at their peak on the loads they have. */
+    *peak = 0.0;
+    for (int i = KERB_WHEEL_REAR_LEFT; i <= KERB_WHEEL_REAR_RIGHT; ++i)
+        *peak += kerb_tyre_force_long(&def.rear_tyre, m.peak_slip_ratio[1], c.wheels[i].load, 1.0);
+    return c.wheels[KERB_WHEEL_REAR_LEFT].force_long + c.wheels[KERB_WHEEL_REAR_RIGHT].force_long;
+}
+
+static void spinning_wheel_slides_at_60_hz(void **state) {
+    (void)state;
+    double slip60, slip1000, peak60, peak1000;
+    const double coarse = rear_force_in_wheelspin(60, &slip60, &peak60);
+    const double fine = rear_force_in_wheelspin(1000, &slip1000, &peak1000);
+    print_message("rear force 0.1 s into a launch: %.0f N at 60 Hz (slip %.2f), %.0f N at 1000 Hz (slip %.2f); "
+                  "peak %.0f N\n", coarse, slip60, fine, slip1000, peak1000);
+    assert_true(slip1000 > 3.0);      /* well past the peak */
+    assert_true(fine < 0.9 * peak1000); /* sliding, on the falling curve */
+    assert_rel(coarse, fine, 0.03);
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -262,6 +294,7 @@ int main(void) {
         cmocka_unit_test(traction_control_limits_wheelspin),
         cmocka_unit_test(limited_slip_closes_a_gap_only_as_fast_as_its_limit),
         cmocka_unit_test(limited_slip_memory_changes_nothing),
+        cmocka_unit_test(spinning_wheel_slides_at_60_hz),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

@@ -1,7 +1,7 @@
 /*
  * kerb-bench: how fast kerb steps cars, alone and inside Box2D.
  *
- *   kerb-bench [--quick] [--csv | --json] [--track FILE]
+ *   kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]
  *
  * Standalone: N cars (1; 1,000; 100,000) share one kerb_car_model and each
  * drives its own phase-shifted throttle / brake / steer / handbrake pattern
@@ -22,8 +22,11 @@
  * Box2D's share is total - force - surface; it includes the adapter's own
  * glue (reading and writing body states, applying forces, hit reports).
  *
+ * Each configuration runs --repeat times (3 by default) and the fastest
+ * run is reported: other work on the machine can only slow a run down.
+ *
  * Output: an aligned table; --csv writes CSV (a header and one line per
- * run), --json one JSON object per line. --quick is a sub-second run with
+ * configuration), --json one JSON object per line. --quick is a sub-second run with
  * small counts (for the test suite): it checks that every figure is finite
  * and positive and that every car is still finite, and exits 1 otherwise.
  * Timings are never checked.
@@ -387,21 +390,31 @@ static int sane(const bench_result *r) {
 }
 
 static const char *const usage_text =
-    "usage: kerb-bench [--quick] [--csv | --json] [--track FILE]\n"
+    "usage: kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]\n"
     "  --quick       sub-second run with small counts; checks the figures are sane\n"
+    "  --repeat N    run each configuration N times and report the fastest\n"
+    "                (default 3, 1 with --quick): a shared machine only ever\n"
+    "                slows a run down\n"
     "  --csv         CSV output (header and one line per run)\n"
     "  --json        one JSON object per run and line\n"
     "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n";
 
 int main(int argc, char **argv) {
     output_format fmt = OUT_TABLE;
-    int quick = 0;
+    int quick = 0, repeat = 0;
     const char *track_path = KERB_BENCH_TRACK;
     for (int i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--quick") == 0) quick = 1;
         else if (strcmp(argv[i], "--csv") == 0) fmt = OUT_CSV;
         else if (strcmp(argv[i], "--json") == 0) fmt = OUT_JSON;
         else if (strcmp(argv[i], "--track") == 0 && i + 1 < argc) track_path = argv[++i];
+        else if (strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+            repeat = atoi(argv[++i]);
+            if (repeat < 1 || repeat > 100) {
+                fprintf(stderr, "kerb-bench: --repeat takes 1 to 100\n%s", usage_text);
+                return 2;
+            }
+        }
         else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             fputs(usage_text, stdout);
             return 0;
@@ -411,6 +424,7 @@ int main(int argc, char **argv) {
         }
     }
     (void)track_path;
+    if (repeat == 0) repeat = quick ? 1 : 3;
 
     const kerb_car_def def = kerb_corvette_c5_def();
     const size_t state_bytes = sizeof(kerb_car), model_bytes = sizeof(kerb_car_model);
@@ -447,8 +461,12 @@ int main(int argc, char **argv) {
             if (quick && n > 1000) n = 2000;
             const long min_steps = n >= 100000 ? 2 : 10;
             const long max_steps = quick ? 200 : (n == 1 ? 100000 : 20000);
-            if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &r)) ok = 0;
-            if (!sane(&r)) ok = 0;
+            for (int k = 0; k < repeat; ++k) {
+                bench_result run;
+                if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &run)) ok = 0;
+                if (!sane(&run)) ok = 0;
+                if (k == 0 || run.ns_per_car_step < r.ns_per_car_step) r = run;
+            }
             print_result(fmt, &r, state_bytes, model_bytes);
         }
     }
@@ -481,9 +499,13 @@ int main(int argc, char **argv) {
             long n = b2_counts[c];
             if (quick && n > 100) n = 100;
             const long max_steps = quick ? 20 : 5000;
-            if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &r))
-                ok = 0;
-            if (!sane(&r)) ok = 0;
+            for (int k = 0; k < repeat; ++k) {
+                bench_result run;
+                if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &run))
+                    ok = 0;
+                if (!sane(&run)) ok = 0;
+                if (k == 0 || run.total_ns < r.total_ns) r = run;
+            }
             print_result(fmt, &r, state_bytes, model_bytes);
         }
         free(track);

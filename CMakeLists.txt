@@ -1,11 +1,20 @@
 cmake_minimum_required(VERSION 3.25)
-project(kerb VERSION 0.1.0 LANGUAGES C
+project(kerb VERSION 0.2.0 LANGUAGES C
         DESCRIPTION "Car physics for top-down racing games")
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" KERB_IS_TOP_LEVEL)
+
+# Before 1.0 a minor version may change the layout of the public structs
+# (kerb_car, kerb_car_model, kerb_track are caller-allocated), so the shared
+# libraries' SONAME carries major.minor until then.
+if(PROJECT_VERSION_MAJOR EQUAL 0)
+  set(KERB_SOVERSION "${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}")
+else()
+  set(KERB_SOVERSION "${PROJECT_VERSION_MAJOR}")
+endif()
 
 option(KERB_BUILD_TESTS "Build kerb's tests" ${KERB_IS_TOP_LEVEL})
 option(KERB_BUILD_DEMO "Build kerb-replay and the examples" ${KERB_IS_TOP_LEVEL})

@@ -24,7 +24,7 @@ target_include_directories(kerb PUBLIC
 target_compile_features(kerb PUBLIC c_std_99)
 set_target_properties(kerb PROPERTIES
   C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  VERSION ${PROJECT_VERSION} SOVERSION ${KERB_SOVERSION}
   EXPORT_NAME kerb)
 target_compile_definitions(kerb PRIVATE KERB_BUILDING)
 if(KERB_LTO)

@@ -201,6 +201,20 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_for
     }
 }
 
+/* A held limited-slip axle may not move more than its limit between its
+ * wheels: past it, it slips, the limit's torque moved to the wheel that
+ * grips (the direction of the transfer it would need). Returns 1 if it did. */
+static int lsd_unlock(kerb_wheels_params *par, kerb_wheel_solve_in wi[KERB_WHEEL_COUNT], int axle,
+                      double transfer, double limit, int slip_dir[2]) {
+    if (fabs(transfer) <= limit) return 0;
+    slip_dir[axle] = transfer > 0.0 ? 1 : -1;
+    const double moved = slip_dir[axle] * limit;
+    wi[2 * axle].drive_torque += moved;
+    wi[2 * axle + 1].drive_torque -= moved;
+    par->axle_locked[axle] = 0;
+    return 1;
+}
+
 /* One step of the force model over h; advances the car's internal states and
  * writes the forces for the body (which the caller integrates). */
 static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
@@ -461,18 +475,20 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
             resolve = 1;
             continue;
         }
-        /* Held together, the axle's differential may not move more than its
-         * limit: past it the wheels turn apart, the limit moved to the side
-         * that grips. */
-        if (!par.axle_locked[axle] || fabs(transfer[axle]) <= lsd_limit[axle]) continue;
-        slip_dir[axle] = transfer[axle] > 0.0 ? 1 : -1;
-        const double moved = slip_dir[axle] * lsd_limit[axle];
-        wi[2 * axle].drive_torque += moved;
-        wi[2 * axle + 1].drive_torque -= moved;
-        par.axle_locked[axle] = 0;
-        resolve = 1;
+        if (par.axle_locked[axle] && lsd_unlock(&par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
+            resolve = 1;
     }
-    if (resolve) kerb_wheels_solve(wi, &par, wo, transfer);
+    if (resolve) {
+        kerb_wheels_solve(wi, &par, wo, transfer);
+        /* The held axles, one held again after its slipping trial among
+         * them, must respect the limit in this solve too: past it, they
+         * slip. (A third solve at most.) */
+        resolve = 0;
+        for (int axle = 0; axle < 2; ++axle)
+            if (par.axle_locked[axle] && lsd_unlock(&par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
+                resolve = 1;
+        if (resolve) kerb_wheels_solve(wi, &par, wo, transfer);
+    }
     for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
 
     kerb_vec2 wheel_force_local[KERB_WHEEL_COUNT];

@@ -119,17 +119,22 @@ static double release_spin(double hold_torque, double tyre_torque, double brake,
 #define MAX_RANK 6 /* body x, y, yaw, a shared spin per axle, the engine */
 
 /* Solves the symmetric r x r system c z = b in place (r <= MAX_RANK) by
- * LDL^T factorisation, without pivoting. That is safe here: every row but
- * the engine's has a positive weight, so the leading block is positive
- * definite, and the engine's row, which the caller puts last, only makes
- * the last pivot negative (c has one negative eigenvalue when the engine's
- * correction is in, as its weight is). Only the lower triangle is read. */
-static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK]) {
+ * LDL^T factorisation, without pivoting. c = W^-1 + G with G positive
+ * semi-definite and w the rows' weights: every row but the engine's has a
+ * positive weight, so the leading block is positive definite and each of
+ * its pivots is at least 1/w_j (a Schur complement of W^-1 + G is no
+ * smaller than that of W^-1 alone). The engine's row, which the caller puts
+ * last, has a negative weight, and its pivot lies in [1/w_j, 0). The pivots
+ * are held to those bounds against rounding, so none can come out zero.
+ * Only the lower triangle is read. */
+static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK], const double w[MAX_RANK]) {
     double d[MAX_RANK];
     for (int j = 0; j < r; ++j) {
         double dj = c[j][j];
         for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
-        d[j] = dj != 0.0 ? dj : 1e-300;
+        const double floor = 1.0 / w[j];
+        if (w[j] > 0.0) d[j] = kerb_max(dj, floor);
+        else d[j] = kerb_min(kerb_max(dj, floor), 1e-12 * floor); /* negative, away from 0 */
         const double inv = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
             double v = c[i][j];
@@ -369,7 +374,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         cm[a][a] += 1.0 / w[a];
         z[a] = v;
     }
-    solve_small(rank, cm, z);
+    solve_small(rank, cm, z, w);
     for (int k = 0; k < N_FORCES; ++k) {
         double v = 0.0;
         for (int a = 0; a < rank; ++a) v += ud[a][k] * z[a];

@@ -3,15 +3,16 @@
  * Why not libm: the step calls these a dozen times per sub-step, and glibc's
  * versions save and restore the rounding mode on every call, which made them
  * a fifth of the step's time. These are plain double arithmetic with no
- * branches on the rounding mode and no tables beyond nine constants, so they
+ * branches on the rounding mode and no tables beyond eighteen constants, so they
  * inline, cost a few tens of cycles, and give the same bits with every C99
  * compiler and C library that follows IEEE 754 double arithmetic (kerb is
  * built with -ffp-contract=off): a replay is then bit-identical across
  * platforms, which libm does not promise.
  *
- * Accuracy: within 2 ulp of libm (3 for the tangent) over the ranges the
- * step uses and well beyond (test_math checks it). Sine is exactly odd and
- * cosine exactly even. Arguments beyond 1e5 rad, which a
+ * Accuracy: within 2 ulp of libm for |x| <= 1e5 (the tangent within 3 ulp
+ * for |x| < pi/2, 4 beyond); test_math checks it. Sine, tangent and
+ * arctangent are exactly odd, signed zeros included, and cosine is exactly
+ * even. Arguments beyond 1e5 rad, which a
  * step never makes (headings are kept in (-pi, pi]), fall back to libm.
  *
  * Method: sine and cosine reduce x by multiples of pi/2 (pi/2 split into
@@ -24,7 +25,8 @@
 
 #include <math.h>
 
-/* pi/2 in three parts of 33, 33 and 53 bits: k * part is exact for k < 2^20. */
+/* pi/2 in three parts of at most 33, 33 and 53 significant bits: k * part
+ * is exact for k < 2^20. */
 #define KERB_PIO2_1 1.5707963267341256
 #define KERB_PIO2_2 6.077100506303966e-11
 #define KERB_PIO2_3 2.0222662487959506e-21
@@ -86,7 +88,7 @@ static inline void kerb_sincos(double x, double *s, double *c) {
     case 2: sv = -sr; cv = -cr; break;
     default: sv = -cr; cv = sr; break;
     }
-    *s = x < 0.0 ? -sv : sv;
+    *s = signbit(x) ? -sv : sv;
     *c = cv;
 }
 
@@ -134,7 +136,7 @@ static inline double kerb_atan(double x) {
     const double series = t - t * z * p; /* atan t */
     double r = hi[k] + (series + lo[k]);
     if (inverted) r = KERB_PIO2_HI - (r - KERB_PIO2_LO);
-    return x < 0.0 ? -r : r;
+    return copysign(r, x);
 }
 
 /* atan2(y, x) in [-pi, pi]. */

@@ -36,8 +36,12 @@ static int inside(const kerb_vec2 *pts, int n, kerb_vec2 p) {
 static int band_of(const kerb_track_zone *zone, double y) {
     const double height = zone->bounds_max.y - zone->bounds_min.y;
     if (!(height > 0.0)) return 0;
-    const int b = (int)((y - zone->bounds_min.y) / height * KERB_TRACK_ZONE_BANDS);
-    return b < 0 ? 0 : (b >= KERB_TRACK_ZONE_BANDS ? KERB_TRACK_ZONE_BANDS - 1 : b);
+    /* Clamped before the conversion, which NaN or an overflow would make
+     * undefined; still monotone in y, which keeps the lookup exact. */
+    const double t = (y - zone->bounds_min.y) / height * KERB_TRACK_ZONE_BANDS;
+    if (!(t >= 0.0)) return 0;
+    if (t >= KERB_TRACK_ZONE_BANDS) return KERB_TRACK_ZONE_BANDS - 1;
+    return (int)t;
 }
 
 /* The same test with only the edges of p's band: an edge the ray can cross

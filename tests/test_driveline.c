@@ -243,6 +243,52 @@ static void spinning_wheel_slides_at_60_hz(void **state) {
     assert_rel(coarse, fine, 0.03);
 }
 
+/* A held limited-slip axle never moves more torque between its wheels than
+ * its limit (preload plus locking times the drive torque, capped): checked
+ * every step of a minute of throttle and steering, with stops in between,
+ * at 60 and 120 Hz, through every way the clutch's state is found (tried
+ * held, tried slipping from the last step, held again when a slipping trial
+ * crossed). Steps on the brake pedal are not checked: a braked axle that
+ * its brakes stop within the step is weighed as one piece, brakes and
+ * differential together. */
+static void limited_slip_never_exceeds_its_limit(void **state) {
+    (void)state;
+    const int rates[2] = {60, 120};
+    for (int r = 0; r < 2; ++r) {
+        const int hz = rates[r];
+        kerb_car_def def = kerb_corvette_c5_def();
+        def.max_substep = 1.0 / hz;
+        const kerb_car_model m = kt_model(def);
+        const kerb_driveline_def *dl = &m.def.driveline;
+        const double radius = m.def.rear_tyre.radius;
+        kerb_car c = kt_car(&m);
+        long held = 0, slipping = 0;
+        double worst = 0.0;
+        for (int k = 0; k < 60 * hz; ++k) {
+            const double t = (double)k / hz;
+            const int braking = fmod(t, 10.0) > 8.5;
+            const kerb_car_input in = kt_input(braking ? 0.0 : 0.5 + 0.5 * sin(0.7 * t), braking ? 0.6 : 0.0,
+                                               0.6 * sin(0.3 * t));
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
+            const kerb_wheel_state *rl = &c.wheels[KERB_WHEEL_REAR_LEFT], *rr = &c.wheels[KERB_WHEEL_REAR_RIGHT];
+            if (c.differential_slip[1] != 0) {
+                ++slipping;
+                continue;
+            }
+            if (braking || rl->locked || rr->locked || rl->spin != rr->spin) continue;
+            ++held;
+            const double axle_torque = fabs(rl->drive_torque + rr->drive_torque);
+            const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
+            const double moved = 0.5 * radius * fabs(rl->force_long - rr->force_long);
+            worst = fmax(worst, moved / limit);
+        }
+        print_message("%d Hz: rear axle held in %ld steps, slipping in %ld; most moved while held: %.3f of the "
+                      "limit\n", hz, held, slipping, worst);
+        assert_true(held > 100 && slipping > 100);
+        assert_true(worst <= 1.0 + 1e-9);
+    }
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -295,6 +341,7 @@ int main(void) {
         cmocka_unit_test(limited_slip_closes_a_gap_only_as_fast_as_its_limit),
         cmocka_unit_test(limited_slip_memory_changes_nothing),
         cmocka_unit_test(spinning_wheel_slides_at_60_hz),
+        cmocka_unit_test(limited_slip_never_exceeds_its_limit),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

@@ -87,6 +87,13 @@ static void quadrant_boundaries_and_odd_symmetry(void **state) {
         }
     }
     for (double x = 0.0; x < 50.0; x += 0.37) assert_true(kerb_atan(-x) == -kerb_atan(x));
+    /* Signed zeros, as libm keeps them. */
+    double s0, c0;
+    kerb_sincos(-0.0, &s0, &c0);
+    assert_true(s0 == 0.0 && signbit(s0) && c0 == 1.0);
+    assert_true(kerb_atan(-0.0) == 0.0 && signbit(kerb_atan(-0.0)));
+    assert_true(signbit(kerb_atan2(-0.0, 1.0)) && !signbit(kerb_atan2(0.0, 1.0)));
+    assert_true(signbit(kerb_tan(-0.0)));
 }
 
 static void edge_cases_match_libm(void **state) {

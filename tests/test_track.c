@@ -90,6 +90,11 @@ static void bands_change_nothing_but_speed(void **state) {
     print_message("%ld points, %ld differ; %d band edges for %d polygon edges\n", checked, differ,
                   banded.band_edge_count, stars.point_count);
     assert_int_equal(differ, 0);
+    /* Points no lookup can place: the same answer, and no undefined
+     * conversion on the way (the asan preset checks that). */
+    const kerb_vec2 odd[4] = {{NAN, NAN}, {10.0, NAN}, {NAN, 10.0}, {1e308, -1e308}};
+    for (int i = 0; i < 4; ++i)
+        assert_int_equal(kerb_track_surface_at(&banded, odd[i]), kerb_track_surface_at(&stars, odd[i]));
     /* A full edge list falls back to testing every edge. */
     kerb_track full = stars;
     kerb_track_update_bounds(&full);

@@ -44,7 +44,7 @@ extern "C" {
 /* ------------------------------------------------------------------------ */
 
 #define KERB_VERSION_MAJOR 0
-#define KERB_VERSION_MINOR 1
+#define KERB_VERSION_MINOR 2
 #define KERB_VERSION_PATCH 0
 
 /** Library version as "major.minor.patch". */
@@ -499,9 +499,15 @@ typedef struct kerb_surface_contact {
     double rolling[KERB_WHEEL_COUNT];
 } kerb_surface_contact;
 
-/** Forces to apply over the next step of length dt. */
+/** Forces to apply over the next step of length dt. World directions are
+ *  those of the car's heading at the middle of the step (its heading now
+ *  plus half the turn its new yaw rate makes over dt), the mean direction
+ *  of forces that turn with the car. */
 typedef struct kerb_car_forces {
-    kerb_vec2 wheel_point[KERB_WHEEL_COUNT]; /**< contact patch, world (m) */
+    /** Each contact patch, world (m): the body's position now plus the
+     *  patch's offset turned to the mid-step heading, so that
+     *  (point - position) x force is the wheel's moment in car axes. */
+    kerb_vec2 wheel_point[KERB_WHEEL_COUNT];
     kerb_vec2 wheel_force[KERB_WHEEL_COUNT]; /**< tyre force there, world (N) */
     kerb_vec2 resistance_force;              /**< drag and rolling, at the centre of mass (N) */
     double yaw_torque;                       /**< extra yaw torque from assists (N*m) */

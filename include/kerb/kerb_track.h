@@ -102,8 +102,8 @@ typedef struct kerb_track {
 } kerb_track;
 
 /** Computes every zone's bounding box and bands and sets bounds_valid;
- *  kerb_io does this for tracks it reads. Lookups give the same answers
- *  without it, only slower. */
+ *  kerb_io does this for tracks it reads. Lookups work without it, only
+ *  slower. */
 KERB_API void kerb_track_update_bounds(kerb_track *track);
 
 /** Surface under a world point (m). */

@@ -393,8 +393,9 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         const double fl = f[2 * i], ft = f[2 * i + 1];
         const double mag = sqrt(fl * fl + ft * ft);
         double limit = p[i].mu_n;
-        const double sx = fl / kerb_max(p[i].stiff_long, 1e-9) * p[i].inv_vden * in[i].inv_peak_ratio;
-        if (fabs(p[i].sx0) > 1.0 && fabs(sx) > fabs(p[i].sx0) && limit > 0.0) {
+        const double sx = fabs(p[i].sx0) > 1.0 ? fl / kerb_max(p[i].stiff_long, 1e-9) * p[i].inv_vden * in[i].inv_peak_ratio
+                                                : 0.0;
+        if (fabs(sx) > fabs(p[i].sx0) && limit > 0.0) {
             const double sy = -ft / kerb_max(p[i].stiff_lat, 1e-9) * p[i].inv_vden * in[i].inv_tan_peak_angle;
             double gx, gy;
             kerb_tyre_secant(in[i].tyre, sx, sy, in[i].peak_ratio, in[i].peak_angle, in[i].peak_scale, &gx, &gy);

@@ -221,6 +221,36 @@ static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int
     dofs_finish(d, engine_inertia);
 }
 
+/* Every brake sliding, its torque against its spin, all through M^-1 at
+ * once: the spins after the brakes (spin_out). Returns 1 if that stands (no
+ * braked spin stops or reverses within the step), 0 if a brake could hold
+ * its spin, which the caller then weighs wheel by wheel; also 0 without
+ * brakes, as then there is nothing to do. */
+static int brakes_slide_together(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const spin_dofs *dofs,
+                                 const double spin[KERB_WHEEL_COUNT], double h, double spin_out[KERB_WHEEL_COUNT]) {
+    double brake[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, now[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
+    double torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
+    int braked = 0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int k = dofs->of_wheel[i];
+        brake[k] += in[i].brake_torque;
+        now[k] = spin[i]; /* the wheels of one dof share its spin */
+        braked |= in[i].brake_torque > 0.0;
+    }
+    if (!braked) return 0;
+    for (int k = 0; k < dofs->count; ++k) {
+        if (brake[k] > 0.0 && now[k] == 0.0) return 0; /* a braked wheel at rest: held */
+        torque[k] = -kerb_sign(now[k]) * brake[k];
+    }
+    dofs_apply_inverse(dofs, torque, change);
+    for (int k = 0; k < dofs->count; ++k) {
+        const double next = now[k] + h * change[k];
+        if (brake[k] > 0.0 && next * now[k] <= 0.0) return 0;
+    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin_out[i] = now[dofs->of_wheel[i]] + h * change[dofs->of_wheel[i]];
+    return 1;
+}
+
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
                        kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]) {
     const double h = par->h;
@@ -242,9 +272,17 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     dofs_apply_inverse(&dofs, torque, accel);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
 
-    /* 2. Brakes, on each free wheel or on a locked axle as a whole. Each
-     *    acts on the inertia its spin has with the engine attached:
-     *    1 / (M^-1)_kk. */
+    /* 2. Brakes. First all of them sliding, together through the coupled
+     *    inertia: two braked wheels on one engine share its inertia, so each
+     *    slows far less than it would alone (weighing them one by one made a
+     *    front-drive car in gear stop in 34 m instead of about 60 on a light
+     *    brake, the tyres taking the difference from nowhere). If that stops
+     *    or reverses no spin within the step, it stands. */
+    double spin_braked[KERB_WHEEL_COUNT];
+    const int sliding = brakes_slide_together(in, &dofs, spin, h, spin_braked);
+    /*    Otherwise each free wheel, or a locked axle as a whole, is weighed
+     *    alone, on the inertia its spin has with the engine attached,
+     *    1 / (M^-1)_kk, and held if its brake can stop it. */
     int held[KERB_WHEEL_COUNT], axle_held[2] = {0, 0};
     double braked_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < dofs.count; ++k)
@@ -272,6 +310,13 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
                 spin[i] = brake_spin(spin[i], p[i].brake, p[i].brake_inertia, h, &held[i], &p[i].hold_torque);
             }
         }
+    }
+    if (sliding) {
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            spin[i] = spin_braked[i];
+            held[i] = 0;
+        }
+        axle_held[0] = axle_held[1] = 0;
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         p[i].spin = spin[i];

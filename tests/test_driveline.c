@@ -289,6 +289,53 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
     }
 }
 
+/* Braking in gear, the driven wheels and the engine turn together: over a
+ * stop on a light brake, the front drive's angular momentum (both wheels
+ * plus the engine's inertia seen at the wheels) changes by exactly the
+ * torque impulse of drive, brakes and tyres. Front drive, open
+ * differential, no ABS, a fixed gear, the clutch closed throughout. Braking
+ * each wheel as if it alone slowed the engine broke this by a factor of
+ * two or more: the tyres braked the car with torque that was never there. */
+static void braking_in_gear_conserves_driveline_momentum(void **state) {
+    (void)state;
+    kerb_car_def def = kerb_corvette_c5_def();
+    def.driveline.layout = KERB_DRIVE_FRONT;
+    def.driveline.differential = KERB_DIFF_OPEN;
+    def.assists.abs = 0.0;
+    const kerb_car_model m = kt_model(def);
+    kerb_car c = kt_car(&m);
+    assert_int_equal(kerb_car_set_rolling(&c, 25.0), KERB_OK);
+    kerb_car_input in = kt_input(0.0, 0.15, 0.0);
+    in.gear = c.gear;
+    const double ratio = kerb_gearbox_ratio(&def.gearbox, c.gear) * def.gearbox.final_drive_ratio;
+    const double inertia_w = def.front_tyre.wheel_inertia, inertia_e = def.engine.inertia * ratio * ratio;
+    const double radius = def.front_tyre.radius;
+#define KT_MOMENTUM(car) (inertia_w * ((car).wheels[0].spin + (car).wheels[1].spin) + \
+                          inertia_e * 0.5 * ((car).wheels[0].spin + (car).wheels[1].spin))
+    kt_run(&c, &in, 60.0, 0.2); /* the brakes applied, the clutch closed */
+    assert_near(c.clutch_slip, 0.0, 0.0);
+    const double start = KT_MOMENTUM(c);
+    double impulse = 0.0, brake_impulse = 0.0;
+    const double h = 1.0 / 60.0;
+    int steps = 0;
+    while (c.engine_rpm > 2000.0 && steps < 600) {
+        assert_int_equal(kerb_car_step(&c, &in, h), KERB_OK);
+        assert_near(c.clutch_slip, 0.0, 0.0);
+        for (int i = 0; i < 2; ++i) {
+            assert_false(c.wheels[i].locked);
+            impulse += h * (c.wheels[i].drive_torque - c.wheels[i].brake_torque - radius * c.wheels[i].force_long);
+            brake_impulse += h * c.wheels[i].brake_torque;
+        }
+        ++steps;
+    }
+    const double change = KT_MOMENTUM(c) - start;
+#undef KT_MOMENTUM
+    print_message("braking in gear %d for %.2f s: momentum change %.3f N*m*s, torque impulse %.3f "
+                  "(brakes %.1f)\n", c.gear, steps * h, change, impulse, brake_impulse);
+    assert_true(steps > 30);
+    assert_near(change, impulse, 1e-6 * brake_impulse);
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -342,6 +389,7 @@ int main(void) {
         cmocka_unit_test(limited_slip_memory_changes_nothing),
         cmocka_unit_test(spinning_wheel_slides_at_60_hz),
         cmocka_unit_test(limited_slip_never_exceeds_its_limit),
+        cmocka_unit_test(braking_in_gear_conserves_driveline_momentum),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

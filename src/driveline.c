@@ -274,10 +274,10 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
 
     /* 2. Brakes. First all of them sliding, together through the coupled
      *    inertia: two braked wheels on one engine share its inertia, so each
-     *    slows far less than it would alone (weighing them one by one made a
-     *    front-drive car in gear stop in 34 m instead of about 60 on a light
-     *    brake, the tyres taking the difference from nowhere). If that stops
-     *    or reverses no spin within the step, it stands. */
+     *    slows far less than it would alone (weighing them one by one made
+     *    the Golf stop from 20 m/s in gear in 34 m instead of 78 on a light
+     *    brake, the tyres braking with torque that was never there). If that
+     *    stops or reverses no spin within the step, it stands. */
     double spin_braked[KERB_WHEEL_COUNT];
     const int sliding = brakes_slide_together(in, &dofs, spin, h, spin_braked);
     /*    Otherwise each free wheel, or a locked axle as a whole, is weighed

@@ -193,7 +193,9 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_for
     }
     if (want != car->gear) {
         car->target_gear = want;
-        if (g->shift_time > 0.0) {
+        /* Rounded to whole steps like the shift's end: a shift shorter than
+         * half a step takes none. */
+        if (g->shift_time > 0.5 * h) {
             car->shift_timer = g->shift_time;
         } else {
             car->gear = want;

@@ -68,13 +68,16 @@ static void manual_shift_takes_time_without_torque(void **state) {
 }
 
 /* A shift lasts shift_time at any step rate, to the nearest step: counting
- * the steps with no drive torque at 60, 120, 240 and 1000 Hz. (Waiting for
+ * the steps with no drive torque at 60, 120, 240 and 1000 Hz, for the C5's
+ * 0.2 s and for a 5 ms shift, shorter than half a 60 Hz step. (Waiting for
  * the timer to run out made 0.2 s take 13 steps at 60 Hz.) */
 static void shift_lasts_shift_time_at_any_rate(void **state) {
     (void)state;
     const int rates[4] = {60, 120, 240, 1000};
-    for (int r = 0; r < 4; ++r) {
+    for (int q = 0; q < 8; ++q) {
+        const int r = q % 4;
         kerb_car_def def = kerb_corvette_c5_def();
+        if (q >= 4) def.gearbox.shift_time = 0.005;
         def.max_substep = 1.0 / rates[r];
         kerb_car_model m = kt_model(def);
         kerb_car c = kt_car(&m);

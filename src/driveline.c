@@ -222,33 +222,34 @@ static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int
 }
 
 /* Every brake sliding, its torque against its spin, all through M^-1 at
- * once: the spins after the brakes (spin_out). Returns 1 if that stands (no
- * braked spin stops or reverses within the step), 0 if a brake could hold
- * its spin, which the caller then weighs wheel by wheel; also 0 without
- * brakes, as then there is nothing to do. */
+ * once: the spins after the brakes (spin_out, per wheel). Returns which
+ * spins (a bit per dof) that does not stand for, because their brake would
+ * stop or reverse them within the step (or holds them at rest already):
+ * those the caller weighs one by one, and holds if the brake can. The rest
+ * stand as computed, if the held ones are not coupled to them through the
+ * engine; returns -1 if they are (then every spin is weighed alone). */
 static int brakes_slide_together(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const spin_dofs *dofs,
                                  const double spin[KERB_WHEEL_COUNT], double h, double spin_out[KERB_WHEEL_COUNT]) {
     double brake[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, now[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
     double torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
-    int braked = 0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int k = dofs->of_wheel[i];
         brake[k] += in[i].brake_torque;
         now[k] = spin[i]; /* the wheels of one dof share its spin */
-        braked |= in[i].brake_torque > 0.0;
     }
-    if (!braked) return 0;
-    for (int k = 0; k < dofs->count; ++k) {
-        if (brake[k] > 0.0 && now[k] == 0.0) return 0; /* a braked wheel at rest: held */
-        torque[k] = -kerb_sign(now[k]) * brake[k];
-    }
+    for (int k = 0; k < dofs->count; ++k) torque[k] = -kerb_sign(now[k]) * brake[k];
     dofs_apply_inverse(dofs, torque, change);
+    int alone = 0, coupled = 0;
     for (int k = 0; k < dofs->count; ++k) {
         const double next = now[k] + h * change[k];
-        if (brake[k] > 0.0 && next * now[k] <= 0.0) return 0;
+        if (brake[k] > 0.0 && (now[k] == 0.0 || next * now[k] <= 0.0)) {
+            alone |= 1 << k;
+            coupled |= dofs->beta > 0.0 && dofs->g[k] != 0.0;
+        }
     }
+    if (coupled) return -1;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin_out[i] = now[dofs->of_wheel[i]] + h * change[dofs->of_wheel[i]];
-    return 1;
+    return alone;
 }
 
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
@@ -276,13 +277,15 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    inertia: two braked wheels on one engine share its inertia, so each
      *    slows far less than it would alone (weighing them one by one made
      *    the Golf stop from 20 m/s in gear in 34 m instead of 78 on a light
-     *    brake, the tyres braking with torque that was never there). If that
-     *    stops or reverses no spin within the step, it stands. */
+     *    brake, the tyres braking with torque that was never there). It
+     *    stands for every spin it does not stop or reverse within the step,
+     *    unless one it does is coupled to the others through the engine. */
     double spin_braked[KERB_WHEEL_COUNT];
-    const int sliding = brakes_slide_together(in, &dofs, spin, h, spin_braked);
+    const int weigh_alone = brakes_slide_together(in, &dofs, spin, h, spin_braked);
     /*    Otherwise each free wheel, or a locked axle as a whole, is weighed
      *    alone, on the inertia its spin has with the engine attached,
-     *    1 / (M^-1)_kk, and held if its brake can stop it. */
+     *    1 / (M^-1)_kk, and held if its brake can stop it. Computed for
+     *    every wheel here; those the joint result stands for take it below. */
     int held[KERB_WHEEL_COUNT], axle_held[2] = {0, 0};
     double braked_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < dofs.count; ++k)
@@ -311,12 +314,13 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             }
         }
     }
-    if (sliding) {
+    if (weigh_alone >= 0) {
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            if (weigh_alone & (1 << dofs.of_wheel[i])) continue;
             spin[i] = spin_braked[i];
             held[i] = 0;
         }
-        axle_held[0] = axle_held[1] = 0;
+        for (int a = 0; a < 2; ++a) axle_held[a] = axle_held[a] && held[2 * a] && held[2 * a + 1];
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         p[i].spin = spin[i];

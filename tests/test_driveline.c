@@ -336,6 +336,46 @@ static void braking_in_gear_conserves_driveline_momentum(void **state) {
     assert_near(change, impulse, 1e-6 * brake_impulse);
 }
 
+/* The engine's inertia can only make driven wheels harder to lock: on a
+ * front-drive car without ABS or engine braking, stops from 20 m/s at any
+ * pedal lock the fronts in gear no more than in neutral, and unless a
+ * neutral stop locks them, take at least as long. (Once the rear wheels locked, the fronts used to be weighed one
+ * by one against the engine, and locked in gear where in neutral they did
+ * not.) */
+static void engine_inertia_never_helps_a_wheel_lock(void **state) {
+    (void)state;
+    kerb_car_def def = kerb_corvette_c5_def();
+    def.driveline.layout = KERB_DRIVE_FRONT;
+    def.driveline.differential = KERB_DIFF_OPEN;
+    def.assists.abs = 0.0;
+    def.engine.engine_braking_nm = 0.0;
+    def.brakes.front_bias = 0.5; /* the rears lock first */
+    const kerb_car_model m = kt_model(def);
+    for (int k = 1; k <= 10; ++k) {
+        const double pedal = 0.1 * k;
+        double distance[2];
+        int front_locked[2];
+        for (int in_gear = 0; in_gear < 2; ++in_gear) {
+            kerb_car c = kt_car(&m);
+            assert_int_equal(kerb_car_set_rolling(&c, 20.0), KERB_OK);
+            kerb_car_input in = kt_input(0.0, pedal, 0.0);
+            in.gear = in_gear ? c.gear : KERB_GEAR_NEUTRAL;
+            front_locked[in_gear] = 0;
+            for (int step = 0; step < 60 * 20 && kerb_car_local_velocity(&c).x > 1.0; ++step) {
+                assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+                front_locked[in_gear] += c.wheels[0].locked;
+            }
+            distance[in_gear] = c.body.position.x;
+        }
+        print_message("pedal %.1f: %.2f m in neutral (front locked %d steps), %.2f m in gear (%d)\n", pedal,
+                      distance[0], front_locked[0], distance[1], front_locked[1]);
+        assert_true(front_locked[1] <= front_locked[0]);
+        /* Without a lock-up, the engine's inertia only lengthens the stop
+         * (a lock-up in neutral alone can make the neutral stop longer). */
+        if (front_locked[0] == 0) assert_true(distance[1] >= distance[0] - 0.01);
+    }
+}
+
 static void traction_control_on_a_locked_axle_uses_both_tyres(void **state) {
     (void)state;
     /* Split friction with a locked axle: traction control must not cut the
@@ -390,6 +430,7 @@ int main(void) {
         cmocka_unit_test(spinning_wheel_slides_at_60_hz),
         cmocka_unit_test(limited_slip_never_exceeds_its_limit),
         cmocka_unit_test(braking_in_gear_conserves_driveline_momentum),
+        cmocka_unit_test(engine_inertia_never_helps_a_wheel_lock),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),
         cmocka_unit_test(grip_multiplier_scales_cornering),
     };

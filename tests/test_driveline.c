@@ -296,12 +296,19 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
  * differential, no ABS, a fixed gear, the clutch closed throughout. Braking
  * each wheel as if it alone slowed the engine broke this by a factor of
  * two or more: the tyres braked the car with torque that was never there. */
-static void braking_in_gear_conserves_driveline_momentum(void **state) {
-    (void)state;
+/* The C5 turned front-drive with an open differential and no ABS: two
+ * driven wheels that only the engine couples. */
+static kerb_car_def front_drive_open_def(void) {
     kerb_car_def def = kerb_corvette_c5_def();
     def.driveline.layout = KERB_DRIVE_FRONT;
     def.driveline.differential = KERB_DIFF_OPEN;
     def.assists.abs = 0.0;
+    return def;
+}
+
+static void braking_in_gear_conserves_driveline_momentum(void **state) {
+    (void)state;
+    const kerb_car_def def = front_drive_open_def();
     const kerb_car_model m = kt_model(def);
     kerb_car c = kt_car(&m);
     assert_int_equal(kerb_car_set_rolling(&c, 25.0), KERB_OK);
@@ -339,15 +346,12 @@ static void braking_in_gear_conserves_driveline_momentum(void **state) {
 /* The engine's inertia can only make driven wheels harder to lock: on a
  * front-drive car without ABS or engine braking, stops from 20 m/s at any
  * pedal lock the fronts in gear no more than in neutral, and unless a
- * neutral stop locks them, take at least as long. (Once the rear wheels locked, the fronts used to be weighed one
- * by one against the engine, and locked in gear where in neutral they did
- * not.) */
+ * neutral stop locks them, take at least as long. (Once the rear wheels
+ * locked, the fronts used to be weighed one by one against the engine, and
+ * locked in gear where in neutral they did not.) */
 static void engine_inertia_never_helps_a_wheel_lock(void **state) {
     (void)state;
-    kerb_car_def def = kerb_corvette_c5_def();
-    def.driveline.layout = KERB_DRIVE_FRONT;
-    def.driveline.differential = KERB_DIFF_OPEN;
-    def.assists.abs = 0.0;
+    kerb_car_def def = front_drive_open_def();
     def.engine.engine_braking_nm = 0.0;
     def.brakes.front_bias = 0.5; /* the rears lock first */
     const kerb_car_model m = kt_model(def);

@@ -63,7 +63,10 @@ elseif(MODE STREQUAL "pkg-config")
     set(C_COMPILER cc)
   endif()
   run("compile" ${C_COMPILER} -std=c99 ${extra_flags} ${here}/core_consumer/main.c ${flags} -o ${WORK_DIR}/pc_consumer)
-  run("run" ${WORK_DIR}/pc_consumer)
+  # A shared kerb in a scratch prefix is not on the loader's path: point the
+  # loader at the prefix's library directory, as a user of that prefix would.
+  get_filename_component(lib_dir ${pc_dir} DIRECTORY)
+  run("run" ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${lib_dir} ${WORK_DIR}/pc_consumer)
 elseif(MODE STREQUAL "subdirectory")
   run("configure" ${CMAKE_COMMAND} -S ${here}/subdir_consumer -B ${build}
       -DKERB_SOURCE_DIR=${KERB_SOURCE_DIR} -DKERB_BUILD_BOX2D=OFF -DKERB_BUILD_IO=OFF ${cc_args})

@@ -42,6 +42,7 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     $<$<BOOL:${KERB_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
+include(cmake/kerb_library.cmake)
 add_subdirectory(src)
 
 if(KERB_BUILD_IO AND EXISTS ${PROJECT_SOURCE_DIR}/src/io/CMakeLists.txt)

@@ -469,14 +469,7 @@ kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *na
     p->last_field = -1;
 
     kerb_io_ini ini;
-    memset(&ini, 0, sizeof ini);
-    ini.text = text;
-    ini.length = length;
-    ini.file = file;
-    ini.error = &err;
-    ini.user = p;
-    ini.on_section = on_section;
-    ini.on_value = on_value;
+    kerb_io_ini_init(&ini, text, length, file, &err, p, on_section, on_value);
     kerb_io_result res = kerb_io_ini_run(&ini);
 
     for (size_t i = 0; res == KERB_IO_OK && i < FIELD_COUNT; ++i) {

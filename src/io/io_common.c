@@ -235,6 +235,19 @@ static int value_handler(void *user, const char *section, const char *key, const
     return 1;
 }
 
+void kerb_io_ini_init(kerb_io_ini *ini, const char *text, size_t length, const char *file, kerb_io_error *error,
+                      void *user, int (*on_section)(kerb_io_ini *ini, const char *section),
+                      int (*on_value)(kerb_io_ini *ini, const char *section, const char *key, const char *value)) {
+    memset(ini, 0, sizeof *ini);
+    ini->text = text;
+    ini->length = length;
+    ini->file = file;
+    ini->error = error;
+    ini->user = user;
+    ini->on_section = on_section;
+    ini->on_value = on_value;
+}
+
 kerb_io_result kerb_io_ini_run(kerb_io_ini *ini) {
     ini->pos = 0;
     ini->line = 0;

@@ -58,6 +58,12 @@ typedef struct kerb_io_ini {
  * previous key's value (rather than a "key = value" line). */
 int kerb_io_ini_is_continuation(const kerb_io_ini *ini, const char *key);
 
+/* Sets up *ini to read text (file names it in errors, recorded in *error)
+ * with the two callbacks and their user pointer; everything else zero. */
+void kerb_io_ini_init(kerb_io_ini *ini, const char *text, size_t length, const char *file, kerb_io_error *error,
+                      void *user, int (*on_section)(kerb_io_ini *ini, const char *section),
+                      int (*on_value)(kerb_io_ini *ini, const char *section, const char *key, const char *value));
+
 /* Runs inih over ini->text. Returns KERB_IO_OK or the error recorded. */
 kerb_io_result kerb_io_ini_run(kerb_io_ini *ini);
 

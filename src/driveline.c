@@ -232,11 +232,15 @@ static int brakes_slide_together(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT],
                                  const double spin[KERB_WHEEL_COUNT], double h, double spin_out[KERB_WHEEL_COUNT]) {
     double brake[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, now[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
     double torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
+    int braked = 0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int k = dofs->of_wheel[i];
         brake[k] += in[i].brake_torque;
         now[k] = spin[i]; /* the wheels of one dof share its spin */
+        spin_out[i] = spin[i];
+        braked |= in[i].brake_torque > 0.0;
     }
+    if (!braked) return 0; /* nothing to do: the spins stand as they are */
     for (int k = 0; k < dofs->count; ++k) torque[k] = -kerb_sign(now[k]) * brake[k];
     dofs_apply_inverse(dofs, torque, change);
     int alone = 0, coupled = 0;

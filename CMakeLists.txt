@@ -39,6 +39,9 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     # Bit-identical results across builds: no fused multiply-add contraction.
     -ffp-contract=off
+    # sqrt without errno (never set by kerb's arguments): it then inlines and
+    # vectorises in the batch step's lanes. The results are the same bits.
+    -fno-math-errno
     $<$<BOOL:${KERB_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 

@@ -6,8 +6,9 @@
  * Standalone: N cars (1; 1,000; 100,000) share one kerb_car_model and each
  * drives its own phase-shifted throttle / brake / steer / handbrake pattern
  * through kerb_car_step() at 60 Hz: with the preset's max_substep, with
- * 1/240 s (four sub-steps per 60 Hz step) and with 1/60 s (one sub-step).
- * Only the stepping loop is timed; the
+ * 1/240 s (four sub-steps per 60 Hz step) and with 1/60 s (one sub-step);
+ * then the same fleets through kerb_cars_step() (mode "batch"), which steps
+ * them several at a time in SIMD lanes. Only the stepping loop is timed; the
  * inputs for a step are computed before its clock starts.
  *
  * Box2D (when built with the adapter): N cars (1; 100; 1,000) spread along
@@ -55,7 +56,7 @@ typedef enum output_format { OUT_TABLE, OUT_CSV, OUT_JSON } output_format;
 
 /* One measured configuration. */
 typedef struct bench_result {
-    const char *mode;       /* "standalone" or "box2d" */
+    const char *mode;       /* "standalone", "batch" or "box2d" */
     long cars;
     long steps;             /* 60 Hz steps timed */
     double substeps;        /* internal sub-steps per 60 Hz step (mean) */
@@ -124,7 +125,7 @@ static int finite_car(const kerb_car *car) {
 
 /* ---- standalone ---------------------------------------------------------- */
 
-static int bench_standalone(const kerb_car_def *base, double max_substep, long n, double budget,
+static int bench_standalone(const kerb_car_def *base, double max_substep, int batch, long n, double budget,
                             long min_steps, long max_steps, bench_result *res) {
     kerb_car_def def = *base;
     if (max_substep > 0.0) def.max_substep = max_substep;
@@ -162,8 +163,12 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, long n
         const double t = (double)k * dt;
         for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
         const double t0 = now_seconds();
-        for (long i = 0; i < n; ++i)
-            if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
+        if (batch) {
+            if (kerb_cars_step(cars, inputs, NULL, (int)n, dt, NULL) != KERB_OK) ++errors;
+        } else {
+            for (long i = 0; i < n; ++i)
+                if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
+        }
         const double t1 = now_seconds();
         if (k < warmup) continue;
         timed += t1 - t0;
@@ -175,7 +180,7 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, long n
         if (!finite_car(&cars[i])) ok = 0;
     const int sub = (int)ceil(dt / def.max_substep - 1e-9);
     memset(res, 0, sizeof *res);
-    res->mode = "standalone";
+    res->mode = batch ? "batch" : "standalone";
     res->cars = n;
     res->steps = steps;
     res->substeps = sub < 1 ? 1 : sub;
@@ -367,7 +372,7 @@ static void print_result(output_format fmt, const bench_result *r, size_t state_
                r->mode, r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step,
                r->car_steps_per_s, r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns,
                r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
-    } else if (strcmp(r->mode, "standalone") == 0) {
+    } else if (strcmp(r->mode, "box2d") != 0) {
         printf("%-10s %8ld %7ld %4.0f  1/%-4.0f %12.1f %14.0f %11.1f\n", r->mode, r->cars, r->steps,
                r->substeps, 1.0 / r->max_substep, r->ns_per_car_step, r->car_steps_per_s,
                r->ns_per_substep);
@@ -461,13 +466,16 @@ int main(int argc, char **argv) {
             if (quick && n > 1000) n = 2000;
             const long min_steps = n >= 100000 ? 2 : 10;
             const long max_steps = quick ? 200 : (n == 1 ? 100000 : 20000);
-            for (int k = 0; k < repeat; ++k) {
-                bench_result run;
-                if (!bench_standalone(&def, substeps[s], n, budget, min_steps, max_steps, &run)) ok = 0;
-                if (!sane(&run)) ok = 0;
-                if (k == 0 || run.ns_per_car_step < r.ns_per_car_step) r = run;
+            for (int batch = 0; batch < 2; ++batch) {
+                for (int k = 0; k < repeat; ++k) {
+                    bench_result run;
+                    if (!bench_standalone(&def, substeps[s], batch, n, budget, min_steps, max_steps, &run))
+                        ok = 0;
+                    if (!sane(&run)) ok = 0;
+                    if (k == 0 || run.ns_per_car_step < r.ns_per_car_step) r = run;
+                }
+                print_result(fmt, &r, state_bytes, model_bytes);
             }
-            print_result(fmt, &r, state_bytes, model_bytes);
         }
     }
 

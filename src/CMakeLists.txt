@@ -14,6 +14,8 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   steering.c
   assists.c
   car.c
+  batch.c
+  driveline_lanes.c
   body.c
   track.c
   report.c

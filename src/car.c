@@ -217,10 +217,8 @@ static int lsd_unlock(kerb_wheels_params *par, kerb_wheel_solve_in wi[KERB_WHEEL
     return 1;
 }
 
-/* One step of the force model over h; advances the car's internal states and
- * writes the forces for the body (which the caller integrates). */
-static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
-                        double h, int telemetry, kerb_car_forces *out) {
+void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
+                        int telemetry, kerb_substep *st) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
@@ -241,7 +239,10 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     const double max_change = d->steering.rate * h;
     const double previous_angle = car->steer_angle;
     car->steer_angle += kerb_clamp(target - car->steer_angle, -max_change, max_change);
-    double steer[KERB_WHEEL_COUNT] = {car->wheels[0].steer_angle, car->wheels[1].steer_angle, 0.0, 0.0};
+    double *const steer = st->steer;
+    steer[0] = car->wheels[0].steer_angle;
+    steer[1] = car->wheels[1].steer_angle;
+    steer[2] = steer[3] = 0.0;
     /* The Ackermann split costs three trigonometric calls: only redo it when
      * the steering moved (a new car's wheels start straight, as its angle). */
     if (car->steer_angle != previous_angle)
@@ -287,7 +288,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
                                         -0.5 * axle_front, 0.5 * axle_front);
     const double lat_rear = kerb_clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear,
                                        -0.5 * axle_rear, 0.5 * axle_rear);
-    double load[KERB_WHEEL_COUNT];
+    double *const load = st->load;
     /* A left (positive) acceleration loads the right-hand wheels. */
     load[KERB_WHEEL_FRONT_LEFT] = 0.5 * axle_front - lat_front;
     load[KERB_WHEEL_FRONT_RIGHT] = 0.5 * axle_front + lat_front;
@@ -358,13 +359,11 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_brakes_wheel_torques(&d->brakes, in.brake, in.handbrake, brake);
 
     /* Tyres and wheel spin, wheel by wheel. */
-    kerb_vec2 total_force = kerb_v2(0.0, 0.0);
-    double total_torque = 0.0;
-    const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
-    double surface_grip_avg = 0.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) surface_grip_avg += 0.25 * (surf ? surf->grip[i] : 1.0);
-    kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
-    double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT];
+    st->friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    st->surface_grip_avg = 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) st->surface_grip_avg += 0.25 * (surf ? surf->grip[i] : 1.0);
+    kerb_wheel_solve_in *const wi = st->wi;
+    double *const wheel_c = st->wheel_c, *const wheel_s = st->wheel_s;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int axle = i / 2;
         kerb_wheel_state *w = &car->wheels[i];
@@ -422,26 +421,27 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
      * differential turns as one piece; a limited-slip one too, while the
      * torque it moves between the wheels stays within its limit; past it the
      * wheels turn apart with the limit's torque moved to the gripping side. */
-    kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
-    kerb_wheels_params par;
-    par.mass = bd->mass;
-    par.yaw_inertia = bd->yaw_inertia;
-    par.h = h;
-    par.engine_inertia = eng.reflected_inertia;
+    kerb_wheels_params *const par = &st->par;
+    par->mass = bd->mass;
+    par->yaw_inertia = bd->yaw_inertia;
+    par->h = h;
+    par->engine_inertia = eng.reflected_inertia;
     for (int axle = 0; axle < 2; ++axle)
-        par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+        par->axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
     /* A limited-slip axle is a clutch: held together while the torque it
      * must move stays within its limit, slipping with the limit's torque
      * moved to the slower wheel past it. Which of the two holds is found by
      * trying one and checking it: first the state the last step ended in
      * (an axle slipping through a long corner is tried slipping, and stays
      * so while its wheels keep turning apart the same way), else held. */
-    double transfer[2], lsd_limit[2] = {0.0, 0.0};
-    int slip_dir[2] = {0, 0}, slip_kept[2] = {0, 0};
-    const int lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
+    double *const lsd_limit = st->lsd_limit;
+    int *const slip_dir = st->slip_dir, *const slip_kept = st->slip_kept;
+    lsd_limit[0] = lsd_limit[1] = 0.0;
+    slip_dir[0] = slip_dir[1] = slip_kept[0] = slip_kept[1] = 0;
+    const int lsd = st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
     if (lsd) {
         for (int axle = 0; axle < 2; ++axle) {
-            if (!par.axle_locked[axle]) continue;
+            if (!par->axle_locked[axle]) continue;
             const double axle_torque = fabs(eng.axle_torque) * m->axle_drive_share[axle];
             lsd_limit[axle] = kerb_min(d->driveline.lsd_max_torque_nm,
                                        d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
@@ -457,11 +457,30 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
                 const double moved = slip_dir[axle] * lsd_limit[axle];
                 wi[2 * axle].drive_torque += moved;
                 wi[2 * axle + 1].drive_torque -= moved;
-                par.axle_locked[axle] = 0;
+                par->axle_locked[axle] = 0;
             }
         }
     }
-    kerb_wheels_solve(wi, &par, wo, transfer);
+    st->h = h;
+    st->telemetry = telemetry;
+    st->heading_c = c;
+    st->heading_s = s;
+    st->v_local = v_local;
+    st->res_local = res_local;
+}
+
+void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    const double h = st->h, c = st->heading_c, s = st->heading_s;
+    const kerb_vec2 v_local = st->v_local, res_local = st->res_local;
+    kerb_wheel_solve_in *const wi = st->wi;
+    kerb_wheel_solve_out *const wo = st->wo;
+    kerb_wheels_params *const par = &st->par;
+    double *const transfer = st->transfer, *const lsd_limit = st->lsd_limit;
+    int *const slip_dir = st->slip_dir, *const slip_kept = st->slip_kept;
+    const int lsd = st->lsd;
     int resolve = 0;
     for (int axle = 0; lsd && axle < 2; ++axle) {
         if (slip_kept[axle]) {
@@ -472,28 +491,29 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
             const double moved = slip_dir[axle] * lsd_limit[axle];
             wi[2 * axle].drive_torque -= moved;
             wi[2 * axle + 1].drive_torque += moved;
-            par.axle_locked[axle] = 1;
+            par->axle_locked[axle] = 1;
             slip_dir[axle] = 0;
             resolve = 1;
             continue;
         }
-        if (par.axle_locked[axle] && lsd_unlock(&par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
+        if (par->axle_locked[axle] && lsd_unlock(par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
             resolve = 1;
     }
     if (resolve) {
-        kerb_wheels_solve(wi, &par, wo, transfer);
+        kerb_wheels_solve(wi, par, wo, transfer);
         /* The held axles, one held again after its slipping trial among
          * them, must respect the limit in this solve too: past it, they
          * slip. (A third solve at most.) */
         resolve = 0;
         for (int axle = 0; axle < 2; ++axle)
-            if (par.axle_locked[axle] && lsd_unlock(&par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
+            if (par->axle_locked[axle] && lsd_unlock(par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
                 resolve = 1;
-        if (resolve) kerb_wheels_solve(wi, &par, wo, transfer);
+        if (resolve) kerb_wheels_solve(wi, par, wo, transfer);
     }
     for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
 
-    kerb_vec2 wheel_force_local[KERB_WHEEL_COUNT];
+    kerb_vec2 total_force = kerb_v2(0.0, 0.0), wheel_force_local[KERB_WHEEL_COUNT];
+    double total_torque = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         kerb_wheel_state *w = &car->wheels[i];
         const kerb_vec2 r = m->wheel_offset[i];
@@ -503,8 +523,8 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         w->slip_ratio = wo[i].slip_ratio;
         w->slip_angle = wo[i].slip_angle;
         w->locked = wo[i].held;
-        w->load = load[i];
-        w->steer_angle = steer[i];
+        w->load = st->load[i];
+        w->steer_angle = st->steer[i];
         w->drive_torque = wi[i].drive_torque;
         w->brake_torque = wi[i].brake_torque;
         w->rotation += h * w->spin;
@@ -515,7 +535,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         }
 
         /* Force in car axes, its moment about the CG, then world axes. */
-        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), wheel_c[i], wheel_s[i]);
+        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), st->wheel_c[i], st->wheel_s[i]);
         total_torque += r.x * f_local.y - r.y * f_local.x;
         wheel_force_local[i] = f_local;
         total_force = kerb_v2_add(total_force, f_local);
@@ -524,7 +544,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     /* Stability assist: a yaw torque toward the steered path. */
     const double yaw_assist = kerb_assist_stability_torque(m, d->assists.stability, v_local.x,
                                                            car->body.yaw_rate, car->steer_angle,
-                                                           friction_avg * d->assists.grip_multiplier * surface_grip_avg, h);
+                                                           st->friction_avg * d->assists.grip_multiplier * st->surface_grip_avg, h);
     total_torque += yaw_assist;
 
     total_force = kerb_v2_add(total_force, res_local);
@@ -556,6 +576,16 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     car->time += h;
 }
 
+/* One step of the force model over h; advances the car's internal states and
+ * writes the forces for the body (which the caller integrates). */
+static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
+                        double h, int telemetry, kerb_car_forces *out) {
+    kerb_substep st;
+    kerb_substep_begin(car, raw, surf, h, telemetry, &st);
+    kerb_wheels_solve(st.wi, &st.par, st.wo, st.transfer);
+    kerb_substep_end(car, &st, out);
+}
+
 kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
                                     const kerb_car_input *input, const kerb_surface_contact *surfaces,
                                     double dt, kerb_car_forces *out) {
@@ -580,16 +610,29 @@ kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
     return KERB_OK;
 }
 
-kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
-                             const kerb_surface_contact *surfaces, double dt) {
-    kerb_result r = check_common(car, input, dt);
-    if (r != KERB_OK) return r;
-    if ((r = check_surfaces(surfaces)) != KERB_OK) return r;
-    const kerb_car_def *d = &car->model->def;
+kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input,
+                                const kerb_surface_contact *surfaces, double dt) {
+    const kerb_result r = check_common(car, input, dt);
+    return r != KERB_OK ? r : check_surfaces(surfaces);
+}
+
+int kerb_car_substeps(const kerb_car *car, double dt) {
     /* Equal sub-steps no longer than max_substep: the same dt always splits
      * the same way, so runs stay bit-identical. */
-    int n = (int)ceil(dt / d->max_substep - 1e-9);
-    if (n < 1) n = 1;
+    const int n = (int)ceil(dt / car->model->def.max_substep - 1e-9);
+    return n < 1 ? 1 : n;
+}
+
+kerb_result kerb_car_step_outcome(const kerb_car *car) {
+    return check_body(&car->body) == KERB_OK && car_state_finite(car) ? KERB_OK : KERB_ERROR_INVALID_STATE;
+}
+
+kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
+                             const kerb_surface_contact *surfaces, double dt) {
+    const kerb_result r = kerb_car_step_check(car, input, surfaces, dt);
+    if (r != KERB_OK) return r;
+    const kerb_car_def *d = &car->model->def;
+    const int n = kerb_car_substeps(car, dt);
     const double h = dt / n;
     /* Stepped in place; the copy puts the car back if the step fails. */
     const kerb_car before = *car;
@@ -599,7 +642,7 @@ kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
         kerb_body_integrate(&car->body, d->body.mass, d->body.yaw_inertia, f.total_force,
                             f.total_torque, h);
     }
-    if (check_body(&car->body) != KERB_OK || !car_state_finite(car)) {
+    if (kerb_car_step_outcome(car) != KERB_OK) {
         *car = before;
         return KERB_ERROR_INVALID_STATE;
     }

@@ -147,4 +147,42 @@ typedef struct kerb_wheels_params {
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
                        kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]);
 
+/* One sub-step of a car, in three phases so that many cars can share the
+ * middle one (batch.c): kerb_substep_begin() runs the model up to the wheel
+ * solve (steering, resistance, loads, gearbox, engine, assists, brakes) and
+ * fills st; the caller then solves st->wi / st->par into st->wo and
+ * st->transfer (kerb_wheels_solve, or several cars at once); and
+ * kerb_substep_end() settles the limited-slip differential (solving again if
+ * it slips), stores the wheels' states and writes the forces for the body. */
+typedef struct kerb_substep {
+    double h;                              /* the sub-step (s) */
+    int telemetry;                         /* fill the telemetry fields */
+    double heading_c, heading_s;           /* cos and sin of the heading at the start */
+    kerb_vec2 v_local;                     /* velocity in car axes at the start (m/s) */
+    kerb_vec2 res_local;                   /* drag and rolling resistance, car axes (N) */
+    double steer[KERB_WHEEL_COUNT];        /* each wheel's steer angle (rad) */
+    double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT]; /* its cos and sin */
+    double load[KERB_WHEEL_COUNT];         /* N */
+    double friction_avg, surface_grip_avg; /* for the stability assist */
+    kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
+    kerb_wheels_params par;
+    kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
+    double transfer[2];
+    int lsd;                               /* the differential is limited-slip */
+    double lsd_limit[2];                   /* its torque limit per axle (N*m) */
+    int slip_dir[2], slip_kept[2];         /* each axle slipping (+-1), and kept so from the last step */
+} kerb_substep;
+
+void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
+                        int telemetry, kerb_substep *st);
+void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
+
+/* The parts of kerb_car_step_on() that the batch step shares: the checks
+ * of its arguments (KERB_OK or the error), the number of sub-steps dt
+ * splits into, and whether the state a step left is valid. */
+kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input,
+                                const kerb_surface_contact *surfaces, double dt);
+int kerb_car_substeps(const kerb_car *car, double dt);
+kerb_result kerb_car_step_outcome(const kerb_car *car);
+
 #endif

@@ -1,5 +1,6 @@
 # Speed, determinism and robustness checks. Included by tests/CMakeLists.txt.
 #
+#   test_batch                     kerb_cars_step() bit-identical to car-by-car steps
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
@@ -49,6 +50,13 @@ function(kerb_core_program name)
   target_compile_definitions(${name} PRIVATE KERB_BUILDING)
   target_link_options(${name} PRIVATE ${P_LINK_OPTIONS})
 endfunction()
+
+# ---- the batch step ----------------------------------------------------------
+# Against the car-by-car step, and inside its lane solve, which is internal:
+# the test compiles the core in, so it reaches private functions in any build.
+kerb_add_test(test_batch SOURCES test_batch.c ${KERB_CORE_SOURCES} LIBS m)
+target_include_directories(test_batch PRIVATE ${_kerb_core_dir})
+target_compile_definitions(test_batch PRIVATE KERB_BUILDING)
 
 # ---- benchmark ---------------------------------------------------------------
 if(TARGET kerb-bench)

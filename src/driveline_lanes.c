@@ -1,0 +1,352 @@
+/* The wheel solve of driveline.c for several cars at once, one car per SIMD
+ * lane. It takes the common case, in which every car of a call has the same
+ * structure (the same axles locked, the same driven wheels, the engine
+ * coupled or not, the seed's simple tyre curve) and no brake stops a wheel
+ * within the step. It follows kerb_wheels_solve() operation for operation,
+ * so each lane's result is that function's, bit for bit (test_batch checks
+ * it); a lane outside the common case is left to kerb_wheels_solve(). */
+#include <stddef.h>
+
+#include "kerb_internal.h"
+#include "kerb_lanes.h"
+
+int kerb_wheels_lanes_key(const kerb_substep *st) {
+    int key = st->par.axle_locked[0] | st->par.axle_locked[1] << 1;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        if (st->wi[i].tyre->model != KERB_TYRE_SIMPLE) return -1;
+        if (st->wi[i].drive_weight > 0.0) key |= 1 << (2 + i);
+    }
+    if (st->par.engine_inertia > 0.0) key |= 1 << 6;
+    return key;
+}
+
+#if KERB_LANES > 1
+
+typedef kerb_vd vd;
+typedef kerb_vm vm;
+
+#define N_FORCES (2 * KERB_WHEEL_COUNT)
+#define MAX_RANK 6
+
+/* One field of every lane's substep, at a byte offset into it. */
+KERB_LANES_INLINE vd gather(kerb_substep *const st[KERB_LANES], size_t offset) {
+    vd v;
+    for (int l = 0; l < KERB_LANES; ++l) v[l] = *(const double *)(const void *)((const char *)st[l] + offset);
+    return v;
+}
+#define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
+#define WHEEL_FIELD(i, field) \
+    (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
+
+/* kerb_tyre_simple_shape(s, slide) / s, 0 where s is not positive, as
+ * kerb_tyre_secant() has it for the simple curve. */
+KERB_LANES_INLINE vd simple_secant(vd sx, vd sy, vd slide) {
+    const vd zero = kerb_vsplat(0.0), one = kerb_vsplat(1.0);
+    const vd s = kerb_vsqrt(sx * sx + sy * sy);
+    const vd inv_s = one / s;
+    const vd x = kerb_vabs(s);
+    const vd d = x - 1.0;
+    const vd shape = kerb_vsel(x <= one, x * (2.0 - x), slide + (1.0 - slide) / (1.0 + 0.5 * d * d));
+    return kerb_vsel(s > zero, shape * inv_s, zero);
+}
+
+/* The spins' degrees of freedom, as driveline.c's spin_dofs with no wheel
+ * held: the layout is the same in every lane, the values differ. */
+typedef struct lane_dofs {
+    int count;
+    int of_wheel[KERB_WHEEL_COUNT];
+    int shared[2]; /* the axle's wheels are one dof */
+    vd inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
+    vd wheels_inertia[KERB_WHEEL_COUNT];
+    vd beta;
+    int engine_row; /* beta > 0: the engine couples several dofs */
+} lane_dofs;
+
+KERB_LANES_INLINE void apply_inverse(const lane_dofs *d, const vd *q, vd *x) {
+    vd gq = kerb_vsplat(0.0);
+    for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
+    for (int k = 0; k < d->count; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
+}
+
+/* solve_small() of driveline.c in lanes; positive[j]: row j's weight is. */
+KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RANK], const vd w[MAX_RANK],
+                                   const int positive[MAX_RANK]) {
+    vd d[MAX_RANK];
+    for (int j = 0; j < r; ++j) {
+        vd dj = c[j][j];
+        for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
+        const vd floor = 1.0 / w[j];
+        if (positive[j]) d[j] = kerb_vmax(dj, floor);
+        else d[j] = kerb_vmin(kerb_vmax(dj, floor), 1e-12 * floor);
+        const vd inv = 1.0 / d[j];
+        for (int i = j + 1; i < r; ++i) {
+            vd v = c[i][j];
+            for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k] * d[k];
+            c[i][j] = v * inv;
+        }
+    }
+    for (int i = 1; i < r; ++i)
+        for (int k = 0; k < i; ++k) b[i] -= c[i][k] * b[k];
+    for (int i = 0; i < r; ++i) b[i] /= d[i];
+    for (int i = r - 2; i >= 0; --i)
+        for (int k = i + 1; k < r; ++k) b[i] -= c[k][i] * b[k];
+}
+
+KERB_LANES_TARGETS
+unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) {
+    const vd zero = kerb_vsplat(0.0);
+    const vd h = gather(st, SUBSTEP_FIELD(par.h));
+    const vd engine_inertia = gather(st, SUBSTEP_FIELD(par.engine_inertia));
+    vd radius[KERB_WHEEL_COUNT], inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], spin0[KERB_WHEEL_COUNT];
+    vd inv_vden[KERB_WHEEL_COUNT], tan_alpha0[KERB_WHEEL_COUNT], stiff_long[KERB_WHEEL_COUNT],
+        stiff_lat[KERB_WHEEL_COUNT], mu_n[KERB_WHEEL_COUNT], sx0[KERB_WHEEL_COUNT], slide[KERB_WHEEL_COUNT];
+    vd inv_peak_ratio[KERB_WHEEL_COUNT], inv_tan_peak_angle[KERB_WHEEL_COUNT];
+
+    /* The tyres' secant stiffness at the slip they have now (tyre_prepare). */
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        for (int l = 0; l < KERB_LANES; ++l) {
+            radius[i][l] = st[l]->wi[i].tyre->radius;
+            slide[i][l] = st[l]->wi[i].tyre->slide_friction_ratio;
+        }
+        inertia[i] = gather(st, WHEEL_FIELD(i, inertia));
+        weight[i] = gather(st, WHEEL_FIELD(i, drive_weight));
+        spin0[i] = gather(st, WHEEL_FIELD(i, spin));
+        inv_peak_ratio[i] = gather(st, WHEEL_FIELD(i, inv_peak_ratio));
+        inv_tan_peak_angle[i] = gather(st, WHEEL_FIELD(i, inv_tan_peak_angle));
+        mu_n[i] = gather(st, WHEEL_FIELD(i, mu_n));
+        const vd v_long0 = gather(st, WHEEL_FIELD(i, v_long0)), v_lat0 = gather(st, WHEEL_FIELD(i, v_lat0));
+        const vd load = gather(st, WHEEL_FIELD(i, load));
+        inv_vden[i] = 1.0 / kerb_vmax(kerb_vabs(v_long0), kerb_vsplat(KERB_SLIP_SPEED_FLOOR));
+        const vd kappa0 = (spin0[i] * radius[i] - v_long0) * inv_vden[i];
+        tan_alpha0[i] = v_lat0 * inv_vden[i];
+        vd sx = kappa0 * inv_peak_ratio[i], sy = tan_alpha0[i] * inv_tan_peak_angle[i];
+        const vd tiny = kerb_vsplat(1e-4), minus_tiny = kerb_vsplat(-1e-4);
+        sx = kerb_vsel(kerb_vabs(sx) < tiny, kerb_vsel(sx < zero, minus_tiny, tiny), sx);
+        sy = kerb_vsel(kerb_vabs(sy) < tiny, kerb_vsel(sy < zero, minus_tiny, tiny), sy);
+        sx0[i] = sx;
+        const vd g = simple_secant(sx, sy, slide[i]);
+        const vd per_speed = kerb_vsel(load > zero, mu_n[i] * inv_vden[i], zero);
+        stiff_long[i] = per_speed * g * inv_peak_ratio[i];
+        stiff_lat[i] = per_speed * g * inv_tan_peak_angle[i];
+    }
+
+    /* 1. The spins as dofs (build_dofs, dofs_finish) and the drive torque. */
+    const int key = kerb_wheels_lanes_key(st[0]);
+    lane_dofs dofs;
+    dofs.count = 0;
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        dofs.shared[a] = st[0]->par.axle_locked[a];
+        if (dofs.shared[a]) {
+            dofs.of_wheel[i0] = dofs.of_wheel[i1] = dofs.count;
+            dofs.inertia[dofs.count] = dofs.wheels_inertia[dofs.count] = inertia[i0] + inertia[i1];
+            dofs.weight[dofs.count] = weight[i0] + weight[i1];
+            ++dofs.count;
+            continue;
+        }
+        for (int i = i0; i <= i1; ++i) {
+            dofs.of_wheel[i] = dofs.count;
+            dofs.inertia[dofs.count] = dofs.wheels_inertia[dofs.count] = inertia[i];
+            dofs.weight[dofs.count] = weight[i];
+            ++dofs.count;
+        }
+    }
+    int driven = 0, last = -1;
+    for (int k = 0; k < dofs.count; ++k) {
+        int weighted = 0;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) weighted |= dofs.of_wheel[i] == k && (key >> (2 + i) & 1);
+        if (weighted) {
+            ++driven;
+            last = k;
+        }
+    }
+    vd coupled_inertia = engine_inertia;
+    if (driven == 1) {
+        dofs.inertia[last] += engine_inertia * dofs.weight[last] * dofs.weight[last];
+        coupled_inertia = zero;
+    }
+    vd cg = zero;
+    for (int k = 0; k < dofs.count; ++k) {
+        dofs.inv_inertia[k] = 1.0 / dofs.inertia[k];
+        dofs.g[k] = dofs.weight[k] * dofs.inv_inertia[k];
+        cg += dofs.weight[k] * dofs.g[k];
+    }
+    dofs.engine_row = driven != 1 && (key >> 6 & 1);
+    dofs.beta = dofs.engine_row ? coupled_inertia / (1.0 + coupled_inertia * cg) : zero;
+
+    vd torque[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, dof_spin[KERB_WHEEL_COUNT] = {zero, zero, zero, zero};
+    vd accel[KERB_WHEEL_COUNT], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int k = dofs.of_wheel[i];
+        torque[k] += gather(st, WHEEL_FIELD(i, drive_torque));
+        dof_spin[k] += spin0[i] * inertia[i] / dofs.wheels_inertia[k];
+        brake_torque[i] = gather(st, WHEEL_FIELD(i, brake_torque));
+    }
+    apply_inverse(&dofs, torque, accel);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
+
+    /* 2. Every brake sliding, together through the coupled inertia
+     *    (brakes_slide_together). A lane in which a brake would stop its
+     *    spin within the step is not this function's. */
+    vm braked = zero < zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) braked |= brake_torque[i] > zero;
+    vm stops = zero < zero;
+    if (kerb_vbits(braked)) {
+        vd brake[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, now[KERB_WHEEL_COUNT] = {zero, zero, zero, zero};
+        vd brake_dof_torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            brake[dofs.of_wheel[i]] += brake_torque[i];
+            now[dofs.of_wheel[i]] = spin[i];
+        }
+        for (int k = 0; k < dofs.count; ++k) brake_dof_torque[k] = -kerb_vsign(now[k]) * brake[k];
+        apply_inverse(&dofs, brake_dof_torque, change);
+        for (int k = 0; k < dofs.count; ++k) {
+            const vd next = now[k] + h * change[k];
+            stops |= (brake[k] > zero) & ((now[k] == zero) | (next * now[k] <= zero));
+        }
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            const int k = dofs.of_wheel[i];
+            spin[i] = kerb_vsel(braked, now[k] + h * change[k], spin[i]);
+        }
+    }
+    const unsigned solved = ~kerb_vbits(braked & stops) & ((1u << count) - 1u);
+    if (!solved) return 0;
+
+    /* 3. The tyres, all four together: (D + U W U^T) F = s by Woodbury. */
+    vd u[MAX_RANK][N_FORCES], w[MAX_RANK], inv_d[N_FORCES], f[N_FORCES], slip[N_FORCES];
+    vd v_long[KERB_WHEEL_COUNT];
+    int positive[MAX_RANK] = {1, 1, 1, 1, 1, 1};
+    int rank = 3;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int kl = 2 * i, kt = 2 * i + 1;
+        const vd c = gather(st, WHEEL_FIELD(i, cos_steer)), sn = gather(st, WHEEL_FIELD(i, sin_steer));
+        const vd rx = gather(st, WHEEL_FIELD(i, offset.x)), ry = gather(st, WHEEL_FIELD(i, offset.y));
+        v_long[i] = gather(st, WHEEL_FIELD(i, v_long));
+        u[0][kl] = c;
+        u[1][kl] = sn;
+        u[0][kt] = -sn;
+        u[1][kt] = c;
+        u[2][kl] = rx * sn - ry * c;
+        u[2][kt] = rx * c + ry * sn;
+        slip[kl] = spin[i] * radius[i] - v_long[i];
+        slip[kt] = -gather(st, WHEEL_FIELD(i, v_lat));
+        const int k = dofs.of_wheel[i];
+        const vd spin_c = dofs.shared[i / 2] ? zero : h * radius[i] * radius[i] * dofs.inv_inertia[k];
+        const vd k_long = kerb_vmax(stiff_long[i], kerb_vsplat(1e-9));
+        inv_d[kl] = k_long / (1.0 + k_long * spin_c);
+        inv_d[kt] = kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9));
+    }
+    const vd mass = gather(st, SUBSTEP_FIELD(par.mass)), yaw_inertia = gather(st, SUBSTEP_FIELD(par.yaw_inertia));
+    w[0] = w[1] = h / mass;
+    w[2] = h / yaw_inertia;
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        if (!dofs.shared[a]) continue;
+        for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
+        u[rank][2 * i0] = radius[i0];
+        u[rank][2 * i1] = radius[i1];
+        w[rank] = h * dofs.inv_inertia[dofs.of_wheel[i0]];
+        ++rank;
+    }
+    if (dofs.engine_row) {
+        for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = radius[i] * dofs.g[dofs.of_wheel[i]];
+        w[rank] = -h * dofs.beta;
+        positive[rank] = 0;
+        ++rank;
+    }
+    vd y[N_FORCES], cm[MAX_RANK][MAX_RANK], z[MAX_RANK], ud[MAX_RANK][N_FORCES];
+    for (int k = 0; k < N_FORCES; ++k) y[k] = slip[k] * inv_d[k];
+    for (int a = 0; a < rank; ++a) {
+        for (int k = 0; k < N_FORCES; ++k) ud[a][k] = u[a][k] * inv_d[k];
+        vd v = zero;
+        const int step = a < 3 ? 1 : 2; /* past the body's rows only forces along the wheels count */
+        for (int b2 = 0; b2 <= a; ++b2) {
+            vd c = zero;
+            for (int k = 0; k < N_FORCES; k += step) c += ud[a][k] * u[b2][k];
+            cm[a][b2] = c;
+        }
+        for (int k = 0; k < N_FORCES; k += step) v += u[a][k] * y[k];
+        cm[a][a] += 1.0 / w[a];
+        z[a] = v;
+    }
+    solve_small(rank, cm, z, w, positive);
+    for (int k = 0; k < N_FORCES; ++k) {
+        vd v = zero;
+        for (int a = 0; a < rank; ++a) v += ud[a][k] * z[a];
+        f[k] = y[k] - v;
+    }
+
+    /* The friction circle, and the curve at the end slip for a wheel past
+     * its peak whose slip grows. */
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const vd fl = f[2 * i], ft = f[2 * i + 1];
+        const vd mag = kerb_vsqrt(fl * fl + ft * ft);
+        vd limit = mu_n[i];
+        const vm past = kerb_vabs(sx0[i]) > 1.0;
+        const vd sx = kerb_vsel(past, fl / kerb_vmax(stiff_long[i], kerb_vsplat(1e-9)) * inv_vden[i] * inv_peak_ratio[i],
+                                zero);
+        const vm grows = (kerb_vabs(sx) > kerb_vabs(sx0[i])) & (limit > zero);
+        if (kerb_vbits(grows)) {
+            const vd sy = -ft / kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9)) * inv_vden[i] * inv_tan_peak_angle[i];
+            const vd g = simple_secant(sx, sy, slide[i]);
+            const vd cx = g * sx, cy = g * sy;
+            limit = kerb_vsel(grows, kerb_vmin(limit, mu_n[i] * kerb_vsqrt(cx * cx + cy * cy)), limit);
+        }
+        const vm over = mag > limit;
+        const vd sc = limit / mag;
+        f[2 * i] = kerb_vsel(over, f[2 * i] * sc, f[2 * i]);
+        f[2 * i + 1] = kerb_vsel(over, f[2 * i + 1] * sc, f[2 * i + 1]);
+    }
+
+    /* The body's response, so each patch's velocity along its wheel after
+     * the step. */
+    vd body_response[3], v_long_after[KERB_WHEEL_COUNT];
+    for (int a = 0; a < 3; ++a) {
+        vd v = zero;
+        for (int k = 0; k < N_FORCES; ++k) v += u[a][k] * f[k];
+        body_response[a] = w[a] * v;
+    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+        v_long_after[i] = v_long[i] + u[0][2 * i] * body_response[0] + u[1][2 * i] * body_response[1] +
+                          u[2][2 * i] * body_response[2];
+
+    /* 4. The tyres' reaction on the spins. */
+    vd q[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, dw[KERB_WHEEL_COUNT];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) q[dofs.of_wheel[i]] += radius[i] * f[2 * i];
+    apply_inverse(&dofs, q, dw);
+    vd spin_out[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT], transfer[2];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        spin_out[i] = spin[i] - h * dw[dofs.of_wheel[i]];
+        slip_ratio[i] = (spin_out[i] * radius[i] - v_long_after[i]) * inv_vden[i];
+    }
+    for (int a = 0; a < 2; ++a)
+        transfer[a] = dofs.shared[a] ? 0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]) : zero;
+
+    for (int l = 0; l < count; ++l) {
+        if (!(solved >> l & 1)) continue;
+        kerb_substep *s = st[l];
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            kerb_wheel_solve_out *o = &s->wo[i];
+            o->spin = spin_out[i][l];
+            o->held = 0;
+            o->force_long = f[2 * i][l];
+            o->force_lat = f[2 * i + 1][l];
+            o->slip_ratio = slip_ratio[i][l];
+            o->slip_angle = s->wi[i].telemetry ? kerb_atan(tan_alpha0[i][l]) : 0.0;
+        }
+        s->transfer[0] = transfer[0][l];
+        s->transfer[1] = transfer[1][l];
+    }
+    return solved;
+}
+
+#else
+
+unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) {
+    (void)st;
+    (void)count;
+    return 0; /* no vector extensions: the caller solves each car alone */
+}
+
+#endif

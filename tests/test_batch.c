@@ -1,0 +1,211 @@
+/*
+ * The batch step: kerb_cars_step() must give every car exactly what
+ * kerb_car_step_on() gives it, bit for bit, and its shared lane solve must
+ * really take the cars it can (else the first check would hold trivially).
+ *
+ * Fleets mix car defs (rear, front and all-wheel drive; open, locked and
+ * limited-slip differentials; ABS, traction control and stability assist;
+ * the simple and Pacejka tyres; one and several sub-steps), start from
+ * random states and drive random inputs held for random spells, hard
+ * braking, handbrake and gear requests included.
+ */
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <setjmp.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <string.h>
+
+#include "kerb/kerb.h"
+#include "kerb_lanes.h"
+
+#define FLEET 37 /* not a multiple of the lane count: a partial chunk too */
+#define DEF_COUNT 9
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
+static double rng_unit(void) {
+    rng_state ^= rng_state >> 12;
+    rng_state ^= rng_state << 25;
+    rng_state ^= rng_state >> 27;
+    return (double)((rng_state * 0x2545f4914f6cdd1dULL) >> 11) * (1.0 / 9007199254740992.0);
+}
+static double rng_range(double lo, double hi) { return lo + (hi - lo) * rng_unit(); }
+
+static kerb_car_model models[DEF_COUNT];
+
+static void build_models(void) {
+    const kerb_car_def c5 = kerb_corvette_c5_def();
+    kerb_car_def d[DEF_COUNT];
+    for (int i = 0; i < DEF_COUNT; ++i) d[i] = c5;
+    d[1].front_tyre.model = d[1].rear_tyre.model = KERB_TYRE_PACEJKA;
+    d[2].driveline.layout = KERB_DRIVE_FRONT;
+    d[2].driveline.differential = KERB_DIFF_OPEN;
+    d[3].driveline.layout = KERB_DRIVE_ALL;
+    d[3].driveline.differential = KERB_DIFF_LIMITED_SLIP;
+    d[4].assists.abs = d[4].assists.traction_control = d[4].assists.stability = 1.0;
+    d[5].driveline.differential = KERB_DIFF_OPEN;
+    d[5].assists.abs = 0.0;
+    d[6].driveline.layout = KERB_DRIVE_ALL;
+    d[6].driveline.differential = KERB_DIFF_LOCKED;
+    d[6].max_substep = 1.0 / 240.0;
+    d[7].assists.grip_multiplier = 0.2;
+    d[8] = kerb_default_car_def();
+    for (int i = 0; i < DEF_COUNT; ++i) assert_int_equal(kerb_car_model_init(&models[i], &d[i], NULL), KERB_OK);
+}
+
+static void random_car(kerb_car *car, const kerb_car_model *model) {
+    assert_int_equal(kerb_car_init(car, model, kerb_v2(rng_range(-100, 100), rng_range(-100, 100)),
+                                   rng_range(-3.1, 3.1)),
+                     KERB_OK);
+    assert_int_equal(kerb_car_set_rolling(car, rng_unit() < 0.2 ? 0.0 : rng_range(-5.0, 60.0)), KERB_OK);
+    car->body.yaw_rate = rng_range(-1.0, 1.0);
+    car->body.velocity.y += rng_range(-3.0, 3.0);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) car->wheels[i].spin *= rng_range(0.8, 1.3);
+}
+
+static kerb_car_input random_input(void) {
+    kerb_car_input in = kerb_default_input();
+    in.throttle = rng_unit() < 0.3 ? 0.0 : rng_unit();
+    in.brake = rng_unit() < 0.6 ? 0.0 : (rng_unit() < 0.3 ? 1.0 : rng_unit());
+    in.steer = rng_range(-1.0, 1.0);
+    in.handbrake = rng_unit() < 0.9 ? 0.0 : 1.0;
+    if (rng_unit() < 0.1) in.gear = (int)rng_range(-1.0, 6.0);
+    return in;
+}
+
+/* A fleet stepped in one batch and its twin stepped car by car stay
+ * bit-identical, through every step, with and without surfaces. */
+static void batch_equals_car_by_car(void **state) {
+    (void)state;
+    static kerb_car batch[FLEET], alone[FLEET];
+    kerb_car_input in[FLEET];
+    kerb_surface_contact surf[FLEET];
+    for (int c = 0; c < FLEET; ++c) {
+        random_car(&batch[c], &models[c % DEF_COUNT]);
+        alone[c] = batch[c];
+        in[c] = random_input();
+    }
+    int held[FLEET] = {0};
+    for (int step = 0; step < 1200; ++step) {
+        for (int c = 0; c < FLEET; ++c) {
+            if (--held[c] <= 0) {
+                in[c] = random_input();
+                held[c] = 1 + (int)rng_range(0.0, 40.0);
+            }
+            for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+                surf[c].grip[i] = rng_unit() < 0.8 ? 1.0 : 0.5;
+                surf[c].rolling[i] = surf[c].grip[i] == 1.0 ? 1.0 : 4.0;
+            }
+        }
+        const int on_surfaces = step % 3 == 0;
+        kerb_result results[FLEET];
+        const double dt = step % 50 == 49 ? 1.0 / 30.0 : 1.0 / 60.0;
+        kerb_cars_step(batch, in, on_surfaces ? surf : NULL, FLEET, dt, results);
+        for (int c = 0; c < FLEET; ++c) {
+            const kerb_result r = kerb_car_step_on(&alone[c], &in[c], on_surfaces ? &surf[c] : NULL, dt);
+            assert_int_equal(results[c], r);
+            if (kerb_car_checksum(&batch[c]) != kerb_car_checksum(&alone[c]))
+                fail_msg("car %d (def %d) differs after step %d", c, c % DEF_COUNT, step);
+        }
+    }
+}
+
+/* Bad arguments and a failing car: each car gets its own result, a failing
+ * car is unchanged and the others still step. */
+static void batch_reports_each_car(void **state) {
+    (void)state;
+    kerb_car cars[3], copy[3];
+    kerb_car_input in[3];
+    for (int c = 0; c < 3; ++c) {
+        assert_int_equal(kerb_car_init(&cars[c], &models[0], kerb_v2(10.0 * c, 0.0), 0.0), KERB_OK);
+        assert_int_equal(kerb_car_set_rolling(&cars[c], 20.0), KERB_OK);
+        in[c] = kerb_default_input();
+        in[c].throttle = 1.0;
+    }
+    in[1].steer = NAN;
+    memcpy(copy, cars, sizeof cars);
+    kerb_result results[3];
+    assert_int_equal(kerb_cars_step(cars, in, NULL, 3, 1.0 / 60.0, results), KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(results[0], KERB_OK);
+    assert_int_equal(results[1], KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(results[2], KERB_OK);
+    assert_memory_equal(&cars[1], &copy[1], sizeof cars[1]);
+    assert_true(cars[0].body.position.x > copy[0].body.position.x);
+    assert_true(cars[2].body.position.x > copy[2].body.position.x);
+    assert_int_equal(kerb_cars_step(NULL, in, NULL, 3, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_cars_step(cars, NULL, NULL, 3, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_cars_step(cars, in, NULL, -1, 1.0 / 60.0, NULL), KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(kerb_cars_step(NULL, NULL, NULL, 0, 1.0 / 60.0, NULL), KERB_OK);
+    in[1].steer = 0.0;
+    assert_int_equal(kerb_cars_step(cars, in, NULL, 3, 0.0, results), KERB_ERROR_INVALID_DT);
+    for (int c = 0; c < 3; ++c) assert_int_equal(results[c], KERB_ERROR_INVALID_DT);
+}
+
+/* The lane solve itself: for cars of one structure it solves most
+ * sub-steps (all but those in which a brake stops a wheel), and each one
+ * it solves equals kerb_wheels_solve() bit for bit. */
+static void lanes_solve_equals_wheels_solve(void **state) {
+    (void)state;
+#if KERB_LANES > 1
+    static const int defs_with_lanes[] = {0, 2, 3, 4, 5, 6, 7, 8};
+    long taken = 0, offered = 0;
+    for (size_t which = 0; which < sizeof defs_with_lanes / sizeof defs_with_lanes[0]; ++which) {
+        const kerb_car_model *model = &models[defs_with_lanes[which]];
+        kerb_car cars[KERB_LANES];
+        kerb_car_input in[KERB_LANES];
+        for (int l = 0; l < KERB_LANES; ++l) {
+            random_car(&cars[l], model);
+            in[l] = random_input();
+        }
+        for (int step = 0; step < 300; ++step) {
+            kerb_substep st[KERB_LANES], ref[KERB_LANES];
+            kerb_substep *lanes[KERB_LANES];
+            int count = 0;
+            for (int l = 0; l < KERB_LANES; ++l) {
+                if (step % 25 == 0) in[l] = random_input();
+                kerb_car probe = cars[l];
+                kerb_substep_begin(&probe, &in[l], NULL, 1.0 / 60.0, 1, &st[count]);
+                /* Only lanes of the first lane's structure share the solve. */
+                if (count > 0 && kerb_wheels_lanes_key(&st[count]) != kerb_wheels_lanes_key(&st[0])) continue;
+                ref[count] = st[count];
+                lanes[count] = &st[count];
+                ++count;
+            }
+            assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
+            for (int j = count; j < KERB_LANES; ++j) lanes[j] = lanes[0];
+            const unsigned done = kerb_wheels_solve_lanes(lanes, count);
+            offered += count;
+            for (int j = 0; j < count; ++j) {
+                kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
+                if (!(done >> j & 1)) continue;
+                ++taken;
+                for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+                    const kerb_wheel_solve_out *a = &st[j].wo[i], *b = &ref[j].wo[i];
+                    const double got[] = {a->spin, a->force_long, a->force_lat, a->slip_ratio, a->slip_angle};
+                    const double want[] = {b->spin, b->force_long, b->force_lat, b->slip_ratio, b->slip_angle};
+                    assert_memory_equal(got, want, sizeof got);
+                    assert_int_equal(a->held, b->held);
+                }
+                assert_memory_equal(st[j].transfer, ref[j].transfer, sizeof st[j].transfer);
+            }
+            for (int l = 0; l < KERB_LANES; ++l) kerb_car_step(&cars[l], &in[l], 1.0 / 60.0);
+        }
+    }
+    print_message("lanes took %ld of %ld sub-steps\n", taken, offered);
+    assert_true(taken > offered * 8 / 10);
+#else
+    skip();
+#endif
+}
+
+int main(void) {
+    build_models();
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(batch_equals_car_by_car),
+        cmocka_unit_test(batch_reports_each_car),
+        cmocka_unit_test(lanes_solve_equals_wheels_solve),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

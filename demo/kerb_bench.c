@@ -469,6 +469,7 @@ int main(int argc, char **argv) {
             for (int batch = 0; batch < 2; ++batch) {
                 for (int k = 0; k < repeat; ++k) {
                     bench_result run;
+                    memset(&run, 0, sizeof run);
                     if (!bench_standalone(&def, substeps[s], batch, n, budget, min_steps, max_steps, &run))
                         ok = 0;
                     if (!sane(&run)) ok = 0;
@@ -509,6 +510,7 @@ int main(int argc, char **argv) {
             const long max_steps = quick ? 20 : 5000;
             for (int k = 0; k < repeat; ++k) {
                 bench_result run;
+                memset(&run, 0, sizeof run);
                 if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &run))
                     ok = 0;
                 if (!sane(&run)) ok = 0;

@@ -15,6 +15,7 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   assists.c
   car.c
   batch.c
+  car_lanes.c
   driveline_lanes.c
   body.c
   track.c

@@ -143,7 +143,7 @@ static kerb_result check_surfaces(const kerb_surface_contact *s) {
 }
 
 /* Gear requests, the automatic box and the shift timer. */
-static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
+void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
     const kerb_gearbox_def *g = &car->model->def.gearbox;
     if (car->shift_timer > 0.0) {
         car->shift_timer -= h;
@@ -203,6 +203,43 @@ static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_for
     }
 }
 
+double kerb_car_traction_cut(const kerb_car *car, const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                             double driven_peak) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    if (!(d->assists.traction_control > 0.0 && eng->axle_torque != 0.0)) return 1.0;
+    /* Traction control trims engine torque to what each driven axle can
+     * pass on: with an open differential, twice its weaker tyre (equal
+     * torque); locked, both tyres together; limited-slip, the weaker
+     * tyre plus what the differential can move to the stronger one. */
+    double cut = 1.0;
+    for (int axle = 0; axle < 2; ++axle) {
+        const double share = m->axle_drive_share[axle];
+        if (share <= 0.0) continue;
+        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+        const double inertia = tyre->wheel_inertia + eng->reflected_inertia * 0.5 * share;
+        double grip[2];
+        for (int j = 0; j < 2; ++j) {
+            const int i = 2 * axle + j;
+            const int past = fabs(car->wheels[i].slip_ratio) > 1.5 * m->peak_slip_ratio[axle];
+            grip[j] = kerb_assist_grip_torque(peak[i], tyre->radius, inertia, driven_peak / bd->mass, past);
+        }
+        const double weaker = kerb_min(grip[0], grip[1]);
+        double axle_grip = 2.0 * weaker;
+        if (d->driveline.differential == KERB_DIFF_LOCKED) axle_grip = grip[0] + grip[1];
+        else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
+            const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
+                                          d->driveline.lsd_preload_nm +
+                                              d->driveline.lsd_locking * fabs(eng->axle_torque) * share);
+            axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + limit));
+        }
+        cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
+                                                      fabs(eng->axle_torque) * share, axle_grip));
+    }
+    return cut;
+}
+
 /* A held limited-slip axle may not move more than its limit between its
  * wheels: past it, it slips, the limit's torque moved to the wheel that
  * grips (the direction of the transfer it would need). Returns 1 if it did. */
@@ -215,6 +252,35 @@ static int lsd_unlock(kerb_wheels_params *par, kerb_wheel_solve_in wi[KERB_WHEEL
     wi[2 * axle + 1].drive_torque -= moved;
     par->axle_locked[axle] = 0;
     return 1;
+}
+
+void kerb_substep_differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    st->lsd_limit[0] = st->lsd_limit[1] = 0.0;
+    st->slip_dir[0] = st->slip_dir[1] = st->slip_kept[0] = st->slip_kept[1] = 0;
+    st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
+    if (!st->lsd) return;
+    for (int axle = 0; axle < 2; ++axle) {
+        if (!st->par.axle_locked[axle]) continue;
+        const double axle_torque = fabs(axle_torque_total) * m->axle_drive_share[axle];
+        st->lsd_limit[axle] = kerb_min(d->driveline.lsd_max_torque_nm,
+                                       d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
+        /* Bringing two wheels that turn apart back together within the
+         * step takes torque too: if that alone is past the limit, the
+         * axle stays apart this step. */
+        const double i0 = st->wi[2 * axle].inertia, i1 = st->wi[2 * axle + 1].inertia;
+        const double gap = st->wi[2 * axle + 1].spin - st->wi[2 * axle].spin;
+        const int last = car->differential_slip[axle];
+        if (i0 * i1 / (i0 + i1) * fabs(gap) / st->h > st->lsd_limit[axle]) st->slip_dir[axle] = gap > 0.0 ? 1 : -1;
+        else if (last != 0 && gap * last > 0.0) st->slip_dir[axle] = st->slip_kept[axle] = last;
+        if (st->slip_dir[axle] != 0) {
+            const double moved = st->slip_dir[axle] * st->lsd_limit[axle];
+            st->wi[2 * axle].drive_torque += moved;
+            st->wi[2 * axle + 1].drive_torque -= moved;
+            st->par.axle_locked[axle] = 0;
+        }
+    }
 }
 
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
@@ -297,7 +363,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
 
     /* Gearbox and engine. */
-    update_gearbox(car, &in, v_local.x, h);
+    kerb_car_update_gearbox(car, &in, v_local.x, h);
     const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
     const double driven_spin =
         m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
@@ -319,37 +385,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         all_peak += peak[i];
         if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
     }
-    if (d->assists.traction_control > 0.0 && eng.axle_torque != 0.0) {
-        /* Traction control trims engine torque to what each driven axle can
-         * pass on: with an open differential, twice its weaker tyre (equal
-         * torque); locked, both tyres together; limited-slip, the weaker
-         * tyre plus what the differential can move to the stronger one. */
-        double cut = 1.0;
-        for (int axle = 0; axle < 2; ++axle) {
-            const double share = m->axle_drive_share[axle];
-            if (share <= 0.0) continue;
-            const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
-            const double inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
-            double grip[2];
-            for (int j = 0; j < 2; ++j) {
-                const int i = 2 * axle + j;
-                const int past = fabs(car->wheels[i].slip_ratio) > 1.5 * m->peak_slip_ratio[axle];
-                grip[j] = kerb_assist_grip_torque(peak[i], tyre->radius, inertia, driven_peak / bd->mass, past);
-            }
-            const double weaker = kerb_min(grip[0], grip[1]);
-            double axle_grip = 2.0 * weaker;
-            if (d->driveline.differential == KERB_DIFF_LOCKED) axle_grip = grip[0] + grip[1];
-            else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
-                const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
-                                              d->driveline.lsd_preload_nm +
-                                                  d->driveline.lsd_locking * fabs(eng.axle_torque) * share);
-                axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + limit));
-            }
-            cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
-                                                          fabs(eng.axle_torque) * share, axle_grip));
-        }
-        eng.axle_torque *= cut;
-    }
+    eng.axle_torque *= kerb_car_traction_cut(car, &eng, peak, driven_peak);
 
     car->engine_rpm = eng.rpm;
     car->engine_torque = eng.engine_torque;
@@ -382,18 +418,10 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
 
         const double share = m->axle_drive_share[axle];
         kerb_wheel_solve_in *wn = &wi[i];
-        wn->tyre = tyre;
-        wn->peak_ratio = m->peak_slip_ratio[axle];
-        wn->peak_angle = m->peak_slip_angle[axle];
-        wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
-        wn->inv_peak_ratio = m->inv_peak_slip_ratio[axle];
-        wn->inv_tan_peak_angle = m->inv_tan_peak_slip_angle[axle];
-        wn->peak_scale = m->tyre_peak_scale[axle];
+        kerb_wheel_solve_in_model(wn, m, axle);
         wn->mu_n = friction_load[i];
         wn->telemetry = telemetry;
         wn->spin = w->spin;
-        wn->inertia = tyre->wheel_inertia;
-        wn->drive_weight = 0.5 * share;
         wn->drive_torque = eng.axle_torque * 0.5 * share;
         /* For the assists' estimate: the wheel with its share of the engine. */
         const double effective_inertia = tyre->wheel_inertia + eng.reflected_inertia * 0.5 * share;
@@ -434,47 +462,16 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
      * trying one and checking it: first the state the last step ended in
      * (an axle slipping through a long corner is tried slipping, and stays
      * so while its wheels keep turning apart the same way), else held. */
-    double *const lsd_limit = st->lsd_limit;
-    int *const slip_dir = st->slip_dir, *const slip_kept = st->slip_kept;
-    lsd_limit[0] = lsd_limit[1] = 0.0;
-    slip_dir[0] = slip_dir[1] = slip_kept[0] = slip_kept[1] = 0;
-    const int lsd = st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
-    if (lsd) {
-        for (int axle = 0; axle < 2; ++axle) {
-            if (!par->axle_locked[axle]) continue;
-            const double axle_torque = fabs(eng.axle_torque) * m->axle_drive_share[axle];
-            lsd_limit[axle] = kerb_min(d->driveline.lsd_max_torque_nm,
-                                       d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
-            /* Bringing two wheels that turn apart back together within the
-             * step takes torque too: if that alone is past the limit, the
-             * axle stays apart this step. */
-            const double i0 = wi[2 * axle].inertia, i1 = wi[2 * axle + 1].inertia;
-            const double gap = wi[2 * axle + 1].spin - wi[2 * axle].spin;
-            const int last = car->differential_slip[axle];
-            if (i0 * i1 / (i0 + i1) * fabs(gap) / h > lsd_limit[axle]) slip_dir[axle] = gap > 0.0 ? 1 : -1;
-            else if (last != 0 && gap * last > 0.0) slip_dir[axle] = slip_kept[axle] = last;
-            if (slip_dir[axle] != 0) {
-                const double moved = slip_dir[axle] * lsd_limit[axle];
-                wi[2 * axle].drive_torque += moved;
-                wi[2 * axle + 1].drive_torque -= moved;
-                par->axle_locked[axle] = 0;
-            }
-        }
-    }
     st->h = h;
     st->telemetry = telemetry;
+    kerb_substep_differential_trial(car, eng.axle_torque, st);
     st->heading_c = c;
     st->heading_s = s;
     st->v_local = v_local;
     st->res_local = res_local;
 }
 
-void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
-    const kerb_car_model *m = car->model;
-    const kerb_car_def *d = &m->def;
-    const kerb_body_def *bd = &d->body;
-    const double h = st->h, c = st->heading_c, s = st->heading_s;
-    const kerb_vec2 v_local = st->v_local, res_local = st->res_local;
+void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st) {
     kerb_wheel_solve_in *const wi = st->wi;
     kerb_wheel_solve_out *const wo = st->wo;
     kerb_wheels_params *const par = &st->par;
@@ -511,6 +508,17 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
         if (resolve) kerb_wheels_solve(wi, par, wo, transfer);
     }
     for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
+}
+
+void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    const double h = st->h, c = st->heading_c, s = st->heading_s;
+    const kerb_vec2 v_local = st->v_local, res_local = st->res_local;
+    const kerb_wheel_solve_in *const wi = st->wi;
+    const kerb_wheel_solve_out *const wo = st->wo;
+    kerb_substep_settle_differential(car, st);
 
     kerb_vec2 total_force = kerb_v2(0.0, 0.0), wheel_force_local[KERB_WHEEL_COUNT];
     double total_torque = 0.0;

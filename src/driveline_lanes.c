@@ -16,7 +16,14 @@ int kerb_wheels_lanes_key(const kerb_substep *st) {
         if (st->wi[i].tyre->model != KERB_TYRE_SIMPLE) return -1;
         if (st->wi[i].drive_weight > 0.0) key |= 1 << (2 + i);
     }
-    if (st->par.engine_inertia > 0.0) key |= 1 << 6;
+    /* The engine's coupling changes the solve only where it turns several
+     * spins: one driven spin (a locked driven axle) just carries it. */
+    int driven_spins = 0;
+    for (int a = 0; a < 2; ++a) {
+        const int w0 = key >> (2 + 2 * a) & 1, w1 = key >> (3 + 2 * a) & 1;
+        driven_spins += st->par.axle_locked[a] ? (w0 | w1) : w0 + w1;
+    }
+    if (st->par.engine_inertia > 0.0 && driven_spins > 1) key |= 1 << 6;
     return key;
 }
 

@@ -129,6 +129,20 @@ typedef struct kerb_wheel_solve_in {
     double cos_steer, sin_steer; /* the wheel's direction in car axes */
 } kerb_wheel_solve_in;
 
+/* The fields of a wheel's solve input that come from its axle in the model. */
+static inline void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m, int axle) {
+    const kerb_tyre_def *tyre = axle == 0 ? &m->def.front_tyre : &m->def.rear_tyre;
+    wn->tyre = tyre;
+    wn->peak_ratio = m->peak_slip_ratio[axle];
+    wn->peak_angle = m->peak_slip_angle[axle];
+    wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
+    wn->inv_peak_ratio = m->inv_peak_slip_ratio[axle];
+    wn->inv_tan_peak_angle = m->inv_tan_peak_slip_angle[axle];
+    wn->peak_scale = m->tyre_peak_scale[axle];
+    wn->inertia = tyre->wheel_inertia;
+    wn->drive_weight = 0.5 * m->axle_drive_share[axle];
+}
+
 typedef struct kerb_wheel_solve_out {
     double spin, force_long, force_lat, slip_ratio, slip_angle;
     int held;
@@ -176,6 +190,20 @@ typedef struct kerb_substep {
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
                         int telemetry, kerb_substep *st);
 void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
+
+/* Pieces of the sub-step that the lanes (car_lanes.c) run car by car. */
+void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h);
+/* The factor traction control leaves of the engine's torque (1 when off),
+ * from each tyre's peak force left after cornering and the driven ones' sum. */
+double kerb_car_traction_cut(const kerb_car *car, const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                             double driven_peak);
+/* A limited-slip axle's limit, and its first trial (held, or slipping as
+ * the last step ended): sets st->lsd, lsd_limit, slip_dir, slip_kept and
+ * adjusts st->wi and st->par. Needs st->wi, st->par and st->h. */
+void kerb_substep_differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st);
+/* After the solve: checks the trial and solves again if the axle slips (or
+ * holds after all); stores the differential's state in the car. */
+void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st);
 
 /* The parts of kerb_car_step_on() that the batch step shares: the checks
  * of its arguments (KERB_OK or the error), the number of sub-steps dt

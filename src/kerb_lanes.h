@@ -92,4 +92,19 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * kerb_wheels_solve(). With KERB_LANES 1 it solves none. */
 unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count);
 
+#if KERB_LANES > 1
+/* kerb_substep_begin() for car[0..count-1] (count <= KERB_LANES), which
+ * must share one model, with one sub-step h; entries from count on must
+ * point at valid cars, inputs and sub-steps, which are read and not
+ * written. surf[l] may be NULL. */
+void kerb_substep_begin_lanes(kerb_car *const car[KERB_LANES], const kerb_car_input *const raw[KERB_LANES],
+                              const kerb_surface_contact *const surf[KERB_LANES], int count, double h,
+                              int telemetry, kerb_substep *const st[KERB_LANES]);
+/* kerb_substep_end() for the same cars once their wheels are solved; with
+ * integrate, also kerb_body_integrate() with the forces. out may be NULL,
+ * else out[l] receives car l's forces. */
+void kerb_substep_end_lanes(kerb_car *const car[KERB_LANES], int count, kerb_substep *const st[KERB_LANES],
+                            int integrate, kerb_car_forces *const out[KERB_LANES]);
+#endif
+
 #endif

@@ -40,27 +40,41 @@
  * cos r = 1 - r^2/2 + r^4 Q(r^2), with P and Q of degree 5 fitted to the
  * exact functions over the interval (Chebyshev least squares, 40 digits):
  * their error, below 2e-17 relative, is under a fifth of an ulp. */
+#define KERB_SIN_P5 1.5918129294866608e-10
+#define KERB_SIN_P4 (-2.5051131845003624e-08)
+#define KERB_SIN_P3 2.755731610255244e-06
+#define KERB_SIN_P2 (-0.00019841269836758574)
+#define KERB_SIN_P1 0.008333333333330948
+#define KERB_SIN_P0 (-0.16666666666666666)
+#define KERB_COS_Q5 (-1.1382632425521717e-11)
+#define KERB_COS_Q4 2.08761462684032e-09
+#define KERB_COS_Q3 (-2.7557317271729793e-07)
+#define KERB_COS_Q2 2.480158729876569e-05
+#define KERB_COS_Q1 (-0.0013888888888887398)
+#define KERB_COS_Q0 0.041666666666666664
+
+/* The kernels' Horner steps, for doubles here and for the batch step's
+ * lanes (car_lanes.c): the same operations in the same order. */
+#define KERB_SIN_KERNEL(r, z, p)                                                       \
+    ((p) = (p) * (z) + KERB_SIN_P4, (p) = (p) * (z) + KERB_SIN_P3,                     \
+     (p) = (p) * (z) + KERB_SIN_P2, (p) = (p) * (z) + KERB_SIN_P1,                     \
+     (p) = (p) * (z) + KERB_SIN_P0, (r) + (r) * (z) * (p))
+/* 1 - z/2 + z^2 p, with the large terms added last. */
+#define KERB_COS_KERNEL(z, p)                                                          \
+    ((p) = (p) * (z) + KERB_COS_Q4, (p) = (p) * (z) + KERB_COS_Q3,                     \
+     (p) = (p) * (z) + KERB_COS_Q2, (p) = (p) * (z) + KERB_COS_Q1,                     \
+     (p) = (p) * (z) + KERB_COS_Q0, 1.0 - (0.5 * (z) - (z) * (z) * (p)))
+
 static inline double kerb_sin_kernel(double r) {
     const double z = r * r;
-    double p = 1.5918129294866608e-10;
-    p = p * z - 2.5051131845003624e-08;
-    p = p * z + 2.755731610255244e-06;
-    p = p * z - 0.00019841269836758574;
-    p = p * z + 0.008333333333330948;
-    p = p * z - 0.16666666666666666;
-    return r + r * z * p;
+    double p = KERB_SIN_P5;
+    return KERB_SIN_KERNEL(r, z, p);
 }
 
 static inline double kerb_cos_kernel(double r) {
     const double z = r * r;
-    double p = -1.1382632425521717e-11;
-    p = p * z + 2.08761462684032e-09;
-    p = p * z - 2.7557317271729793e-07;
-    p = p * z + 2.480158729876569e-05;
-    p = p * z - 0.0013888888888887398;
-    p = p * z + 0.041666666666666664;
-    /* 1 - z/2 + z^2 p, with the large terms added last. */
-    return 1.0 - (0.5 * z - z * z * p);
+    double p = KERB_COS_Q5;
+    return KERB_COS_KERNEL(z, p);
 }
 
 /* *s = sin x, *c = cos x. */

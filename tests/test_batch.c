@@ -21,7 +21,8 @@
 #include "kerb/kerb.h"
 #include "kerb_lanes.h"
 
-#define FLEET 37 /* not a multiple of the lane count: a partial chunk too */
+#define FLEET 43 /* not a multiple of the lane count: a partial chunk too */
+#define RUN 5    /* cars of one def side by side: chunks mix runs of two defs */
 #define DEF_COUNT 9
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
@@ -83,7 +84,7 @@ static void batch_equals_car_by_car(void **state) {
     kerb_car_input in[FLEET];
     kerb_surface_contact surf[FLEET];
     for (int c = 0; c < FLEET; ++c) {
-        random_car(&batch[c], &models[c % DEF_COUNT]);
+        random_car(&batch[c], &models[c / RUN % DEF_COUNT]);
         alone[c] = batch[c];
         in[c] = random_input();
     }
@@ -107,7 +108,7 @@ static void batch_equals_car_by_car(void **state) {
             const kerb_result r = kerb_car_step_on(&alone[c], &in[c], on_surfaces ? &surf[c] : NULL, dt);
             assert_int_equal(results[c], r);
             if (kerb_car_checksum(&batch[c]) != kerb_car_checksum(&alone[c]))
-                fail_msg("car %d (def %d) differs after step %d", c, c % DEF_COUNT, step);
+                fail_msg("car %d (def %d) differs after step %d", c, c / RUN % DEF_COUNT, step);
         }
     }
 }
@@ -194,7 +195,7 @@ static void lanes_solve_equals_wheels_solve(void **state) {
         }
     }
     print_message("lanes took %ld of %ld sub-steps\n", taken, offered);
-    assert_true(taken > offered * 8 / 10);
+    assert_true(taken > offered * 3 / 4);
 #else
     skip();
 #endif

@@ -1,0 +1,480 @@
+/* kerb_substep_begin() and kerb_substep_end() of car.c for several cars of
+ * one model at once, one car per SIMD lane, with the same sub-step. The
+ * arithmetic runs in lanes, operation for operation as car.c has it, so
+ * each car's result is bit-identical to stepping it alone (test_batch);
+ * the parts that branch on a car's own state (gearbox, engine coupling,
+ * traction control, the Ackermann split when the steering moved, the
+ * limited-slip differential, the stability assist) call car.c's own
+ * functions car by car. */
+#include <stddef.h>
+
+#include "kerb_internal.h"
+#include "kerb_lanes.h"
+
+#if KERB_LANES > 1
+
+typedef kerb_vd vd;
+typedef kerb_vm vm;
+
+#define CAR_FIELD(field) offsetof(kerb_car, field)
+#define WHEEL_STATE(i, field) \
+    (offsetof(kerb_car, wheels) + (size_t)(i) * sizeof(kerb_wheel_state) + offsetof(kerb_wheel_state, field))
+#define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
+#define WHEEL_IN(i, field) \
+    (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
+#define WHEEL_OUT(i, field) \
+    (offsetof(kerb_substep, wo) + (size_t)(i) * sizeof(kerb_wheel_solve_out) + offsetof(kerb_wheel_solve_out, field))
+
+/* As kerb_clamp: x < lo ? lo : (x > hi ? hi : x). */
+KERB_LANES_INLINE vd clamp(vd x, vd lo, vd hi) { return kerb_vsel(x < lo, lo, kerb_vsel(x > hi, hi, x)); }
+
+/* kerb_sincos() in lanes. Lanes beyond its reduction's range (or not
+ * finite) take the scalar function, which hands them to libm. */
+KERB_LANES_INLINE void vsincos(vd x, vd *s_out, vd *c_out) {
+    const vd ax = kerb_vabs(x);
+    const vm big = ax > 0.7853981633974483;
+    /* floor of a non-negative value is its truncation. */
+    const vm inside = ax <= KERB_MATH_REDUCE_LIMIT;
+    const vd kf = __builtin_convertvector(
+        __builtin_convertvector(kerb_vsel(inside, ax * KERB_TWO_OVER_PI + 0.5, kerb_vsplat(0.0)), vm), vd);
+    const vd reduced = ((ax - kf * KERB_PIO2_1) - kf * KERB_PIO2_2) - kf * KERB_PIO2_3;
+    const vd r = kerb_vsel(big, reduced, ax);
+    const vm q = __builtin_convertvector(kerb_vsel(big, kf, kerb_vsplat(0.0)), vm) & 3;
+    const vd z = r * r;
+    vd p = kerb_vsplat(KERB_SIN_P5), pc = kerb_vsplat(KERB_COS_Q5);
+    const vd sr = KERB_SIN_KERNEL(r, z, p);
+    const vd cr = KERB_COS_KERNEL(z, pc);
+    const vm odd = (q & 1) != 0;
+    vd sv = kerb_vsel(odd, cr, sr), cv = kerb_vsel(odd, sr, cr);
+    sv = kerb_vsel((q & 2) != 0, -sv, sv);
+    cv = kerb_vsel(((q + 1) & 2) != 0, -cv, cv);
+    const vm negative = (vm)x < 0; /* the sign bit */
+    vd s = kerb_vsel(negative, -sv, sv), c = cv;
+    const vm outside = ~inside;
+    if (kerb_vbits(outside))
+        for (int l = 0; l < KERB_LANES; ++l)
+            if (outside[l]) {
+                double sl, cl;
+                kerb_sincos(x[l], &sl, &cl);
+                s[l] = sl;
+                c[l] = cl;
+            }
+    *s_out = s;
+    *c_out = c;
+}
+
+KERB_LANES_INLINE vd gather(const void *const base[KERB_LANES], size_t offset) {
+    vd v;
+    for (int l = 0; l < KERB_LANES; ++l) v[l] = *(const double *)(const void *)((const char *)base[l] + offset);
+    return v;
+}
+KERB_LANES_INLINE void scatter(void *const base[KERB_LANES], int count, size_t offset, vd v) {
+    for (int l = 0; l < count; ++l) *(double *)(void *)((char *)base[l] + offset) = v[l];
+}
+/* A surface factor per lane, 1 where the lane has no surfaces. */
+KERB_LANES_INLINE vd surface(const kerb_surface_contact *const surf[KERB_LANES], int rolling, int wheel) {
+    vd v;
+    for (int l = 0; l < KERB_LANES; ++l)
+        v[l] = surf[l] ? (rolling ? surf[l]->rolling[wheel] : surf[l]->grip[wheel]) : 1.0;
+    return v;
+}
+
+/* What the lane parts of a sub-step's set-up pass on to each other. The
+ * parts that call car.c's scalar functions run between them, outside the
+ * vector code: a call from AVX code into code built for the baseline
+ * would pay for the upper register halves on every instruction. */
+typedef struct begin_state {
+    vd c, s;              /* heading */
+    vd lx, ly, yaw;       /* velocity in car axes, yaw rate */
+    vd previous, angle;   /* steering angle before and after */
+    vd steer[2];          /* front wheels' angles */
+    vd pedal, handbrake, steer_in;
+    vd res_x, res_y, pred_x, pred_y;
+    vd load[KERB_WHEEL_COUNT];
+    vd peak[KERB_WHEEL_COUNT], friction_load[KERB_WHEEL_COUNT], driven_peak, all_peak;
+    vd axle_torque, reflected; /* the engine's, after traction control */
+} begin_state;
+
+/* Clamped inputs, heading, local velocity, steering, resistance, loads. */
+KERB_LANES_TARGETS
+static void begin_motion(const kerb_car_model *m, kerb_car *const car[KERB_LANES], const kerb_car_input in[KERB_LANES],
+                         const kerb_surface_contact *const surf[KERB_LANES], int count, double h, begin_state *b) {
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    const void *const *cars = (const void *const *)car;
+    const vd zero = kerb_vsplat(0.0);
+    for (int l = 0; l < KERB_LANES; ++l) {
+        b->pedal[l] = in[l].brake;
+        b->handbrake[l] = in[l].handbrake;
+        b->steer_in[l] = in[l].steer;
+    }
+    vd c, s;
+    vsincos(gather(cars, CAR_FIELD(body.heading)), &s, &c);
+    const vd vx = gather(cars, CAR_FIELD(body.velocity.x)), vy = gather(cars, CAR_FIELD(body.velocity.y));
+    const vd lx = c * vx + s * vy, ly = -s * vx + c * vy;
+    const vd speed = kerb_vsqrt(lx * lx + ly * ly);
+    b->c = c;
+    b->s = s;
+    b->lx = lx;
+    b->ly = ly;
+    b->yaw = gather(cars, CAR_FIELD(body.yaw_rate));
+
+    /* Steering, toward the speed's lock at its rate. */
+    const vd target = b->steer_in * (d->steering.max_angle / (1.0 + d->steering.speed_sensitivity * kerb_vabs(speed)));
+    const double max_change = d->steering.rate * h;
+    b->previous = gather(cars, CAR_FIELD(steer_angle));
+    b->angle = b->previous + clamp(target - b->previous, kerb_vsplat(-max_change), kerb_vsplat(max_change));
+    scatter((void *const *)car, count, CAR_FIELD(steer_angle), b->angle);
+    b->steer[0] = gather(cars, WHEEL_STATE(0, steer_angle));
+    b->steer[1] = gather(cars, WHEEL_STATE(1, steer_angle));
+
+    /* Resistance, limited so that it can stop the car but never reverse it. */
+    vd rolling_scale = zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) rolling_scale += 0.25 * surface(surf, 1, i);
+    const vd drag_k = -m->drag_constant * speed;
+    const vd rolling_k = -(d->resistance.rolling_resistance * rolling_scale);
+    const vd coefficient = d->resistance.rolling_coefficient * rolling_scale;
+    const vm rolling = ~(speed <= zero);
+    const vd constant_k = -coefficient * (bd->mass * bd->gravity) / speed;
+    vd res_x = lx * drag_k + (lx * rolling_k + kerb_vsel(rolling, lx * constant_k, zero));
+    vd res_y = ly * drag_k + (ly * rolling_k + kerb_vsel(rolling, ly * constant_k, zero));
+    const vd res_mag = kerb_vsqrt(res_x * res_x + res_y * res_y);
+    const vm limited = (res_mag * h > bd->mass * speed) & (res_mag > zero);
+    const vd res_scale = bd->mass * speed / (res_mag * h);
+    b->res_x = res_x = kerb_vsel(limited, res_x * res_scale, res_x);
+    b->res_y = res_y = kerb_vsel(limited, res_y * res_scale, res_y);
+    /* The velocity at the step's end before the tyres act, in the car's
+     * axes as they will be then. */
+    const double h_per_mass = h / bd->mass;
+    const vd after_x = lx + res_x * h_per_mass, after_y = ly + res_y * h_per_mass;
+    const vd turn = b->yaw * h;
+    const vd turn_c = 1.0 - 0.5 * turn * turn, turn_s = turn - turn * turn * turn / 6.0;
+    b->pred_x = turn_c * after_x + turn_s * after_y;
+    b->pred_y = -turn_s * after_x + turn_c * after_y;
+
+    /* Loads. */
+    const vd ax = gather(cars, CAR_FIELD(acceleration_local.x)), ay = gather(cars, CAR_FIELD(acceleration_local.y));
+    const vd transfer_long = bd->mass * ax * bd->cg_height / m->wheelbase;
+    const double weight = m->static_axle_load_front + m->static_axle_load_rear;
+    const vd axle_front = clamp(m->static_axle_load_front - transfer_long, zero, kerb_vsplat(weight));
+    const vd axle_rear = weight - axle_front;
+    const vd roll = bd->mass * ay * bd->cg_height;
+    const vd lat_front = clamp(roll * bd->roll_stiffness_front_share / bd->track_front, -0.5 * axle_front, 0.5 * axle_front);
+    const vd lat_rear =
+        clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear, -0.5 * axle_rear, 0.5 * axle_rear);
+    b->load[0] = kerb_vmax(0.5 * axle_front - lat_front, zero);
+    b->load[1] = kerb_vmax(0.5 * axle_front + lat_front, zero);
+    b->load[2] = kerb_vmax(0.5 * axle_rear - lat_rear, zero);
+    b->load[3] = kerb_vmax(0.5 * axle_rear + lat_rear, zero);
+}
+
+/* Each tyre's friction times load, and its peak force left after the
+ * last step's cornering force, for the assists. */
+KERB_LANES_TARGETS
+static void begin_grip(const kerb_car_model *m, kerb_car *const car[KERB_LANES],
+                       const kerb_surface_contact *const surf[KERB_LANES], begin_state *b) {
+    const kerb_car_def *d = &m->def;
+    const void *const *cars = (const void *const *)car;
+    const vd zero = kerb_vsplat(0.0);
+    b->driven_peak = b->all_peak = zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const kerb_tyre_def *tyre = i < 2 ? &d->front_tyre : &d->rear_tyre;
+        const vd grip = d->assists.grip_multiplier * surface(surf, 0, i);
+        const vd sens = 1.0 - tyre->load_sensitivity * (b->load[i] - tyre->nominal_load) / tyre->nominal_load;
+        const vd mu_n = tyre->friction * grip * clamp(sens, kerb_vsplat(0.2), kerb_vsplat(2.0)) * b->load[i];
+        b->friction_load[i] = mu_n;
+        const vd fy = gather(cars, WHEEL_STATE(i, force_lat));
+        b->peak[i] = kerb_vsqrt(kerb_vmax(mu_n * mu_n - fy * fy, 0.1 * mu_n * mu_n));
+        b->all_peak += b->peak[i];
+        if (m->axle_drive_share[i / 2] > 0.0) b->driven_peak += b->peak[i];
+    }
+}
+
+/* Brakes, ABS and every wheel's solve input. */
+KERB_LANES_TARGETS
+static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES],
+                         const kerb_surface_contact *const surf[KERB_LANES], int count, int telemetry,
+                         const begin_state *b, kerb_substep *const st[KERB_LANES]) {
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    const void *const *cars = (const void *const *)car;
+    void *const *steps = (void *const *)st;
+    const vd zero = kerb_vsplat(0.0), one = kerb_vsplat(1.0);
+
+    /* kerb_brakes_wheel_torques(). */
+    const kerb_brakes_def *br = &d->brakes;
+    const vd total_brake = clamp(b->pedal, zero, one) * br->max_torque_nm;
+    const vd front_brake = 0.5 * total_brake * br->front_bias;
+    const vd rear_brake =
+        0.5 * total_brake * (1.0 - br->front_bias) + clamp(b->handbrake, zero, one) * br->handbrake_torque_nm;
+    const vd brake[KERB_WHEEL_COUNT] = {front_brake, front_brake, rear_brake, rear_brake};
+
+    vd surface_grip_avg = zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) surface_grip_avg += 0.25 * surface(surf, 0, i);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int axle = i / 2;
+        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+        const kerb_vec2 r = m->wheel_offset[i];
+        vd cw = one, sw = zero, steer = zero;
+        if (i < 2) {
+            vd si, co;
+            steer = b->steer[i];
+            vsincos(steer, &si, &co);
+            const vm steered = steer != zero;
+            cw = kerb_vsel(steered, co, one);
+            sw = kerb_vsel(steered, si, zero);
+        }
+        /* The contact patch's velocity in wheel axes, predicted and now. */
+        const vd vpx = b->pred_x - b->yaw * r.y, vpy = b->pred_y + b->yaw * r.x;
+        const vd v_long = cw * vpx + sw * vpy, v_lat = -sw * vpx + cw * vpy;
+        const vd vpx0 = b->lx - b->yaw * r.y, vpy0 = b->ly + b->yaw * r.x;
+        const vd v_long0 = cw * vpx0 + sw * vpy0, v_lat0 = -sw * vpx0 + cw * vpy0;
+        const double share = m->axle_drive_share[axle];
+        const vd drive_torque = b->axle_torque * 0.5 * share;
+        const vd effective_inertia = tyre->wheel_inertia + b->reflected * 0.5 * share;
+        vd brake_torque = brake[i];
+        if (d->assists.abs > 0.0) {
+            /* kerb_assist_grip_torque() and kerb_assist_torque_factor(). */
+            const vd slip_ratio = gather(cars, WHEEL_STATE(i, slip_ratio));
+            const vm past = slip_ratio < -1.5 * m->peak_slip_ratio[axle];
+            const vd full =
+                0.97 * (b->peak[i] * tyre->radius + effective_inertia * (b->all_peak / bd->mass) / tyre->radius);
+            const vd grip = kerb_vsel(past, 0.6 * full, full);
+            const double strength = d->assists.abs;
+            const vm cut = (brake[i] > zero) & ~(brake[i] <= grip);
+            const vd factor = 1.0 - strength + strength * grip / brake[i];
+            brake_torque = kerb_vsel(cut, brake_torque * factor, brake_torque);
+        }
+        for (int l = 0; l < count; ++l) {
+            kerb_wheel_solve_in *wn = &st[l]->wi[i];
+            kerb_wheel_state *w = &car[l]->wheels[i];
+            kerb_wheel_solve_in_model(wn, m, axle);
+            wn->mu_n = b->friction_load[i][l];
+            wn->telemetry = telemetry;
+            wn->spin = w->spin;
+            wn->drive_torque = drive_torque[l];
+            wn->brake_torque = brake_torque[l];
+            wn->v_long0 = v_long0[l];
+            wn->v_lat0 = v_lat0[l];
+            wn->v_long = v_long[l];
+            wn->v_lat = v_lat[l];
+            wn->load = b->load[i][l];
+            w->surface_grip = surf[l] ? surf[l]->grip[i] : 1.0;
+            w->surface_rolling = surf[l] ? surf[l]->rolling[i] : 1.0;
+            wn->offset = r;
+            wn->cos_steer = cw[l];
+            wn->sin_steer = sw[l];
+        }
+        scatter(steps, count, SUBSTEP_FIELD(steer) + (size_t)i * sizeof(double), steer);
+        scatter(steps, count, SUBSTEP_FIELD(wheel_c) + (size_t)i * sizeof(double), cw);
+        scatter(steps, count, SUBSTEP_FIELD(wheel_s) + (size_t)i * sizeof(double), sw);
+        scatter(steps, count, SUBSTEP_FIELD(load) + (size_t)i * sizeof(double), b->load[i]);
+    }
+    scatter(steps, count, SUBSTEP_FIELD(heading_c), b->c);
+    scatter(steps, count, SUBSTEP_FIELD(heading_s), b->s);
+    scatter(steps, count, SUBSTEP_FIELD(v_local.x), b->lx);
+    scatter(steps, count, SUBSTEP_FIELD(v_local.y), b->ly);
+    scatter(steps, count, SUBSTEP_FIELD(res_local.x), b->res_x);
+    scatter(steps, count, SUBSTEP_FIELD(res_local.y), b->res_y);
+    scatter(steps, count, SUBSTEP_FIELD(surface_grip_avg), surface_grip_avg);
+}
+
+void kerb_substep_begin_lanes(kerb_car *const car[KERB_LANES], const kerb_car_input *const raw[KERB_LANES],
+                              const kerb_surface_contact *const surf[KERB_LANES], int count, double h,
+                              int telemetry, kerb_substep *const st[KERB_LANES]) {
+    const kerb_car_model *m = car[0]->model;
+    const kerb_car_def *d = &m->def;
+    const kerb_body_def *bd = &d->body;
+    kerb_car_input in[KERB_LANES];
+    for (int l = 0; l < KERB_LANES; ++l) {
+        in[l] = *raw[l];
+        in[l].throttle = kerb_clamp(in[l].throttle, 0.0, 1.0);
+        in[l].brake = kerb_clamp(in[l].brake, 0.0, 1.0);
+        in[l].steer = kerb_clamp(in[l].steer, -1.0, 1.0);
+        in[l].handbrake = kerb_clamp(in[l].handbrake, 0.0, 1.0);
+    }
+    begin_state b;
+    begin_motion(m, car, in, surf, count, h, &b);
+    /* The Ackermann split where the steering moved, then gearbox and engine,
+     * car by car. */
+    kerb_engine_coupling eng[KERB_LANES];
+    for (int l = 0; l < count; ++l) {
+        kerb_car *cl = car[l];
+        if (b.angle[l] != b.previous[l]) {
+            double left, right;
+            kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, b.angle[l], &left, &right);
+            b.steer[0][l] = left;
+            b.steer[1][l] = right;
+        }
+        kerb_car_update_gearbox(cl, &in[l], b.lx[l], h);
+        const int engaged = cl->shift_timer <= 0.0 && cl->gear != KERB_GEAR_NEUTRAL;
+        const double driven_spin = m->axle_drive_share[0] * 0.5 * (cl->wheels[0].spin + cl->wheels[1].spin) +
+                                   m->axle_drive_share[1] * 0.5 * (cl->wheels[2].spin + cl->wheels[3].spin);
+        kerb_driveline_engine(m, cl->gear, engaged, driven_spin, in[l].throttle, cl->engine_rpm, h, &eng[l]);
+    }
+    begin_grip(m, car, surf, &b);
+    for (int l = 0; l < KERB_LANES; ++l) {
+        if (l < count) {
+            const double peak[KERB_WHEEL_COUNT] = {b.peak[0][l], b.peak[1][l], b.peak[2][l], b.peak[3][l]};
+            eng[l].axle_torque *= kerb_car_traction_cut(car[l], &eng[l], peak, b.driven_peak[l]);
+            car[l]->engine_rpm = eng[l].rpm;
+            car[l]->engine_torque = eng[l].engine_torque;
+            car[l]->clutch_slip = eng[l].clutch_slip;
+        }
+        b.axle_torque[l] = eng[l < count ? l : 0].axle_torque;
+        b.reflected[l] = eng[l < count ? l : 0].reflected_inertia;
+    }
+    begin_wheels(m, car, surf, count, telemetry, &b, st);
+    const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    for (int l = 0; l < count; ++l) {
+        kerb_substep *t = st[l];
+        t->friction_avg = friction_avg;
+        t->par.mass = bd->mass;
+        t->par.yaw_inertia = bd->yaw_inertia;
+        t->par.h = h;
+        t->par.engine_inertia = eng[l].reflected_inertia;
+        for (int axle = 0; axle < 2; ++axle)
+            t->par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+        t->h = h;
+        t->telemetry = telemetry;
+        kerb_substep_differential_trial(car[l], eng[l].axle_torque, t);
+    }
+}
+
+/* What the end's two lane parts pass on: the stability assist runs car by
+ * car between them. */
+typedef struct end_state {
+    vd force_x, force_y, torque, yaw;
+    vd local_x[KERB_WHEEL_COUNT], local_y[KERB_WHEEL_COUNT];
+    vd yaw_assist;
+} end_state;
+
+/* The tyre forces in car axes, summed with their moments. */
+KERB_LANES_TARGETS
+static void end_tyre_forces(const kerb_car_model *m, kerb_car *const car[KERB_LANES],
+                            kerb_substep *const st[KERB_LANES], end_state *e) {
+    const void *const *steps = (const void *const *)st;
+    const vd zero = kerb_vsplat(0.0);
+    e->force_x = e->force_y = e->torque = e->yaw_assist = zero;
+    e->yaw = gather((const void *const *)car, CAR_FIELD(body.yaw_rate));
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const kerb_vec2 r = m->wheel_offset[i];
+        const vd fl = gather(steps, WHEEL_OUT(i, force_long)), ft = gather(steps, WHEEL_OUT(i, force_lat));
+        const vd wc = gather(steps, SUBSTEP_FIELD(wheel_c) + (size_t)i * sizeof(double));
+        const vd ws = gather(steps, SUBSTEP_FIELD(wheel_s) + (size_t)i * sizeof(double));
+        e->local_x[i] = wc * fl - ws * ft;
+        e->local_y[i] = ws * fl + wc * ft;
+        e->torque += r.x * e->local_y[i] - r.y * e->local_x[i];
+        e->force_x += e->local_x[i];
+        e->force_y += e->local_y[i];
+    }
+}
+
+/* Resistance, the filtered acceleration, the forces in world axes at the
+ * mid-step heading, and the body's integration. */
+KERB_LANES_TARGETS
+static void end_body(const kerb_car_model *m, kerb_car *const car[KERB_LANES], int count,
+                     kerb_substep *const st[KERB_LANES], int integrate, kerb_car_forces *const out[KERB_LANES],
+                     end_state *e) {
+    const kerb_body_def *bd = &m->def.body;
+    const void *const *cars = (const void *const *)car;
+    void *const *cars_out = (void *const *)car;
+    const void *const *steps = (const void *const *)st;
+    const double h = st[0]->h;
+    const vd yaw = e->yaw;
+    vd torque = e->torque + e->yaw_assist;
+    const vd res_x = gather(steps, SUBSTEP_FIELD(res_local.x)), res_y = gather(steps, SUBSTEP_FIELD(res_local.y));
+    const vd force_x = e->force_x + res_x, force_y = e->force_y + res_y;
+    const double inv_mass = 1.0 / bd->mass;
+    const double blend = kerb_min(1.0, h / bd->load_transfer_time);
+    const vd acc_x = gather(cars, CAR_FIELD(acceleration_local.x)), acc_y = gather(cars, CAR_FIELD(acceleration_local.y));
+    scatter(cars_out, count, CAR_FIELD(acceleration_local.x), acc_x + blend * (force_x * inv_mass - acc_x));
+    scatter(cars_out, count, CAR_FIELD(acceleration_local.y), acc_y + blend * (force_y * inv_mass - acc_y));
+
+    vd turn_s, turn_c;
+    vsincos(0.5 * h * (yaw + h * torque / bd->yaw_inertia), &turn_s, &turn_c);
+    const vd c = gather(steps, SUBSTEP_FIELD(heading_c)), s = gather(steps, SUBSTEP_FIELD(heading_s));
+    const vd c_mid = c * turn_c - s * turn_s, s_mid = s * turn_c + c * turn_s;
+    const vd world_x = c_mid * force_x - s_mid * force_y, world_y = s_mid * force_x + c_mid * force_y;
+    const vd time = gather(cars, CAR_FIELD(time)) + h;
+    scatter(cars_out, count, CAR_FIELD(time), time);
+    const vd px = gather(cars, CAR_FIELD(body.position.x)), py = gather(cars, CAR_FIELD(body.position.y));
+    if (out) {
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            const kerb_vec2 r = m->wheel_offset[i];
+            const vd fx = c_mid * e->local_x[i] - s_mid * e->local_y[i], fy = s_mid * e->local_x[i] + c_mid * e->local_y[i];
+            const vd wx = px + (c_mid * r.x - s_mid * r.y), wy = py + (s_mid * r.x + c_mid * r.y);
+            for (int l = 0; l < count; ++l) {
+                out[l]->wheel_force[i] = kerb_v2(fx[l], fy[l]);
+                out[l]->wheel_point[i] = kerb_v2(wx[l], wy[l]);
+            }
+        }
+        const vd rx = c_mid * res_x - s_mid * res_y, ry = s_mid * res_x + c_mid * res_y;
+        for (int l = 0; l < count; ++l) {
+            out[l]->resistance_force = kerb_v2(rx[l], ry[l]);
+            out[l]->yaw_torque = e->yaw_assist[l];
+            out[l]->total_force = kerb_v2(world_x[l], world_y[l]);
+            out[l]->total_torque = torque[l];
+        }
+    }
+    if (!integrate) return;
+    /* kerb_body_integrate(). */
+    const vd vx = gather(cars, CAR_FIELD(body.velocity.x)) + h * world_x / bd->mass;
+    const vd vy = gather(cars, CAR_FIELD(body.velocity.y)) + h * world_y / bd->mass;
+    const vd yaw_new = yaw + h * torque / bd->yaw_inertia;
+    vd heading = gather(cars, CAR_FIELD(body.heading)) + h * yaw_new;
+    const vm over = heading > KERB_PI, under = heading <= -KERB_PI;
+    heading = kerb_vsel(over, heading - 2.0 * KERB_PI, kerb_vsel(under, heading + 2.0 * KERB_PI, heading));
+    scatter(cars_out, count, CAR_FIELD(body.velocity.x), vx);
+    scatter(cars_out, count, CAR_FIELD(body.velocity.y), vy);
+    scatter(cars_out, count, CAR_FIELD(body.yaw_rate), yaw_new);
+    scatter(cars_out, count, CAR_FIELD(body.position.x), px + h * vx);
+    scatter(cars_out, count, CAR_FIELD(body.position.y), py + h * vy);
+    scatter(cars_out, count, CAR_FIELD(body.heading), heading);
+}
+
+void kerb_substep_end_lanes(kerb_car *const car[KERB_LANES], int count, kerb_substep *const st[KERB_LANES],
+                            int integrate, kerb_car_forces *const out[KERB_LANES]) {
+    const kerb_car_model *m = car[0]->model;
+    const kerb_car_def *d = &m->def;
+    const double h = st[0]->h;
+    /* The differential settles first (it may solve again); then the wheels
+     * take their new states. */
+    for (int l = 0; l < count; ++l) {
+        kerb_car *cl = car[l];
+        kerb_substep *t = st[l];
+        kerb_substep_settle_differential(cl, t);
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            kerb_wheel_state *w = &cl->wheels[i];
+            w->spin = t->wo[i].spin;
+            w->force_long = t->wo[i].force_long;
+            w->force_lat = t->wo[i].force_lat;
+            w->slip_ratio = t->wo[i].slip_ratio;
+            w->slip_angle = t->wo[i].slip_angle;
+            w->locked = t->wo[i].held;
+            w->load = t->load[i];
+            w->steer_angle = t->steer[i];
+            w->drive_torque = t->wi[i].drive_torque;
+            w->brake_torque = t->wi[i].brake_torque;
+            w->rotation += h * w->spin;
+            if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
+                w->rotation -= 2.0 * KERB_PI * floor(w->rotation * (0.5 / KERB_PI));
+                if (!(w->rotation >= 0.0 && w->rotation < 2.0 * KERB_PI)) w->rotation = 0.0;
+            }
+        }
+    }
+    end_state e;
+    end_tyre_forces(m, car, st, &e);
+    /* The stability assist adds its torque whether on or not (0 when off),
+     * as car.c does. */
+    if (d->assists.stability > 0.0)
+        for (int l = 0; l < count; ++l)
+            e.yaw_assist[l] = kerb_assist_stability_torque(m, d->assists.stability, st[l]->v_local.x, e.yaw[l],
+                                                           car[l]->steer_angle,
+                                                           st[l]->friction_avg * d->assists.grip_multiplier *
+                                                               st[l]->surface_grip_avg,
+                                                           h);
+    end_body(m, car, count, st, integrate, out, &e);
+}
+
+#endif

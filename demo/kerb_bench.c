@@ -16,8 +16,8 @@
  * adapter computes kerb's forces and steps Box2D inside that one call, so the
  * two are separated like this: each step, the whole kerb_b2_world_step() is
  * timed (total); then, outside that timing, copies of every car are made with
- * their current states and the same number of kerb_car_compute_forces()
- * calls the adapter made (one per car per sub-step, with the same sub-step
+ * their current states and the same kerb_cars_compute_forces() calls the
+ * adapter made (one for all cars per sub-step, with the same sub-step
  * length and inputs) are timed on the copies (force time), as are the
  * kerb_track_surface_contact() lookups the adapter makes (surface time).
  * Box2D's share is total - force - surface; it includes the adapter's own
@@ -138,15 +138,18 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
     kerb_car *cars = malloc((size_t)n * sizeof *cars);
     car_pattern *pats = malloc((size_t)n * sizeof *pats);
     kerb_car_input *inputs = malloc((size_t)n * sizeof *inputs);
-    if (!cars || !pats || !inputs) {
+    kerb_car **ptrs = malloc((size_t)n * sizeof *ptrs);
+    if (!cars || !pats || !inputs || !ptrs) {
         fprintf(stderr, "kerb-bench: out of memory for %ld cars\n", n);
         free(cars);
         free(pats);
         free(inputs);
+        free(ptrs);
         return 0;
     }
     for (long i = 0; i < n; ++i) {
         const kerb_vec2 pos = {(double)(i % 1000) * 10.0, (double)(i / 1000) * 10.0};
+        ptrs[i] = &cars[i];
         kerb_car_init(&cars[i], &model, pos, 2.0 * BENCH_PI * unit_hash((unsigned long)i, 7u) - BENCH_PI);
         /* Start at a spread of speeds so that the timed steps see cars
          * cruising, braking and turning, not only launching. */
@@ -164,7 +167,7 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
         for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
         const double t0 = now_seconds();
         if (batch) {
-            if (kerb_cars_step(cars, inputs, NULL, (int)n, dt, NULL) != KERB_OK) ++errors;
+            if (kerb_cars_step(ptrs, inputs, NULL, (int)n, dt, NULL) != KERB_OK) ++errors;
         } else {
             for (long i = 0; i < n; ++i)
                 if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
@@ -192,6 +195,7 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
     free(cars);
     free(pats);
     free(inputs);
+    free(ptrs);
     return ok;
 }
 
@@ -267,9 +271,14 @@ static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const k
     car_pattern *pats = malloc((size_t)n * sizeof *pats);
     kerb_car_input *inputs = malloc((size_t)n * sizeof *inputs);
     kerb_track_slot *slots = malloc((size_t)n * sizeof *slots);
+    kerb_car **copy_ptrs = malloc((size_t)n * sizeof *copy_ptrs);
+    kerb_body_state *bodies = malloc((size_t)n * sizeof *bodies);
+    kerb_surface_contact *contacts = malloc((size_t)n * sizeof *contacts);
+    kerb_car_forces *forces = malloc((size_t)n * sizeof *forces);
     kerb_b2_world *world = NULL;
     int ok = 0;
-    if (!cars || !copies || !pats || !inputs || !slots) goto done;
+    if (!cars || !copies || !pats || !inputs || !slots || !copy_ptrs || !bodies || !contacts || !forces) goto done;
+    for (long i = 0; i < n; ++i) copy_ptrs[i] = &copies[i];
     long placed = 0;
     if (line_points >= 2) placed = spread_along(line, line_points, n, slots);
     if (placed < n) {
@@ -302,16 +311,15 @@ static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const k
         const double t1 = now_seconds();
         const int sub = kerb_b2_world_last_substeps(world);
         const double h = dt / sub;
-        /* The same kerb work again, on copies of the cars as they were. */
-        kerb_surface_contact contact;
-        kerb_car_forces forces;
+        /* The same kerb work again, on copies of the cars as they were:
+         * the adapter's surface lookups, then its one batch call. */
         double ts = 0.0, tf = 0.0;
         for (int j = 0; j < sub; ++j) {
             const double a0 = now_seconds();
-            for (long i = 0; i < n; ++i) kerb_track_surface_contact(track, &copies[i], &contact, NULL);
+            for (long i = 0; i < n; ++i) kerb_track_surface_contact(track, &copies[i], &contacts[i], NULL);
             const double a1 = now_seconds();
-            for (long i = 0; i < n; ++i)
-                kerb_car_compute_forces(&copies[i], &copies[i].body, &inputs[i], &contact, h, &forces);
+            for (long i = 0; i < n; ++i) bodies[i] = copies[i].body;
+            kerb_cars_compute_forces(copy_ptrs, bodies, inputs, contacts, (int)n, h, forces, NULL);
             const double a2 = now_seconds();
             ts += a1 - a0;
             tf += a2 - a1;
@@ -349,6 +357,10 @@ done:
     free(pats);
     free(inputs);
     free(slots);
+    free(copy_ptrs);
+    free(bodies);
+    free(contacts);
+    free(forces);
     return ok;
 }
 #endif
@@ -520,8 +532,8 @@ int main(int argc, char **argv) {
         }
         free(track);
         if (fmt == OUT_TABLE)
-            printf("\nBox2D runs: total = kerb_b2_world_step(); kerb forces = the same number of\n"
-                   "kerb_car_compute_forces() calls (cars x sub-steps) timed on copies of the\n"
+            printf("\nBox2D runs: total = kerb_b2_world_step(); kerb forces = the same\n"
+                   "kerb_cars_compute_forces() calls (one per sub-step) timed on copies of the\n"
                    "cars; surfaces = the adapter's kerb_track_surface_contact() lookups, timed\n"
                    "the same way; Box2D = total - forces - surfaces (includes the adapter).\n");
     }

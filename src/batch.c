@@ -1,24 +1,48 @@
 /* The batch step: many cars at once, KERB_LANES at a time. Each car runs
- * the same three phases as kerb_car_step_on() (kerb_substep_begin, the wheel
- * solve, kerb_substep_end); the wheel solve, the step's costliest part, is
- * shared by the cars of a chunk that have the same structure, one car per
- * SIMD lane (driveline_lanes.c). The rest solve alone. Either way every
- * car's result is the one kerb_car_step_on() gives it, bit for bit. */
+ * the same three phases as kerb_car_step_on() and kerb_car_compute_forces()
+ * (kerb_substep_begin, the wheel solve, kerb_substep_end). The cars of a
+ * chunk that share a model run the set-up and the end in SIMD lanes
+ * (car_lanes.c), and those whose wheel solve has the same structure share
+ * it (driveline_lanes.c); the others run alone. Either way every car's
+ * result is the one the single-car functions give it, bit for bit. */
 #include <string.h>
 
 #include "kerb_internal.h"
 #include "kerb_lanes.h"
 
+/* One chunk's cars, and what the chunk is asked to do. */
+typedef struct chunk {
+    int n;
+    kerb_car *const *cars;
+    const kerb_car_input *inputs;
+    const kerb_surface_contact *surfaces; /* may be NULL */
+    const kerb_body_state *bodies;        /* forces only: the bodies to read */
+    kerb_car_forces *out;                 /* forces only: where they go */
+    double dt;
+    int lanes; /* kerb_lanes_available() */
+    kerb_result *results;
+} chunk;
+
+int kerb_lanes_available(void) {
+#if KERB_LANES > 1
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("x86-64-v4") != 0;
+#else
+    return 0;
+#endif
+}
+
 /* The model most of the active lanes share, and how many share it. */
-static const kerb_car_model *common_model(const kerb_car *cars, const int active[KERB_LANES], int n, int *how_many) {
+static const kerb_car_model *common_model(kerb_car *const *cars, const int active[KERB_LANES], int n,
+                                          int *how_many) {
     const kerb_car_model *best = NULL;
     int best_count = 0;
     for (int l = 0; l < n; ++l) {
         if (!active[l]) continue;
         int same = 0;
-        for (int j = 0; j < n; ++j) same += active[j] && cars[j].model == cars[l].model;
+        for (int j = 0; j < n; ++j) same += active[j] && cars[j]->model == cars[l]->model;
         if (same > best_count) {
-            best = cars[l].model;
+            best = cars[l]->model;
             best_count = same;
         }
     }
@@ -26,124 +50,216 @@ static const kerb_car_model *common_model(const kerb_car *cars, const int active
     return best;
 }
 
-/* Up to KERB_LANES cars, each by dt. */
-static void step_chunk(kerb_car *cars, const kerb_car_input *inputs, const kerb_surface_contact *surfaces, int n,
-                       double dt, kerb_result *results) {
-    kerb_car before[KERB_LANES];
-    kerb_substep st[KERB_LANES];
-    int substeps[KERB_LANES], most = 0;
-    for (int l = 0; l < n; ++l) {
-        const kerb_surface_contact *surf = surfaces ? &surfaces[l] : NULL;
-        results[l] = kerb_car_step_check(&cars[l], &inputs[l], surf, dt);
-        substeps[l] = 0;
-        if (results[l] != KERB_OK) continue;
-        substeps[l] = kerb_car_substeps(&cars[l], dt);
-        if (substeps[l] > most) most = substeps[l];
-        before[l] = cars[l]; /* stepped in place: the copy puts a car back if its step fails */
-    }
-    for (int step = 0; step < most; ++step) {
-        int active[KERB_LANES], in_lanes[KERB_LANES], key[KERB_LANES];
-        for (int l = 0; l < n; ++l) {
-            active[l] = step < substeps[l];
-            in_lanes[l] = 0;
-        }
-        /* The cars of the most common model (if two or more) run the
-         * sub-step's set-up and end in lanes; the rest alone. Cars of one
-         * model split dt alike, so they share h too. */
-        int sharing = 0, count = 0;
-        const kerb_car_model *model = common_model(cars, active, n, &sharing);
+/* Every active lane's wheel solve: lanes of one structure share a solve,
+ * for every structure two or more lanes have; the rest, and any lane a
+ * shared solve leaves, solve alone. */
+static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANES], int n, int use_lanes) {
+    unsigned solved = 0;
 #if KERB_LANES > 1
-        kerb_car *lane_car[KERB_LANES];
-        const kerb_car_input *lane_in[KERB_LANES];
-        const kerb_surface_contact *lane_surf[KERB_LANES];
-        kerb_substep *lane_st[KERB_LANES];
-        if (sharing >= 2) {
-            int first = -1;
-            for (int l = 0; l < n; ++l)
-                if (active[l] && cars[l].model == model) {
-                    if (first < 0) first = l;
-                    in_lanes[l] = 1;
-                    lane_car[count] = &cars[l];
-                    lane_in[count] = &inputs[l];
-                    lane_surf[count] = surfaces ? &surfaces[l] : NULL;
-                    lane_st[count++] = &st[l];
-                }
-            for (int j = count; j < KERB_LANES; ++j) {
-                lane_car[j] = lane_car[0];
-                lane_in[j] = lane_in[0];
-                lane_surf[j] = lane_surf[0];
-                lane_st[j] = lane_st[0];
+    int key[KERB_LANES];
+    for (int l = 0; l < n; ++l) key[l] = use_lanes && active[l] ? kerb_wheels_lanes_key(&st[l]) : -1;
+    unsigned grouped = 0;
+    for (int first = 0; first < n; ++first) {
+        if (key[first] < 0 || (grouped >> first & 1)) continue;
+        kerb_substep *lanes[KERB_LANES];
+        int lane_of[KERB_LANES], solving = 0;
+        for (int l = first; l < n; ++l)
+            if (key[l] == key[first]) {
+                grouped |= 1u << l;
+                lane_of[solving] = l;
+                lanes[solving++] = &st[l];
             }
-            kerb_substep_begin_lanes(lane_car, lane_in, lane_surf, count, dt / substeps[first],
-                                     step == substeps[first] - 1, lane_st);
-        }
-#else
-        (void)model;
-        (void)sharing;
-#endif
-        for (int l = 0; l < n; ++l) {
-            key[l] = -1;
-            if (!active[l]) continue;
-            if (!in_lanes[l])
-                kerb_substep_begin(&cars[l], &inputs[l], surfaces ? &surfaces[l] : NULL, dt / substeps[l],
-                                   step == substeps[l] - 1, &st[l]);
-            key[l] = kerb_wheels_lanes_key(&st[l]);
-        }
-        /* Lanes of one structure share a solve, for every structure two or
-         * more lanes have; the rest, and any lane a shared solve leaves,
-         * solve alone. */
-        unsigned solved = 0, grouped = 0;
-        for (int first = 0; first < n; ++first) {
-            if (!active[first] || key[first] < 0 || (grouped >> first & 1)) continue;
-            kerb_substep *lanes[KERB_LANES];
-            int lane_of[KERB_LANES], solving = 0;
-            for (int l = first; l < n; ++l)
-                if (active[l] && key[l] == key[first]) {
-                    grouped |= 1u << l;
-                    lane_of[solving] = l;
-                    lanes[solving++] = &st[l];
-                }
-            if (solving < 2) continue;
-            for (int j = solving; j < KERB_LANES; ++j) lanes[j] = lanes[0];
-            const unsigned done = kerb_wheels_solve_lanes(lanes, solving);
-            for (int j = 0; j < solving; ++j)
-                if (done >> j & 1) solved |= 1u << lane_of[j];
-        }
-        for (int l = 0; l < n; ++l) {
-            if (!active[l]) continue;
-            if (!(solved >> l & 1)) kerb_wheels_solve(st[l].wi, &st[l].par, st[l].wo, st[l].transfer);
-            if (in_lanes[l]) continue;
-            kerb_car_forces f;
-            kerb_substep_end(&cars[l], &st[l], &f);
-            const kerb_body_def *b = &cars[l].model->def.body;
-            kerb_body_integrate(&cars[l].body, b->mass, b->yaw_inertia, f.total_force, f.total_torque, st[l].h);
-        }
-#if KERB_LANES > 1
-        if (count > 0) kerb_substep_end_lanes(lane_car, count, lane_st, 1, NULL);
-#endif
+        if (solving < 2) continue;
+        for (int j = solving; j < KERB_LANES; ++j) lanes[j] = lanes[0];
+        const unsigned done = kerb_wheels_solve_lanes(lanes, solving);
+        for (int j = 0; j < solving; ++j)
+            if (done >> j & 1) solved |= 1u << lane_of[j];
     }
-    for (int l = 0; l < n; ++l) {
-        if (results[l] != KERB_OK) continue;
-        if (kerb_car_step_outcome(&cars[l]) != KERB_OK) {
-            cars[l] = before[l];
-            results[l] = KERB_ERROR_INVALID_STATE;
-        }
+#else
+    (void)use_lanes;
+#endif
+    for (int l = 0; l < KERB_LANES; ++l) {
+        kerb_substep *s = &st[l];
+        if (l < n && active[l] && !(solved >> l & 1)) kerb_wheels_solve(s->wi, &s->par, s->wo, s->transfer);
     }
 }
 
-kerb_result kerb_cars_step(kerb_car *cars, const kerb_car_input *inputs, const kerb_surface_contact *surfaces,
-                           int count, double dt, kerb_result *results) {
-    if (count < 0) return KERB_ERROR_INVALID_INPUT;
-    if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
+/* One sub-step of the active lanes (h[l] each; integrate, or write forces
+ * to out[l]). */
+static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const double h[KERB_LANES],
+                          const int telemetry[KERB_LANES], int integrate, kerb_car_forces *const out[KERB_LANES],
+                          kerb_substep st[KERB_LANES]) {
+    const int n = ch->n;
+    int in_lanes[KERB_LANES] = {0};
+    int sharing = 0, count = 0;
+    const kerb_car_model *model = common_model(ch->cars, active, n, &sharing);
+#if KERB_LANES > 1
+    /* The cars of the most common model (if two or more) run the set-up and
+     * the end in lanes. Cars of one model split dt alike: they share h. */
+    kerb_car *lane_car[KERB_LANES];
+    const kerb_car_input *lane_in[KERB_LANES];
+    const kerb_surface_contact *lane_surf[KERB_LANES];
+    kerb_substep *lane_st[KERB_LANES];
+    kerb_car_forces *lane_out[KERB_LANES];
+    int first = -1;
+    if (ch->lanes && sharing >= 2) {
+        for (int l = 0; l < n; ++l)
+            if (active[l] && ch->cars[l]->model == model) {
+                if (first < 0) first = l;
+                in_lanes[l] = 1;
+                lane_car[count] = ch->cars[l];
+                lane_in[count] = &ch->inputs[l];
+                lane_surf[count] = ch->surfaces ? &ch->surfaces[l] : NULL;
+                lane_out[count] = out ? out[l] : NULL;
+                lane_st[count++] = &st[l];
+            }
+        for (int j = count; j < KERB_LANES; ++j) {
+            lane_car[j] = lane_car[0];
+            lane_in[j] = lane_in[0];
+            lane_surf[j] = lane_surf[0];
+            lane_out[j] = lane_out[0];
+            lane_st[j] = lane_st[0];
+        }
+        kerb_substep_begin_lanes(lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st);
+    }
+#else
+    (void)model;
+    (void)sharing;
+#endif
+    for (int l = 0; l < n; ++l)
+        if (active[l] && !in_lanes[l])
+            kerb_substep_begin(ch->cars[l], &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, h[l],
+                               telemetry[l], &st[l]);
+    solve_wheels(st, active, n, ch->lanes);
+    for (int l = 0; l < n; ++l) {
+        if (!active[l] || in_lanes[l]) continue;
+        kerb_car *car = ch->cars[l];
+        kerb_car_forces f;
+        kerb_substep_end(car, &st[l], out ? out[l] : &f);
+        if (!integrate) continue;
+        const kerb_body_def *b = &car->model->def.body;
+        kerb_body_integrate(&car->body, b->mass, b->yaw_inertia, f.total_force, f.total_torque, h[l]);
+    }
+#if KERB_LANES > 1
+    if (count > 0) kerb_substep_end_lanes(lane_car, count, lane_st, integrate, out ? lane_out : NULL);
+#endif
+}
+
+/* Up to KERB_LANES cars, each by dt on kerb's integrator. */
+static void step_chunk(const chunk *ch) {
+    kerb_car before[KERB_LANES];
+    kerb_substep st[KERB_LANES];
+    int substeps[KERB_LANES], most = 0;
+    for (int l = 0; l < ch->n; ++l) {
+        kerb_car *car = ch->cars[l];
+        ch->results[l] = kerb_car_step_check(car, &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, ch->dt);
+        substeps[l] = 0;
+        if (ch->results[l] != KERB_OK) continue;
+        substeps[l] = kerb_car_substeps(car, ch->dt);
+        if (substeps[l] > most) most = substeps[l];
+        before[l] = *car; /* stepped in place: the copy puts a car back if its step fails */
+    }
+    for (int step = 0; step < most; ++step) {
+        int active[KERB_LANES], telemetry[KERB_LANES];
+        double h[KERB_LANES];
+        for (int l = 0; l < ch->n; ++l) {
+            active[l] = step < substeps[l];
+            h[l] = active[l] ? ch->dt / substeps[l] : 0.0;
+            telemetry[l] = step == substeps[l] - 1;
+        }
+        substep_chunk(ch, active, h, telemetry, 1, NULL, st);
+    }
+    for (int l = 0; l < ch->n; ++l) {
+        if (ch->results[l] != KERB_OK || kerb_car_step_outcome(ch->cars[l]) == KERB_OK) continue;
+        *ch->cars[l] = before[l];
+        ch->results[l] = KERB_ERROR_INVALID_STATE;
+    }
+}
+
+/* Up to KERB_LANES cars' forces over dt. */
+static void forces_chunk(const chunk *ch) {
+    kerb_car before[KERB_LANES];
+    kerb_substep st[KERB_LANES];
+    kerb_car_forces forces[KERB_LANES], *out[KERB_LANES];
+    int active[KERB_LANES], telemetry[KERB_LANES];
+    double h[KERB_LANES];
+    for (int l = 0; l < ch->n; ++l) {
+        kerb_car *car = ch->cars[l];
+        out[l] = &forces[l];
+        h[l] = ch->dt;
+        telemetry[l] = 1;
+        ch->results[l] = kerb_car_forces_check(car, &ch->bodies[l], &ch->inputs[l],
+                                               ch->surfaces ? &ch->surfaces[l] : NULL, ch->dt, &ch->out[l]);
+        active[l] = ch->results[l] == KERB_OK;
+        if (!active[l]) continue;
+        before[l] = *car;
+        car->body = ch->bodies[l];
+    }
+    substep_chunk(ch, active, h, telemetry, 0, out, st);
+    for (int l = 0; l < ch->n; ++l) {
+        if (!active[l]) continue;
+        if (kerb_car_forces_outcome(ch->cars[l], &forces[l]) != KERB_OK) {
+            *ch->cars[l] = before[l];
+            ch->results[l] = KERB_ERROR_INVALID_STATE;
+            continue;
+        }
+        ch->out[l] = forces[l];
+    }
+}
+
+/* Runs `run` over the cars in chunks of KERB_LANES; per-car results into
+ * results (may be NULL); returns the first error, or KERB_OK. */
+static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count) {
     kerb_result first = KERB_OK;
+    kerb_result *results = whole.results;
     for (int base = 0; base < count; base += KERB_LANES) {
-        const int n = count - base < KERB_LANES ? count - base : KERB_LANES;
-        kerb_result chunk[KERB_LANES];
-        step_chunk(cars + base, inputs + base, surfaces ? surfaces + base : NULL, n, dt, chunk);
-        for (int l = 0; l < n; ++l) {
-            if (results) results[base + l] = chunk[l];
-            if (first == KERB_OK) first = chunk[l];
+        kerb_result chunk_results[KERB_LANES];
+        chunk ch = whole;
+        ch.n = count - base < KERB_LANES ? count - base : KERB_LANES;
+        ch.cars = whole.cars + base;
+        ch.inputs = whole.inputs + base;
+        ch.surfaces = whole.surfaces ? whole.surfaces + base : NULL;
+        ch.bodies = whole.bodies ? whole.bodies + base : NULL;
+        ch.out = whole.out ? whole.out + base : NULL;
+        ch.results = chunk_results;
+        run(&ch);
+        for (int l = 0; l < ch.n; ++l) {
+            if (results) results[base + l] = chunk_results[l];
+            if (first == KERB_OK) first = chunk_results[l];
         }
     }
     return first;
+}
+
+kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
+                           const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]) {
+    if (count < 0) return KERB_ERROR_INVALID_INPUT;
+    if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
+    chunk whole;
+    memset(&whole, 0, sizeof whole);
+    whole.cars = cars;
+    whole.inputs = inputs;
+    whole.surfaces = surfaces;
+    whole.dt = dt;
+    whole.lanes = kerb_lanes_available();
+    whole.results = results;
+    return run_chunks(step_chunk, whole, count);
+}
+
+kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
+                                     const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                                     int count, double dt, kerb_car_forces out[], kerb_result results[]) {
+    if (count < 0) return KERB_ERROR_INVALID_INPUT;
+    if (count > 0 && (!cars || !bodies || !inputs || !out)) return KERB_ERROR_NULL_ARGUMENT;
+    chunk whole;
+    memset(&whole, 0, sizeof whole);
+    whole.cars = cars;
+    whole.bodies = bodies;
+    whole.inputs = inputs;
+    whole.surfaces = surfaces;
+    whole.out = out;
+    whole.dt = dt;
+    whole.lanes = kerb_lanes_available();
+    whole.results = results;
+    return run_chunks(forces_chunk, whole, count);
 }

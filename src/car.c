@@ -594,23 +594,35 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_substep_end(car, &st, out);
 }
 
-kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
-                                    const kerb_car_input *input, const kerb_surface_contact *surfaces,
-                                    double dt, kerb_car_forces *out) {
+kerb_result kerb_car_forces_check(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
+                                  const kerb_surface_contact *surfaces, double dt, const kerb_car_forces *out) {
     kerb_result r = check_common(car, input, dt);
     if (r != KERB_OK) return r;
     if (!body || !out) return KERB_ERROR_NULL_ARGUMENT;
     if ((r = check_body(body)) != KERB_OK) return r;
-    if ((r = check_surfaces(surfaces)) != KERB_OK) return r;
+    return check_surfaces(surfaces);
+}
+
+kerb_result kerb_car_forces_outcome(const kerb_car *car, const kerb_car_forces *f) {
+    /* A body state that is finite but absurd (say 1e160 m/s) can still
+     * overflow the forces: refuse it rather than store NaN. */
+    if (!kerb_is_finite(f->total_force.x) || !kerb_is_finite(f->total_force.y) || !kerb_is_finite(f->total_torque) ||
+        !car_state_finite(car))
+        return KERB_ERROR_INVALID_STATE;
+    return KERB_OK;
+}
+
+kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
+                                    const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                                    double dt, kerb_car_forces *out) {
+    const kerb_result r = kerb_car_forces_check(car, body, input, surfaces, dt, out);
+    if (r != KERB_OK) return r;
     /* Stepped in place; the copy puts the car back if the step fails. */
     const kerb_car before = *car;
     car->body = *body;
     kerb_car_forces f;
     car_substep(car, input, surfaces, dt, 1, &f);
-    /* A body state that is finite but absurd (say 1e160 m/s) can still
-     * overflow the forces: refuse it rather than store NaN. */
-    if (!kerb_is_finite(f.total_force.x) || !kerb_is_finite(f.total_force.y) ||
-        !kerb_is_finite(f.total_torque) || !car_state_finite(car)) {
+    if (kerb_car_forces_outcome(car, &f) != KERB_OK) {
         *car = before;
         return KERB_ERROR_INVALID_STATE;
     }

@@ -6,6 +6,7 @@
  * traction control, the Ackermann split when the steering moved, the
  * limited-slip differential, the stability assist) call car.c's own
  * functions car by car. */
+#include <float.h>
 #include <stddef.h>
 
 #include "kerb_internal.h"
@@ -28,55 +29,46 @@ typedef kerb_vm vm;
 /* As kerb_clamp: x < lo ? lo : (x > hi ? hi : x). */
 KERB_LANES_INLINE vd clamp(vd x, vd lo, vd hi) { return kerb_vsel(x < lo, lo, kerb_vsel(x > hi, hi, x)); }
 
-/* kerb_sincos() in lanes. Lanes beyond its reduction's range (or not
- * finite) take the scalar function, which hands them to libm. */
-KERB_LANES_INLINE void vsincos(vd x, vd *s_out, vd *c_out) {
-    const vd ax = kerb_vabs(x);
-    const vm big = ax > 0.7853981633974483;
-    /* floor of a non-negative value is its truncation. */
-    const vm inside = ax <= KERB_MATH_REDUCE_LIMIT;
-    const vd kf = __builtin_convertvector(
-        __builtin_convertvector(kerb_vsel(inside, ax * KERB_TWO_OVER_PI + 0.5, kerb_vsplat(0.0)), vm), vd);
-    const vd reduced = ((ax - kf * KERB_PIO2_1) - kf * KERB_PIO2_2) - kf * KERB_PIO2_3;
-    const vd r = kerb_vsel(big, reduced, ax);
-    const vm q = __builtin_convertvector(kerb_vsel(big, kf, kerb_vsplat(0.0)), vm) & 3;
-    const vd z = r * r;
-    vd p = kerb_vsplat(KERB_SIN_P5), pc = kerb_vsplat(KERB_COS_Q5);
-    const vd sr = KERB_SIN_KERNEL(r, z, p);
-    const vd cr = KERB_COS_KERNEL(z, pc);
-    const vm odd = (q & 1) != 0;
-    vd sv = kerb_vsel(odd, cr, sr), cv = kerb_vsel(odd, sr, cr);
-    sv = kerb_vsel((q & 2) != 0, -sv, sv);
-    cv = kerb_vsel(((q + 1) & 2) != 0, -cv, cv);
-    const vm negative = (vm)x < 0; /* the sign bit */
-    vd s = kerb_vsel(negative, -sv, sv), c = cv;
-    const vm outside = ~inside;
-    if (kerb_vbits(outside))
-        for (int l = 0; l < KERB_LANES; ++l)
-            if (outside[l]) {
-                double sl, cl;
-                kerb_sincos(x[l], &sl, &cl);
-                s[l] = sl;
-                c[l] = cl;
-            }
-    *s_out = s;
-    *c_out = c;
-}
-
-KERB_LANES_INLINE vd gather(const void *const base[KERB_LANES], size_t offset) {
-    vd v;
-    for (int l = 0; l < KERB_LANES; ++l) v[l] = *(const double *)(const void *)((const char *)base[l] + offset);
-    return v;
-}
+KERB_LANES_INLINE vd gather(const void *const base[KERB_LANES], size_t offset) { return kerb_vgather(base, offset); }
 KERB_LANES_INLINE void scatter(void *const base[KERB_LANES], int count, size_t offset, vd v) {
     for (int l = 0; l < count; ++l) *(double *)(void *)((char *)base[l] + offset) = v[l];
 }
 /* A surface factor per lane, 1 where the lane has no surfaces. */
 KERB_LANES_INLINE vd surface(const kerb_surface_contact *const surf[KERB_LANES], int rolling, int wheel) {
-    vd v;
-    for (int l = 0; l < KERB_LANES; ++l)
-        v[l] = surf[l] ? (rolling ? surf[l]->rolling[wheel] : surf[l]->grip[wheel]) : 1.0;
-    return v;
+#define SURFACE_LANE(l) (surf[l] ? (rolling ? surf[l]->rolling[wheel] : surf[l]->grip[wheel]) : 1.0)
+    return (vd){SURFACE_LANE(0), SURFACE_LANE(1), SURFACE_LANE(2), SURFACE_LANE(3),
+                SURFACE_LANE(4), SURFACE_LANE(5), SURFACE_LANE(6), SURFACE_LANE(7)};
+#undef SURFACE_LANE
+}
+
+/* kerb_steering_ackermann() in lanes (with kerb_tan and kerb_atan2 as
+ * they are). Returns the lanes it leaves to the scalar function: those
+ * whose turn centre is out at infinity, which kerb_atan2 hands to libm. */
+KERB_LANES_INLINE unsigned ackermann(const kerb_steering_def *steering, double wheelbase, double track, vd angle,
+                                     vd *left, vd *right) {
+    *left = *right = angle;
+    if (!(steering->ackermann > 0.0)) return 0;
+    const vd zero = kerb_vsplat(0.0);
+    const vd magnitude = kerb_vabs(angle);
+    vd s, c;
+    kerb_vsincos(magnitude, &s, &c);
+    const vd radius = wheelbase / (s / c);
+    /* kerb_atan2(wheelbase, x) with wheelbase > 0: nearer the y axis it is
+     * pi/2 - atan(x / wheelbase); else atan(wheelbase / x), plus pi for
+     * x < 0. */
+    const vd x = radius - 0.5 * track;
+    const vm near_y = wheelbase > kerb_vabs(x);
+    const vd q = kerb_vatan(kerb_vsel(near_y, x / wheelbase, wheelbase / x));
+    const vd beyond = kerb_vsel(x > zero, q, (q + 2.0 * KERB_PIO2_LO) + 2.0 * KERB_PIO2_HI);
+    const vd inner = kerb_vmin(kerb_vsel(near_y, KERB_PIO2_HI - (q - KERB_PIO2_LO), beyond), kerb_vsplat(1.5));
+    const vd outer = kerb_vatan(wheelbase / (radius + 0.5 * track));
+    const double a = steering->ackermann;
+    const vd in = (1.0 - a) * magnitude + a * inner;
+    const vd out = (1.0 - a) * magnitude + a * outer;
+    const vm turning = angle != zero, leftward = angle > zero;
+    *left = kerb_vsel(turning, kerb_vsel(leftward, in, -out), angle);
+    *right = kerb_vsel(turning, kerb_vsel(leftward, out, -in), angle);
+    return kerb_vbits(turning & ~(kerb_vabs(x) <= kerb_vsplat(DBL_MAX)));
 }
 
 /* What the lane parts of a sub-step's set-up pass on to each other. The
@@ -88,6 +80,7 @@ typedef struct begin_state {
     vd lx, ly, yaw;       /* velocity in car axes, yaw rate */
     vd previous, angle;   /* steering angle before and after */
     vd steer[2];          /* front wheels' angles */
+    unsigned ackermann_alone; /* lanes whose Ackermann split is left to the scalar function */
     vd pedal, handbrake, steer_in;
     vd res_x, res_y, pred_x, pred_y;
     vd load[KERB_WHEEL_COUNT];
@@ -103,13 +96,12 @@ static void begin_motion(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     const kerb_body_def *bd = &d->body;
     const void *const *cars = (const void *const *)car;
     const vd zero = kerb_vsplat(0.0);
-    for (int l = 0; l < KERB_LANES; ++l) {
-        b->pedal[l] = in[l].brake;
-        b->handbrake[l] = in[l].handbrake;
-        b->steer_in[l] = in[l].steer;
-    }
+    b->pedal = (vd){in[0].brake, in[1].brake, in[2].brake, in[3].brake, in[4].brake, in[5].brake, in[6].brake, in[7].brake};
+    b->handbrake = (vd){in[0].handbrake, in[1].handbrake, in[2].handbrake, in[3].handbrake,
+                        in[4].handbrake, in[5].handbrake, in[6].handbrake, in[7].handbrake};
+    b->steer_in = (vd){in[0].steer, in[1].steer, in[2].steer, in[3].steer, in[4].steer, in[5].steer, in[6].steer, in[7].steer};
     vd c, s;
-    vsincos(gather(cars, CAR_FIELD(body.heading)), &s, &c);
+    kerb_vsincos(gather(cars, CAR_FIELD(body.heading)), &s, &c);
     const vd vx = gather(cars, CAR_FIELD(body.velocity.x)), vy = gather(cars, CAR_FIELD(body.velocity.y));
     const vd lx = c * vx + s * vy, ly = -s * vx + c * vy;
     const vd speed = kerb_vsqrt(lx * lx + ly * ly);
@@ -125,8 +117,14 @@ static void begin_motion(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     b->previous = gather(cars, CAR_FIELD(steer_angle));
     b->angle = b->previous + clamp(target - b->previous, kerb_vsplat(-max_change), kerb_vsplat(max_change));
     scatter((void *const *)car, count, CAR_FIELD(steer_angle), b->angle);
-    b->steer[0] = gather(cars, WHEEL_STATE(0, steer_angle));
-    b->steer[1] = gather(cars, WHEEL_STATE(1, steer_angle));
+    /* The Ackermann split, only where the steering moved (a new car's
+     * wheels start straight, as its angle). */
+    vd left, right;
+    const unsigned alone = ackermann(&d->steering, m->wheelbase, bd->track_front, b->angle, &left, &right);
+    const vm moved = b->angle != b->previous;
+    b->steer[0] = kerb_vsel(moved, left, gather(cars, WHEEL_STATE(0, steer_angle)));
+    b->steer[1] = kerb_vsel(moved, right, gather(cars, WHEEL_STATE(1, steer_angle)));
+    b->ackermann_alone = alone & kerb_vbits(moved);
 
     /* Resistance, limited so that it can stop the car but never reverse it. */
     vd rolling_scale = zero;
@@ -219,7 +217,7 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
         if (i < 2) {
             vd si, co;
             steer = b->steer[i];
-            vsincos(steer, &si, &co);
+            kerb_vsincos(steer, &si, &co);
             const vm steered = steer != zero;
             cw = kerb_vsel(steered, co, one);
             sw = kerb_vsel(steered, si, zero);
@@ -295,12 +293,12 @@ void kerb_substep_begin_lanes(kerb_car *const car[KERB_LANES], const kerb_car_in
     }
     begin_state b;
     begin_motion(m, car, in, surf, count, h, &b);
-    /* The Ackermann split where the steering moved, then gearbox and engine,
-     * car by car. */
+    /* The Ackermann split the lanes left, then gearbox and engine, car by
+     * car. */
     kerb_engine_coupling eng[KERB_LANES];
     for (int l = 0; l < count; ++l) {
         kerb_car *cl = car[l];
-        if (b.angle[l] != b.previous[l]) {
+        if (b.ackermann_alone >> l & 1) {
             double left, right;
             kerb_steering_ackermann(&d->steering, m->wheelbase, bd->track_front, b.angle[l], &left, &right);
             b.steer[0][l] = left;
@@ -392,7 +390,7 @@ static void end_body(const kerb_car_model *m, kerb_car *const car[KERB_LANES], i
     scatter(cars_out, count, CAR_FIELD(acceleration_local.y), acc_y + blend * (force_y * inv_mass - acc_y));
 
     vd turn_s, turn_c;
-    vsincos(0.5 * h * (yaw + h * torque / bd->yaw_inertia), &turn_s, &turn_c);
+    kerb_vsincos(0.5 * h * (yaw + h * torque / bd->yaw_inertia), &turn_s, &turn_c);
     const vd c = gather(steps, SUBSTEP_FIELD(heading_c)), s = gather(steps, SUBSTEP_FIELD(heading_s));
     const vd c_mid = c * turn_c - s * turn_s, s_mid = s * turn_c + c * turn_s;
     const vd world_x = c_mid * force_x - s_mid * force_y, world_y = s_mid * force_x + c_mid * force_y;

@@ -35,11 +35,8 @@ typedef kerb_vm vm;
 #define N_FORCES (2 * KERB_WHEEL_COUNT)
 #define MAX_RANK 6
 
-/* One field of every lane's substep, at a byte offset into it. */
 KERB_LANES_INLINE vd gather(kerb_substep *const st[KERB_LANES], size_t offset) {
-    vd v;
-    for (int l = 0; l < KERB_LANES; ++l) v[l] = *(const double *)(const void *)((const char *)st[l] + offset);
-    return v;
+    return kerb_vgather((const void *const *)st, offset);
 }
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
 #define WHEEL_FIELD(i, field) \
@@ -111,10 +108,14 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
 
     /* The tyres' secant stiffness at the slip they have now (tyre_prepare). */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        for (int l = 0; l < KERB_LANES; ++l) {
-            radius[i][l] = st[l]->wi[i].tyre->radius;
-            slide[i][l] = st[l]->wi[i].tyre->slide_friction_ratio;
-        }
+#define TYRE_LANE(l, field) st[l]->wi[i].tyre->field
+        radius[i] = (vd){TYRE_LANE(0, radius), TYRE_LANE(1, radius), TYRE_LANE(2, radius), TYRE_LANE(3, radius),
+                         TYRE_LANE(4, radius), TYRE_LANE(5, radius), TYRE_LANE(6, radius), TYRE_LANE(7, radius)};
+        slide[i] = (vd){TYRE_LANE(0, slide_friction_ratio), TYRE_LANE(1, slide_friction_ratio),
+                        TYRE_LANE(2, slide_friction_ratio), TYRE_LANE(3, slide_friction_ratio),
+                        TYRE_LANE(4, slide_friction_ratio), TYRE_LANE(5, slide_friction_ratio),
+                        TYRE_LANE(6, slide_friction_ratio), TYRE_LANE(7, slide_friction_ratio)};
+#undef TYRE_LANE
         inertia[i] = gather(st, WHEEL_FIELD(i, inertia));
         weight[i] = gather(st, WHEEL_FIELD(i, drive_weight));
         spin0[i] = gather(st, WHEEL_FIELD(i, spin));
@@ -322,10 +323,11 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
     vd q[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, dw[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) q[dofs.of_wheel[i]] += radius[i] * f[2 * i];
     apply_inverse(&dofs, q, dw);
-    vd spin_out[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT], transfer[2];
+    vd spin_out[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT], slip_angle[KERB_WHEEL_COUNT], transfer[2];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         spin_out[i] = spin[i] - h * dw[dofs.of_wheel[i]];
         slip_ratio[i] = (spin_out[i] * radius[i] - v_long_after[i]) * inv_vden[i];
+        slip_angle[i] = kerb_vatan(tan_alpha0[i]); /* kept where a lane wants telemetry */
     }
     for (int a = 0; a < 2; ++a)
         transfer[a] = dofs.shared[a] ? 0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]) : zero;
@@ -340,20 +342,12 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
             o->force_long = f[2 * i][l];
             o->force_lat = f[2 * i + 1][l];
             o->slip_ratio = slip_ratio[i][l];
-            o->slip_angle = s->wi[i].telemetry ? kerb_atan(tan_alpha0[i][l]) : 0.0;
+            o->slip_angle = s->wi[i].telemetry ? slip_angle[i][l] : 0.0;
         }
         s->transfer[0] = transfer[0][l];
         s->transfer[1] = transfer[1][l];
     }
     return solved;
-}
-
-#else
-
-unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) {
-    (void)st;
-    (void)count;
-    return 0; /* no vector extensions: the caller solves each car alone */
 }
 
 #endif

@@ -212,5 +212,10 @@ kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input
                                 const kerb_surface_contact *surfaces, double dt);
 int kerb_car_substeps(const kerb_car *car, double dt);
 kerb_result kerb_car_step_outcome(const kerb_car *car);
+/* The same for kerb_car_compute_forces(): its arguments, and whether the
+ * forces and the state it left are valid. */
+kerb_result kerb_car_forces_check(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
+                                  const kerb_surface_contact *surfaces, double dt, const kerb_car_forces *out);
+kerb_result kerb_car_forces_outcome(const kerb_car *car, const kerb_car_forces *f);
 
 #endif

@@ -1,8 +1,7 @@
 /* Lanes: several cars' doubles side by side in one SIMD vector, for the
  * batch step (batch.c, driveline_lanes.c). Private, not installed.
  *
- * The vector types are GCC and clang vector extensions; other compilers get
- * KERB_LANES 1 and the batch step solves every car on its own. Every lane
+ * The vector types are GCC vector extensions. Every lane
  * computes exactly what the scalar code computes, operation for operation
  * (IEEE 754 add, multiply, divide and square root are exact-rounded in
  * either form, and kerb is built without contraction), so a car stepped in
@@ -15,9 +14,14 @@
 
 #include "kerb_internal.h"
 
-#if defined(__GNUC__)
+/* Eight doubles are one AVX-512 register: on x86-64 with GCC the lane
+ * functions are built for x86-64-v4 (AVX-512) and used only where the CPU
+ * has it (kerb_lanes_available()). At any other width GCC breaks the
+ * vectors' comparisons into scalar code, slower than stepping cars alone,
+ * so other CPUs and compilers step the cars one by one. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
 
-#define KERB_LANES 8
+#define KERB_LANES 8 /* the helpers below spell out eight lanes */
 
 typedef double kerb_vd __attribute__((vector_size(8 * KERB_LANES)));
 typedef int64_t kerb_vm __attribute__((vector_size(8 * KERB_LANES))); /* masks: -1 true, 0 false */
@@ -28,20 +32,16 @@ typedef int64_t kerb_vm __attribute__((vector_size(8 * KERB_LANES))); /* masks: 
  * ABI of such calls do not apply. */
 #pragma GCC diagnostic ignored "-Wpsabi"
 #define KERB_LANES_INLINE static inline __attribute__((always_inline))
+#define KERB_LANES_TARGETS __attribute__((target("arch=x86-64-v4")))
 
-/* On x86-64 ELF with GCC the lane functions are compiled three times, for
- * AVX-512, AVX2 and the baseline, and the loader picks the best the CPU
- * runs (the results are the same bits on all three). */
-#if defined(__x86_64__) && defined(__ELF__) && !defined(__clang__)
-#define KERB_LANES_TARGETS __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define KERB_LANES_TARGETS
-#endif
+KERB_LANES_INLINE kerb_vd kerb_vsplat(double x) { return (kerb_vd){x, x, x, x, x, x, x, x}; }
 
-KERB_LANES_INLINE kerb_vd kerb_vsplat(double x) {
-    kerb_vd v;
-    for (int l = 0; l < KERB_LANES; ++l) v[l] = x;
-    return v;
+/* One field of eight structs, at a byte offset into each. */
+KERB_LANES_INLINE kerb_vd kerb_vgather(const void *const base[KERB_LANES], size_t offset) {
+#define KERB_GATHER_LANE(l) (*(const double *)(const void *)((const char *)base[l] + offset))
+    return (kerb_vd){KERB_GATHER_LANE(0), KERB_GATHER_LANE(1), KERB_GATHER_LANE(2), KERB_GATHER_LANE(3),
+                     KERB_GATHER_LANE(4), KERB_GATHER_LANE(5), KERB_GATHER_LANE(6), KERB_GATHER_LANE(7)};
+#undef KERB_GATHER_LANE
 }
 /* m ? a : b, lane by lane. */
 KERB_LANES_INLINE kerb_vd kerb_vsel(kerb_vm m, kerb_vd a, kerb_vd b) {
@@ -51,8 +51,7 @@ KERB_LANES_INLINE kerb_vd kerb_vsel(kerb_vm m, kerb_vd a, kerb_vd b) {
 KERB_LANES_INLINE kerb_vd kerb_vmin(kerb_vd a, kerb_vd b) { return kerb_vsel(a < b, a, b); }
 KERB_LANES_INLINE kerb_vd kerb_vmax(kerb_vd a, kerb_vd b) { return kerb_vsel(a > b, a, b); }
 KERB_LANES_INLINE kerb_vd kerb_vabs(kerb_vd a) {
-    kerb_vm magnitude;
-    for (int l = 0; l < KERB_LANES; ++l) magnitude[l] = INT64_MAX;
+    const kerb_vm magnitude = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
     return (kerb_vd)((kerb_vm)a & magnitude);
 }
 KERB_LANES_INLINE kerb_vd kerb_vsqrt(kerb_vd a) {
@@ -73,11 +72,74 @@ KERB_LANES_INLINE unsigned kerb_vbits(kerb_vm m) {
     return bits;
 }
 
+/* kerb_sincos() in lanes. Lanes beyond its reduction's range (or not
+ * finite) take the scalar function, which hands them to libm. */
+KERB_LANES_INLINE void kerb_vsincos(kerb_vd x, kerb_vd *s_out, kerb_vd *c_out) {
+    const kerb_vd ax = kerb_vabs(x);
+    const kerb_vm big = ax > 0.7853981633974483;
+    /* floor of a non-negative value is its truncation. */
+    const kerb_vm inside = ax <= KERB_MATH_REDUCE_LIMIT;
+    const kerb_vd kf = __builtin_convertvector(
+        __builtin_convertvector(kerb_vsel(inside, ax * KERB_TWO_OVER_PI + 0.5, kerb_vsplat(0.0)), kerb_vm), kerb_vd);
+    const kerb_vd reduced = ((ax - kf * KERB_PIO2_1) - kf * KERB_PIO2_2) - kf * KERB_PIO2_3;
+    const kerb_vd r = kerb_vsel(big, reduced, ax);
+    const kerb_vm q = __builtin_convertvector(kerb_vsel(big, kf, kerb_vsplat(0.0)), kerb_vm) & 3;
+    const kerb_vd z = r * r;
+    kerb_vd p = kerb_vsplat(KERB_SIN_P5), pc = kerb_vsplat(KERB_COS_Q5);
+    const kerb_vd sr = KERB_SIN_KERNEL(r, z, p);
+    const kerb_vd cr = KERB_COS_KERNEL(z, pc);
+    const kerb_vm odd = (q & 1) != 0;
+    kerb_vd sv = kerb_vsel(odd, cr, sr), cv = kerb_vsel(odd, sr, cr);
+    sv = kerb_vsel((q & 2) != 0, -sv, sv);
+    cv = kerb_vsel(((q + 1) & 2) != 0, -cv, cv);
+    const kerb_vm negative = (kerb_vm)x < 0; /* the sign bit */
+    kerb_vd s = kerb_vsel(negative, -sv, sv), c = cv;
+    const kerb_vm outside = ~inside;
+    if (kerb_vbits(outside))
+        for (int l = 0; l < KERB_LANES; ++l)
+            if (outside[l]) {
+                double sl, cl;
+                kerb_sincos(x[l], &sl, &cl);
+                s[l] = sl;
+                c[l] = cl;
+            }
+    *s_out = s;
+    *c_out = c;
+}
+
+/* kerb_atan() in lanes (NaN lanes give NaN, as it does). */
+KERB_LANES_INLINE kerb_vd kerb_vatan(kerb_vd x) {
+    const kerb_vd ax = kerb_vabs(x), one = kerb_vsplat(1.0);
+    const kerb_vm inverted = ax > one;
+    const kerb_vd a = kerb_vsel(inverted, one / ax, ax);
+    const kerb_vm finite = a == a;
+    const kerb_vm k = __builtin_convertvector(kerb_vsel(finite, a * 8.0 + 0.5, kerb_vsplat(0.0)), kerb_vm);
+    const kerb_vd ck = 0.125 * __builtin_convertvector(k, kerb_vd);
+    const kerb_vd t = (a - ck) / (1.0 + a * ck);
+    const kerb_vd z = t * t;
+    kerb_vd p = kerb_vsplat(1.0 / 15.0);
+    const kerb_vd series = KERB_ATAN_SERIES(t, z, p);
+    const kerb_vd hi = {kerb_atan_hi[k[0]], kerb_atan_hi[k[1]], kerb_atan_hi[k[2]], kerb_atan_hi[k[3]],
+                        kerb_atan_hi[k[4]], kerb_atan_hi[k[5]], kerb_atan_hi[k[6]], kerb_atan_hi[k[7]]};
+    const kerb_vd lo = {kerb_atan_lo[k[0]], kerb_atan_lo[k[1]], kerb_atan_lo[k[2]], kerb_atan_lo[k[3]],
+                        kerb_atan_lo[k[4]], kerb_atan_lo[k[5]], kerb_atan_lo[k[6]], kerb_atan_lo[k[7]]};
+    kerb_vd r = hi + (series + lo);
+    r = kerb_vsel(inverted, KERB_PIO2_HI - (r - KERB_PIO2_LO), r);
+    const kerb_vm sign = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+    r = (kerb_vd)(((kerb_vm)kerb_vabs(r)) | ((kerb_vm)x & sign)); /* copysign(r, x) */
+    return kerb_vsel(finite, r, x);
+}
+
+
 #else
 
 #define KERB_LANES 1
 
 #endif
+
+/* 1 if the lane functions can run here (built with them, on a CPU with
+ * AVX-512), else 0: then the batch step takes each car alone. */
+int kerb_lanes_available(void);
 
 /* The structure of a sub-step's wheel solve, as a small number: sub-steps
  * with the same key can share kerb_wheels_solve_lanes(). -1 if that
@@ -89,7 +151,7 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * (any of the first count again): they are computed and thrown away.
  * Returns a bit per sub-step solved into its wo and transfer; the others
  * (a brake stops a wheel within the step) are left untouched for
- * kerb_wheels_solve(). With KERB_LANES 1 it solves none. */
+ * kerb_wheels_solve(). Only where kerb_lanes_available(). */
 unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count);
 
 #if KERB_LANES > 1

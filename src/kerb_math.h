@@ -112,28 +112,36 @@ static inline double kerb_tan(double x) {
     return s / c;
 }
 
+/* atan(k/8) in two parts, k = 0..8. */
+static const double kerb_atan_hi[9] = {0.0,
+                                       0.12435499454676144,
+                                       0.24497866312686414,
+                                       0.35877067027057225,
+                                       0.4636476090008061,
+                                       0.5585993153435624,
+                                       0.6435011087932844,
+                                       0.7188299996216245,
+                                       0.7853981633974483};
+static const double kerb_atan_lo[9] = {0.0,
+                                       -3.1253241424539383e-18,
+                                       1.0698755618734451e-17,
+                                       -2.4623815582638635e-17,
+                                       2.2698777452961687e-17,
+                                       -5.4556305485916264e-18,
+                                       1.5834785051444286e-17,
+                                       -2.1478388444456983e-17,
+                                       3.061616997868383e-17};
+
+/* atan t for |t| <= 1/16 by its series, z = t^2, p a scratch variable
+ * holding 1/15 on entry: for doubles here and for the batch step's lanes. */
+#define KERB_ATAN_SERIES(t, z, p)                                                          \
+    ((p) = -(p) * (z) + 1.0 / 13.0, (p) = -(p) * (z) + 1.0 / 11.0, (p) = -(p) * (z) + 1.0 / 9.0, \
+     (p) = -(p) * (z) + 1.0 / 7.0, (p) = -(p) * (z) + 1.0 / 5.0, (p) = -(p) * (z) + 1.0 / 3.0,     \
+     (t) - (t) * (z) * (p))
+
 static inline double kerb_atan(double x) {
     if (x != x) return x;
     const double ax = fabs(x);
-    /* atan(k/8) in two parts, k = 0..8. */
-    static const double hi[9] = {0.0,
-                                 0.12435499454676144,
-                                 0.24497866312686414,
-                                 0.35877067027057225,
-                                 0.4636476090008061,
-                                 0.5585993153435624,
-                                 0.6435011087932844,
-                                 0.7188299996216245,
-                                 0.7853981633974483};
-    static const double lo[9] = {0.0,
-                                 -3.1253241424539383e-18,
-                                 1.0698755618734451e-17,
-                                 -2.4623815582638635e-17,
-                                 2.2698777452961687e-17,
-                                 -5.4556305485916264e-18,
-                                 1.5834785051444286e-17,
-                                 -2.1478388444456983e-17,
-                                 3.061616997868383e-17};
     const int inverted = ax > 1.0;
     const double a = inverted ? 1.0 / ax : ax; /* 1/inf = 0: atan(inf) = pi/2 */
     const int k = (int)(a * 8.0 + 0.5);
@@ -141,14 +149,8 @@ static inline double kerb_atan(double x) {
     const double t = (a - ck) / (1.0 + a * ck);
     const double z = t * t;
     double p = 1.0 / 15.0;
-    p = -p * z + 1.0 / 13.0;
-    p = -p * z + 1.0 / 11.0;
-    p = -p * z + 1.0 / 9.0;
-    p = -p * z + 1.0 / 7.0;
-    p = -p * z + 1.0 / 5.0;
-    p = -p * z + 1.0 / 3.0;
-    const double series = t - t * z * p; /* atan t */
-    double r = hi[k] + (series + lo[k]);
+    const double series = KERB_ATAN_SERIES(t, z, p); /* atan t */
+    double r = kerb_atan_hi[k] + (series + kerb_atan_lo[k]);
     if (inverted) r = KERB_PIO2_HI - (r - KERB_PIO2_LO);
     return copysign(r, x);
 }

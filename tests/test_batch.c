@@ -81,11 +81,13 @@ static kerb_car_input random_input(void) {
 static void batch_equals_car_by_car(void **state) {
     (void)state;
     static kerb_car batch[FLEET], alone[FLEET];
+    kerb_car *batch_ptr[FLEET];
     kerb_car_input in[FLEET];
     kerb_surface_contact surf[FLEET];
     for (int c = 0; c < FLEET; ++c) {
         random_car(&batch[c], &models[c / RUN % DEF_COUNT]);
         alone[c] = batch[c];
+        batch_ptr[c] = &batch[c];
         in[c] = random_input();
     }
     int held[FLEET] = {0};
@@ -103,7 +105,7 @@ static void batch_equals_car_by_car(void **state) {
         const int on_surfaces = step % 3 == 0;
         kerb_result results[FLEET];
         const double dt = step % 50 == 49 ? 1.0 / 30.0 : 1.0 / 60.0;
-        kerb_cars_step(batch, in, on_surfaces ? surf : NULL, FLEET, dt, results);
+        kerb_cars_step(batch_ptr, in, on_surfaces ? surf : NULL, FLEET, dt, results);
         for (int c = 0; c < FLEET; ++c) {
             const kerb_result r = kerb_car_step_on(&alone[c], &in[c], on_surfaces ? &surf[c] : NULL, dt);
             assert_int_equal(results[c], r);
@@ -113,11 +115,46 @@ static void batch_equals_car_by_car(void **state) {
     }
 }
 
+/* The forces for a physics engine: a fleet's batch forces equal the
+ * single-car call's, bit for bit, as do the cars' states after, when each
+ * step reads a body the caller moved (here, by kerb's own integrator). */
+static void batch_forces_equal_car_by_car(void **state) {
+    (void)state;
+    static kerb_car batch[FLEET], alone[FLEET];
+    kerb_car *batch_ptr[FLEET];
+    kerb_car_input in[FLEET];
+    kerb_body_state bodies[FLEET];
+    kerb_car_forces out[FLEET];
+    for (int c = 0; c < FLEET; ++c) {
+        random_car(&batch[c], &models[c / RUN % DEF_COUNT]);
+        alone[c] = batch[c];
+        batch_ptr[c] = &batch[c];
+        bodies[c] = batch[c].body;
+    }
+    for (int step = 0; step < 600; ++step) {
+        for (int c = 0; c < FLEET; ++c)
+            if (step % 20 == 0) in[c] = random_input();
+        kerb_result results[FLEET];
+        kerb_cars_compute_forces(batch_ptr, bodies, in, NULL, FLEET, 1.0 / 60.0, out, results);
+        for (int c = 0; c < FLEET; ++c) {
+            kerb_car_forces f;
+            assert_int_equal(results[c], kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], NULL, 1.0 / 60.0, &f));
+            if (results[c] != KERB_OK) continue;
+            assert_memory_equal(&out[c], &f, sizeof f);
+            if (kerb_car_checksum(&batch[c]) != kerb_car_checksum(&alone[c]))
+                fail_msg("car %d (def %d) differs after step %d", c, c / RUN % DEF_COUNT, step);
+            kerb_body_integrate(&bodies[c], batch[c].model->def.body.mass, batch[c].model->def.body.yaw_inertia,
+                                f.total_force, f.total_torque, 1.0 / 60.0);
+        }
+    }
+}
+
 /* Bad arguments and a failing car: each car gets its own result, a failing
  * car is unchanged and the others still step. */
 static void batch_reports_each_car(void **state) {
     (void)state;
     kerb_car cars[3], copy[3];
+    kerb_car *const ptr[3] = {&cars[0], &cars[1], &cars[2]};
     kerb_car_input in[3];
     for (int c = 0; c < 3; ++c) {
         assert_int_equal(kerb_car_init(&cars[c], &models[0], kerb_v2(10.0 * c, 0.0), 0.0), KERB_OK);
@@ -128,7 +165,7 @@ static void batch_reports_each_car(void **state) {
     in[1].steer = NAN;
     memcpy(copy, cars, sizeof cars);
     kerb_result results[3];
-    assert_int_equal(kerb_cars_step(cars, in, NULL, 3, 1.0 / 60.0, results), KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(kerb_cars_step(ptr, in, NULL, 3, 1.0 / 60.0, results), KERB_ERROR_INVALID_INPUT);
     assert_int_equal(results[0], KERB_OK);
     assert_int_equal(results[1], KERB_ERROR_INVALID_INPUT);
     assert_int_equal(results[2], KERB_OK);
@@ -136,11 +173,11 @@ static void batch_reports_each_car(void **state) {
     assert_true(cars[0].body.position.x > copy[0].body.position.x);
     assert_true(cars[2].body.position.x > copy[2].body.position.x);
     assert_int_equal(kerb_cars_step(NULL, in, NULL, 3, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_cars_step(cars, NULL, NULL, 3, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_cars_step(cars, in, NULL, -1, 1.0 / 60.0, NULL), KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(kerb_cars_step(ptr, NULL, NULL, 3, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_cars_step(ptr, in, NULL, -1, 1.0 / 60.0, NULL), KERB_ERROR_INVALID_INPUT);
     assert_int_equal(kerb_cars_step(NULL, NULL, NULL, 0, 1.0 / 60.0, NULL), KERB_OK);
     in[1].steer = 0.0;
-    assert_int_equal(kerb_cars_step(cars, in, NULL, 3, 0.0, results), KERB_ERROR_INVALID_DT);
+    assert_int_equal(kerb_cars_step(ptr, in, NULL, 3, 0.0, results), KERB_ERROR_INVALID_DT);
     for (int c = 0; c < 3; ++c) assert_int_equal(results[c], KERB_ERROR_INVALID_DT);
 }
 
@@ -150,6 +187,10 @@ static void batch_reports_each_car(void **state) {
 static void lanes_solve_equals_wheels_solve(void **state) {
     (void)state;
 #if KERB_LANES > 1
+    if (!kerb_lanes_available()) {
+        print_message("this CPU has no AVX-512: the batch step runs car by car\n");
+        skip();
+    }
     static const int defs_with_lanes[] = {0, 2, 3, 4, 5, 6, 7, 8};
     long taken = 0, offered = 0;
     for (size_t which = 0; which < sizeof defs_with_lanes / sizeof defs_with_lanes[0]; ++which) {
@@ -205,6 +246,7 @@ int main(void) {
     build_models();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(batch_equals_car_by_car),
+        cmocka_unit_test(batch_forces_equal_car_by_car),
         cmocka_unit_test(batch_reports_each_car),
         cmocka_unit_test(lanes_solve_equals_wheels_solve),
     };

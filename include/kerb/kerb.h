@@ -529,22 +529,38 @@ KERB_API kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_stat
 KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
                                       const kerb_surface_contact *surfaces, double dt);
 
-/** Steps cars[0..count-1] by dt each, car i with inputs[i] on surfaces[i]
+/* ------------------------------------------------------------------------ */
+/* Many cars at once                                                        */
+/* ------------------------------------------------------------------------ */
+
+/** Steps *cars[0..count-1] by dt each, car i with inputs[i] on surfaces[i]
  *  (surfaces may be NULL: asphalt under every car): the same as calling
  *  kerb_car_step_on() for each, with bit-identical results, but faster for
- *  many cars. Cars that share a model's structure are solved several at a
- *  time in SIMD lanes (8 doubles; AVX-512 or AVX2 where the CPU has them,
- *  picked at load time with GCC on x86-64). Cars may use different models
- *  and be in any order. Allocates nothing.
+ *  many cars. Cars that share a model run several at a time in SIMD lanes
+ *  (8 doubles; AVX-512 or AVX2 where the CPU has them, picked at load time
+ *  on x86-64 with GCC); cars of one model placed next to each other in
+ *  cars[] share lanes best. Cars may use different models, in any order.
+ *  Allocates nothing.
  *
  *  results may be NULL; else results[i] receives car i's own result.
- *  Returns KERB_OK if every car stepped, else the first failing car's
- *  error (KERB_ERROR_INVALID_INPUT for a negative count, or
- *  KERB_ERROR_NULL_ARGUMENT for NULL cars or inputs with count > 0). A car
+ *  Returns KERB_OK if every car stepped, else the first failing car's error
+ *  (KERB_ERROR_INVALID_INPUT for a negative count; KERB_ERROR_NULL_ARGUMENT
+ *  for NULL cars or inputs with count > 0, or for a NULL cars[i]). A car
  *  whose step fails is left unchanged; the others still step. */
-KERB_API kerb_result kerb_cars_step(kerb_car *cars, const kerb_car_input *inputs,
-                                    const kerb_surface_contact *surfaces, int count, double dt,
-                                    kerb_result *results);
+KERB_API kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
+                                    const kerb_surface_contact surfaces[], int count, double dt,
+                                    kerb_result results[]);
+
+/** kerb_car_compute_forces() for *cars[0..count-1]: car i reads bodies[i],
+ *  drives inputs[i] on surfaces[i] (surfaces may be NULL) and writes
+ *  out[i], bit-identical to the single-car call, with the lanes of
+ *  kerb_cars_step(). For a physics engine that steps many cars: this is
+ *  what kerb_b2_world_step() calls. results as in kerb_cars_step(); a car
+ *  whose call fails keeps its state and its out[i]. */
+KERB_API kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
+                                              const kerb_car_input inputs[],
+                                              const kerb_surface_contact surfaces[], int count, double dt,
+                                              kerb_car_forces out[], kerb_result results[]);
 
 /** Contact-patch position of wheel `wheel` in world coordinates (m).
  *  The accessors from here to kerb_car_checksum() answer 0 for a NULL or

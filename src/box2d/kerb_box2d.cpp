@@ -78,6 +78,12 @@ struct kerb_b2_world {
     const kerb_track *track;
     std::vector<kerb_b2_car *> cars;
     std::vector<kerb_b2_hit> hits;
+    // kerb_cars_compute_forces()'s arguments and results, one per car.
+    std::vector<kerb_car *> car_ptrs;
+    std::vector<kerb_body_state> bodies;
+    std::vector<kerb_surface_contact> contacts;
+    std::vector<kerb_car_forces> forces;
+    std::vector<kerb_result> results;
     // The contact behind each hit (as void*: a vector of a Box2D type would
     // be exported from a shared library along with the Box2D type).
     std::vector<const void *> hit_contacts;
@@ -494,24 +500,34 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
     world->dropped = 0;
     world->last_substeps = n;
     kerb_result result = KERB_OK;
+    // Scratch for the batch call, kept by the world: it grows when cars are
+    // added and is reused by every step after.
+    world->car_ptrs.resize(count);
+    world->bodies.resize(count);
+    world->contacts.resize(count);
+    world->forces.resize(count);
+    world->results.resize(count);
     for (int s = 0; s < n; ++s) {
         world->substep_time = s * h;
         for (size_t i = 0; i < count; ++i) {
             kerb_b2_car *c = world->cars[i];
-            const kerb_body_state state = read_state(c->body);
-            c->car->body = state; // the surface lookup reads the wheels' places from here
-            kerb_surface_contact contact;
-            const kerb_surface_contact *surf = NULL;
-            if (world->track) {
-                kerb_track_surface_contact(world->track, c->car, &contact, c->surfaces);
-                surf = &contact;
-            }
-            kerb_car_forces f;
-            const kerb_result r = kerb_car_compute_forces(c->car, &state, &inputs[i], surf, h, &f);
-            if (r != KERB_OK) {
-                if (result == KERB_OK) result = r;
+            world->car_ptrs[i] = c->car;
+            world->bodies[i] = read_state(c->body);
+            c->car->body = world->bodies[i]; // the surface lookup reads the wheels' places from here
+            if (world->track) kerb_track_surface_contact(world->track, c->car, &world->contacts[i], c->surfaces);
+        }
+        // Every car's forces in one call: cars of one model share SIMD lanes.
+        if (count > 0)
+            kerb_cars_compute_forces(world->car_ptrs.data(), world->bodies.data(), inputs,
+                                     world->track ? world->contacts.data() : NULL, static_cast<int>(count), h,
+                                     world->forces.data(), world->results.data());
+        for (size_t i = 0; i < count; ++i) {
+            kerb_b2_car *c = world->cars[i];
+            if (world->results[i] != KERB_OK) {
+                if (result == KERB_OK) result = world->results[i];
                 continue;
             }
+            const kerb_car_forces &f = world->forces[i];
             c->forces = f;
             // Each tyre's force at its contact patch (waking the body), the
             // resistance at the centre of mass, the assists' yaw torque.

@@ -19,7 +19,8 @@ typedef struct chunk {
     const kerb_body_state *bodies;        /* forces only: the bodies to read */
     kerb_car_forces *out;                 /* forces only: where they go */
     double dt;
-    int lanes; /* kerb_lanes_available() */
+    int lanes;             /* kerb_lanes_available() */
+    long *lane_substeps;   /* may be NULL: counts car sub-steps set up in lanes */
     kerb_result *results;
 } chunk;
 
@@ -121,10 +122,12 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const d
             lane_st[j] = lane_st[0];
         }
         kerb_substep_begin_lanes(lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st);
+        if (ch->lane_substeps) *ch->lane_substeps += count;
     }
 #else
     (void)model;
     (void)sharing;
+    (void)count;
 #endif
     for (int l = 0; l < n; ++l)
         if (active[l] && !in_lanes[l])
@@ -135,7 +138,8 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const d
         if (!active[l] || in_lanes[l]) continue;
         kerb_car *car = ch->cars[l];
         kerb_car_forces f;
-        kerb_substep_end(car, &st[l], out ? out[l] : &f);
+        kerb_substep_end(car, &st[l], &f);
+        if (out) *out[l] = f;
         if (!integrate) continue;
         const kerb_body_def *b = &car->model->def.body;
         kerb_body_integrate(&car->body, b->mass, b->yaw_inertia, f.total_force, f.total_torque, h[l]);
@@ -212,10 +216,19 @@ static void forces_chunk(const chunk *ch) {
 static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count) {
     kerb_result first = KERB_OK;
     kerb_result *results = whole.results;
-    for (int base = 0; base < count; base += KERB_LANES) {
+    for (int base = 0; base < count; base += whole.n) {
         kerb_result chunk_results[KERB_LANES];
         chunk ch = whole;
-        ch.n = count - base < KERB_LANES ? count - base : KERB_LANES;
+        /* A chunk ends before a car it already holds: a car listed twice
+         * then steps twice, in order, as two single-car calls would. */
+        ch.n = 1;
+        while (ch.n < KERB_LANES && ch.n < count - base) {
+            int repeated = 0;
+            for (int j = 0; j < ch.n; ++j) repeated |= whole.cars[base + j] == whole.cars[base + ch.n];
+            if (repeated) break;
+            ++ch.n;
+        }
+        whole.n = ch.n;
         ch.cars = whole.cars + base;
         ch.inputs = whole.inputs + base;
         ch.surfaces = whole.surfaces ? whole.surfaces + base : NULL;
@@ -231,8 +244,8 @@ static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count
     return first;
 }
 
-kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
-                           const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]) {
+kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                            int count, double dt, kerb_result results[], int use_lanes, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
     chunk whole;
@@ -241,14 +254,15 @@ kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[]
     whole.inputs = inputs;
     whole.surfaces = surfaces;
     whole.dt = dt;
-    whole.lanes = kerb_lanes_available();
+    whole.lanes = use_lanes;
+    whole.lane_substeps = lane_substeps;
     whole.results = results;
     return run_chunks(step_chunk, whole, count);
 }
 
-kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
-                                     const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                                     int count, double dt, kerb_car_forces out[], kerb_result results[]) {
+kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
+                              const kerb_surface_contact surfaces[], int count, double dt, kerb_car_forces out[],
+                              kerb_result results[], int use_lanes, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !bodies || !inputs || !out)) return KERB_ERROR_NULL_ARGUMENT;
     chunk whole;
@@ -259,7 +273,19 @@ kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_sta
     whole.surfaces = surfaces;
     whole.out = out;
     whole.dt = dt;
-    whole.lanes = kerb_lanes_available();
+    whole.lanes = use_lanes;
+    whole.lane_substeps = lane_substeps;
     whole.results = results;
     return run_chunks(forces_chunk, whole, count);
+}
+
+kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
+                           const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]) {
+    return kerb_batch_step(cars, inputs, surfaces, count, dt, results, kerb_lanes_available(), NULL);
+}
+
+kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
+                                     const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                                     int count, double dt, kerb_car_forces out[], kerb_result results[]) {
+    return kerb_batch_forces(cars, bodies, inputs, surfaces, count, dt, out, results, kerb_lanes_available(), NULL);
 }

@@ -18,8 +18,9 @@
  * functions are built for x86-64-v4 (AVX-512) and used only where the CPU
  * has it (kerb_lanes_available()). At any other width GCC breaks the
  * vectors' comparisons into scalar code, slower than stepping cars alone,
- * so other CPUs and compilers step the cars one by one. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+ * so other CPUs and compilers step the cars one by one. (GCC 12 is the
+ * first to ask the CPU for x86-64-v4.) */
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12 && defined(__x86_64__)
 
 #define KERB_LANES 8 /* the helpers below spell out eight lanes */
 
@@ -136,6 +137,15 @@ KERB_LANES_INLINE kerb_vd kerb_vatan(kerb_vd x) {
 #define KERB_LANES 1
 
 #endif
+
+/* kerb_cars_step() and kerb_cars_compute_forces() with the lanes on or off
+ * (on only where kerb_lanes_available()); *lane_substeps (may be NULL)
+ * counts the car sub-steps whose set-up ran in lanes. */
+kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                            int count, double dt, kerb_result results[], int use_lanes, long *lane_substeps);
+kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
+                              const kerb_surface_contact surfaces[], int count, double dt, kerb_car_forces out[],
+                              kerb_result results[], int use_lanes, long *lane_substeps);
 
 /* 1 if the lane functions can run here (built with them, on a CPU with
  * AVX-512), else 0: then the batch step takes each car alone. */

@@ -21,9 +21,12 @@
 #include "kerb/kerb.h"
 #include "kerb_lanes.h"
 
-#define FLEET 43 /* not a multiple of the lane count: a partial chunk too */
-#define RUN 5    /* cars of one def side by side: chunks mix runs of two defs */
 #define DEF_COUNT 9
+/* Fleets: three cars of different defs, then eight of each def side by
+ * side, then three more: every chunk of eight mixes defs, every def is the
+ * majority of some chunk (so runs in lanes), and the last chunk is partial. */
+#define FLEET (3 + 8 * DEF_COUNT + 3)
+#define DEF_OF(c) ((c) < 3 ? (c) : ((c) - 3) / 8 % DEF_COUNT)
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
 static double rng_unit(void) {
@@ -70,27 +73,40 @@ static kerb_car_input random_input(void) {
     kerb_car_input in = kerb_default_input();
     in.throttle = rng_unit() < 0.3 ? 0.0 : rng_unit();
     in.brake = rng_unit() < 0.6 ? 0.0 : (rng_unit() < 0.3 ? 1.0 : rng_unit());
-    in.steer = rng_range(-1.0, 1.0);
+    in.steer = rng_unit() < 0.02 ? 1e-310 * (rng_unit() < 0.5 ? -1.0 : 1.0) : rng_range(-1.0, 1.0);
     in.handbrake = rng_unit() < 0.9 ? 0.0 : 1.0;
     if (rng_unit() < 0.1) in.gear = (int)rng_range(-1.0, 6.0);
     return in;
 }
 
-/* A fleet stepped in one batch and its twin stepped car by car stay
- * bit-identical, through every step, with and without surfaces. */
+/* Odd cars the fleets carry: a heading past the sine's reduction range
+ * (libm's path) and one whose absurd yaw rate makes every step fail. */
+static void add_odd_cars(kerb_car *cars, int count) {
+    cars[1].body.heading = 3e5;
+    cars[count - 1].body.yaw_rate = 1e300;
+}
+
+/* A fleet stepped in batches, with the lanes on (where the CPU has them)
+ * and off, and its twin stepped car by car stay bit-identical, through
+ * every step, with and without surfaces; the lanes really take cars. */
 static void batch_equals_car_by_car(void **state) {
     (void)state;
-    static kerb_car batch[FLEET], alone[FLEET];
-    kerb_car *batch_ptr[FLEET];
+    static kerb_car batch[2][FLEET], alone[FLEET];
+    kerb_car *batch_ptr[2][FLEET];
     kerb_car_input in[FLEET];
     kerb_surface_contact surf[FLEET];
     for (int c = 0; c < FLEET; ++c) {
-        random_car(&batch[c], &models[c / RUN % DEF_COUNT]);
-        alone[c] = batch[c];
-        batch_ptr[c] = &batch[c];
+        random_car(&alone[c], &models[DEF_OF(c)]);
         in[c] = random_input();
     }
+    add_odd_cars(alone, FLEET);
+    for (int c = 0; c < FLEET; ++c)
+        for (int k = 0; k < 2; ++k) {
+            batch[k][c] = alone[c];
+            batch_ptr[k][c] = &batch[k][c];
+        }
     int held[FLEET] = {0};
+    long lane_substeps = 0, failures = 0;
     for (int step = 0; step < 1200; ++step) {
         for (int c = 0; c < FLEET; ++c) {
             if (--held[c] <= 0) {
@@ -103,50 +119,98 @@ static void batch_equals_car_by_car(void **state) {
             }
         }
         const int on_surfaces = step % 3 == 0;
-        kerb_result results[FLEET];
+        kerb_result results[2][FLEET];
         const double dt = step % 50 == 49 ? 1.0 / 30.0 : 1.0 / 60.0;
-        kerb_cars_step(batch_ptr, in, on_surfaces ? surf : NULL, FLEET, dt, results);
+        kerb_batch_step(batch_ptr[0], in, on_surfaces ? surf : NULL, FLEET, dt, results[0], kerb_lanes_available(),
+                        &lane_substeps);
+        kerb_batch_step(batch_ptr[1], in, on_surfaces ? surf : NULL, FLEET, dt, results[1], 0, NULL);
         for (int c = 0; c < FLEET; ++c) {
             const kerb_result r = kerb_car_step_on(&alone[c], &in[c], on_surfaces ? &surf[c] : NULL, dt);
-            assert_int_equal(results[c], r);
-            if (kerb_car_checksum(&batch[c]) != kerb_car_checksum(&alone[c]))
-                fail_msg("car %d (def %d) differs after step %d", c, c / RUN % DEF_COUNT, step);
+            failures += r != KERB_OK;
+            for (int k = 0; k < 2; ++k) {
+                assert_int_equal(results[k][c], r);
+                if (kerb_car_checksum(&batch[k][c]) != kerb_car_checksum(&alone[c]))
+                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c),
+                             k == 0 ? "on" : "off", step);
+            }
         }
     }
+    assert_int_equal(failures, 1200); /* the absurd car, every step */
+    print_message("lanes set up %ld car sub-steps in %ld car steps\n", lane_substeps, 1200L * FLEET);
+    if (kerb_lanes_available()) assert_true(lane_substeps > 1200L * FLEET / 2);
 }
 
-/* The forces for a physics engine: a fleet's batch forces equal the
- * single-car call's, bit for bit, as do the cars' states after, when each
- * step reads a body the caller moved (here, by kerb's own integrator). */
+/* A car listed twice steps twice, in order, as two single-car calls. */
+static void batch_steps_a_repeated_car_twice(void **state) {
+    (void)state;
+    kerb_car a, b, a_alone, b_alone;
+    random_car(&a, &models[0]);
+    random_car(&b, &models[0]);
+    a_alone = a;
+    b_alone = b;
+    kerb_car *const list[4] = {&a, &b, &a, &a};
+    kerb_car_input in[4];
+    for (int k = 0; k < 4; ++k) in[k] = random_input();
+    assert_int_equal(kerb_cars_step(list, in, NULL, 4, 1.0 / 60.0, NULL), KERB_OK);
+    assert_int_equal(kerb_car_step(&a_alone, &in[0], 1.0 / 60.0), KERB_OK);
+    assert_int_equal(kerb_car_step(&b_alone, &in[1], 1.0 / 60.0), KERB_OK);
+    assert_int_equal(kerb_car_step(&a_alone, &in[2], 1.0 / 60.0), KERB_OK);
+    assert_int_equal(kerb_car_step(&a_alone, &in[3], 1.0 / 60.0), KERB_OK);
+    assert_true(kerb_car_checksum(&a) == kerb_car_checksum(&a_alone));
+    assert_true(kerb_car_checksum(&b) == kerb_car_checksum(&b_alone));
+}
+
+/* The forces for a physics engine: a fleet's batch forces, with the
+ * lanes on and off, equal the single-car call's, bit for bit, as do the
+ * cars' states after, when each step reads a body the caller moved (here,
+ * by kerb's own integrator), on surfaces every other step. */
 static void batch_forces_equal_car_by_car(void **state) {
     (void)state;
-    static kerb_car batch[FLEET], alone[FLEET];
-    kerb_car *batch_ptr[FLEET];
+    static kerb_car batch[2][FLEET], alone[FLEET];
+    kerb_car *batch_ptr[2][FLEET];
     kerb_car_input in[FLEET];
     kerb_body_state bodies[FLEET];
-    kerb_car_forces out[FLEET];
+    kerb_surface_contact surf[FLEET];
+    kerb_car_forces out[2][FLEET];
+    for (int c = 0; c < FLEET; ++c) random_car(&alone[c], &models[DEF_OF(c)]);
+    add_odd_cars(alone, FLEET);
     for (int c = 0; c < FLEET; ++c) {
-        random_car(&batch[c], &models[c / RUN % DEF_COUNT]);
-        alone[c] = batch[c];
-        batch_ptr[c] = &batch[c];
-        bodies[c] = batch[c].body;
+        bodies[c] = alone[c].body;
+        for (int k = 0; k < 2; ++k) {
+            batch[k][c] = alone[c];
+            batch_ptr[k][c] = &batch[k][c];
+        }
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            surf[c].grip[i] = 0.4 + 0.6 * rng_unit();
+            surf[c].rolling[i] = 1.0 + 3.0 * rng_unit();
+        }
     }
+    long lane_substeps = 0;
     for (int step = 0; step < 600; ++step) {
         for (int c = 0; c < FLEET; ++c)
             if (step % 20 == 0) in[c] = random_input();
-        kerb_result results[FLEET];
-        kerb_cars_compute_forces(batch_ptr, bodies, in, NULL, FLEET, 1.0 / 60.0, out, results);
+        const kerb_surface_contact *on = step % 2 ? surf : NULL;
+        kerb_result results[2][FLEET];
+        kerb_batch_forces(batch_ptr[0], bodies, in, on, FLEET, 1.0 / 60.0, out[0], results[0], kerb_lanes_available(),
+                          &lane_substeps);
+        kerb_batch_forces(batch_ptr[1], bodies, in, on, FLEET, 1.0 / 60.0, out[1], results[1], 0, NULL);
         for (int c = 0; c < FLEET; ++c) {
             kerb_car_forces f;
-            assert_int_equal(results[c], kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], NULL, 1.0 / 60.0, &f));
-            if (results[c] != KERB_OK) continue;
-            assert_memory_equal(&out[c], &f, sizeof f);
-            if (kerb_car_checksum(&batch[c]) != kerb_car_checksum(&alone[c]))
-                fail_msg("car %d (def %d) differs after step %d", c, c / RUN % DEF_COUNT, step);
-            kerb_body_integrate(&bodies[c], batch[c].model->def.body.mass, batch[c].model->def.body.yaw_inertia,
+            const kerb_result r = kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], on ? &on[c] : NULL, 1.0 / 60.0, &f);
+            for (int k = 0; k < 2; ++k) {
+                assert_int_equal(results[k][c], r);
+                if (r != KERB_OK) continue;
+                assert_memory_equal(&out[k][c], &f, sizeof f);
+                if (kerb_car_checksum(&batch[k][c]) != kerb_car_checksum(&alone[c]))
+                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c),
+                             k == 0 ? "on" : "off", step);
+            }
+            if (r != KERB_OK) continue;
+            kerb_body_integrate(&bodies[c], alone[c].model->def.body.mass, alone[c].model->def.body.yaw_inertia,
                                 f.total_force, f.total_torque, 1.0 / 60.0);
         }
     }
+    if (kerb_lanes_available()) assert_true(lane_substeps > 600L * FLEET / 2);
 }
 
 /* Bad arguments and a failing car: each car gets its own result, a failing
@@ -246,6 +310,7 @@ int main(void) {
     build_models();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(batch_equals_car_by_car),
+        cmocka_unit_test(batch_steps_a_repeated_car_twice),
         cmocka_unit_test(batch_forces_equal_car_by_car),
         cmocka_unit_test(batch_reports_each_car),
         cmocka_unit_test(lanes_solve_equals_wheels_solve),

@@ -5,7 +5,7 @@
  * kerb's code lands in a counting wrapper here. It then sets up cars and
  * steps them many times through every entry point of a game's frame: model
  * and car init, kerb_car_step, kerb_car_step_on with surfaces,
- * kerb_car_compute_forces, the track surface lookup, the stepper, pose
+ * kerb_car_compute_forces, kerb_cars_step and kerb_cars_compute_forces, the track surface lookup, the stepper, pose
  * interpolation and the input recorder (into a buffer). Any allocation while
  * armed fails the test.
  */
@@ -69,6 +69,13 @@ int __wrap_posix_memalign(void **p, size_t alignment, size_t size) {
 
 static kerb_track track;
 static kerb_car cars[CARS];
+/* A second field stepped through the batch functions. */
+static kerb_car field[CARS];
+static kerb_car *field_ptr[CARS];
+static kerb_car_input field_in[CARS];
+static kerb_body_state field_body[CARS];
+static kerb_surface_contact field_contact[CARS];
+static kerb_car_forces field_forces[CARS];
 static char record_buffer[1 << 16];
 
 int main(void) {
@@ -112,6 +119,10 @@ int main(void) {
         ok = ok && kerb_car_init(&cars[i], &models[i % 2], pos, 0.1 * i) == KERB_OK;
         if (i % 3 == 0) ok = ok && kerb_car_set_rolling(&cars[i], 3.0 * i) == KERB_OK;
     }
+    for (int i = 0; i < CARS; ++i) {
+        field[i] = cars[i];
+        field_ptr[i] = &field[i];
+    }
     kerb_stepper stepper;
     ok = ok && kerb_stepper_init_hz(&stepper, 60, 8) == KERB_OK;
     kerb_input_recorder rec;
@@ -129,6 +140,7 @@ int main(void) {
                 in.steer = sin(0.03 * k + 0.5 * i);
                 in.handbrake = (k + i) % 131 < 5 ? 1.0 : 0.0;
                 in.gear = i % 4 == 0 ? (k / 120) % 7 - 1 : KERB_GEAR_AUTOMATIC;
+                field_in[i] = in;
                 const kerb_car before = cars[i];
                 kerb_result r;
                 if (i % 3 == 0) {
@@ -163,6 +175,24 @@ int main(void) {
                 kerb_car_pose pose;
                 kerb_car_pose_lerp(&before, &cars[i], frame.alpha, &pose);
                 checksum_mix += pose.position.x * 1e-9 + (double)(kerb_car_checksum(&cars[i]) & 0xff);
+            }
+            /* The same field in one call: stepped, or its forces for an
+             * external integrator on the track's surfaces. */
+            kerb_result r;
+            if (k % 2 == 0) {
+                r = kerb_cars_step(field_ptr, field_in, NULL, CARS, stepper.dt, NULL);
+            } else {
+                for (int i = 0; i < CARS; ++i) {
+                    field_body[i] = field[i].body;
+                    kerb_track_surface_contact(&track, &field[i], &field_contact[i], NULL);
+                }
+                r = kerb_cars_compute_forces(field_ptr, field_body, field_in, field_contact, CARS, stepper.dt,
+                                             field_forces, NULL);
+            }
+            if (ok && r != KERB_OK) {
+                armed = 0;
+                printf("batch step %d: %s\n", k, kerb_result_string(r));
+                ok = 0;
             }
         }
     }

@@ -535,28 +535,32 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
 
 /** Steps *cars[0..count-1] by dt each, car i with inputs[i] on surfaces[i]
  *  (surfaces may be NULL: asphalt under every car): the same as calling
- *  kerb_car_step_on() for each, with bit-identical results, but faster for
- *  many cars. Cars that share a model run several at a time in SIMD lanes
- *  (8 doubles; AVX-512 or AVX2 where the CPU has them, picked at load time
- *  on x86-64 with GCC); cars of one model placed next to each other in
- *  cars[] share lanes best. Cars may use different models, in any order.
- *  Allocates nothing.
+ *  kerb_car_step_on() for each in order, with bit-identical results, but
+ *  faster for many cars on CPUs with AVX-512: there, cars that share a
+ *  model run eight at a time in SIMD lanes (kerb built by GCC 12 or later
+ *  for x86-64; the CPU is asked at each call). Elsewhere the cars are
+ *  stepped one by one. Cars of one model placed next to each other in
+ *  cars[] share lanes best; cars may use different models, in any order,
+ *  and a car listed twice steps twice. Allocates nothing; uses about 40 KB
+ *  of stack.
  *
  *  results may be NULL; else results[i] receives car i's own result.
  *  Returns KERB_OK if every car stepped, else the first failing car's error
  *  (KERB_ERROR_INVALID_INPUT for a negative count; KERB_ERROR_NULL_ARGUMENT
- *  for NULL cars or inputs with count > 0, or for a NULL cars[i]). A car
- *  whose step fails is left unchanged; the others still step. */
+ *  for NULL cars or inputs with count > 0, results then unwritten; a NULL
+ *  cars[i] fails that car alone). A car whose step fails is left
+ *  unchanged; the others still step. */
 KERB_API kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
                                     const kerb_surface_contact surfaces[], int count, double dt,
                                     kerb_result results[]);
 
 /** kerb_car_compute_forces() for *cars[0..count-1]: car i reads bodies[i],
  *  drives inputs[i] on surfaces[i] (surfaces may be NULL) and writes
- *  out[i], bit-identical to the single-car call, with the lanes of
- *  kerb_cars_step(). For a physics engine that steps many cars: this is
- *  what kerb_b2_world_step() calls. results as in kerb_cars_step(); a car
- *  whose call fails keeps its state and its out[i]. */
+ *  out[i], bit-identical to the single-car calls in order, with the lanes
+ *  of kerb_cars_step(). For a physics engine that steps many cars: this is
+ *  what kerb_b2_world_step() calls. Returns as kerb_cars_step(), with
+ *  KERB_ERROR_NULL_ARGUMENT also for NULL bodies or out; a car whose call
+ *  fails keeps its state and its out[i]. */
 KERB_API kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
                                               const kerb_car_input inputs[],
                                               const kerb_surface_contact surfaces[], int count, double dt,

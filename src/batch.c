@@ -51,9 +51,13 @@ static const kerb_car_model *common_model(kerb_car *const *cars, const int activ
     return best;
 }
 
+/* A shared solve costs about what three cars' solves alone do, whatever
+ * the number of lanes it fills: smaller groups solve car by car. */
+#define MIN_SHARED_SOLVE 3
+
 /* Every active lane's wheel solve: lanes of one structure share a solve,
- * for every structure two or more lanes have; the rest, and any lane a
- * shared solve leaves, solve alone. */
+ * for every structure MIN_SHARED_SOLVE or more lanes have; the rest, and
+ * any lane a shared solve leaves, solve alone. */
 static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANES], int n, int use_lanes) {
     unsigned solved = 0;
 #if KERB_LANES > 1
@@ -70,7 +74,7 @@ static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANE
                 lane_of[solving] = l;
                 lanes[solving++] = &st[l];
             }
-        if (solving < 2) continue;
+        if (solving < MIN_SHARED_SOLVE) continue;
         for (int j = solving; j < KERB_LANES; ++j) lanes[j] = lanes[0];
         const unsigned done = kerb_wheels_solve_lanes(lanes, solving);
         for (int j = 0; j < solving; ++j)
@@ -153,13 +157,20 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const d
 static void step_chunk(const chunk *ch) {
     kerb_car before[KERB_LANES];
     kerb_substep st[KERB_LANES];
-    int substeps[KERB_LANES], most = 0;
+    int substeps[KERB_LANES], most = 0, last_substeps = 0;
+    const kerb_car_model *last_model = NULL;
     for (int l = 0; l < ch->n; ++l) {
         kerb_car *car = ch->cars[l];
         ch->results[l] = kerb_car_step_check(car, &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, ch->dt);
         substeps[l] = 0;
         if (ch->results[l] != KERB_OK) continue;
-        substeps[l] = kerb_car_substeps(car, ch->dt);
+        /* The split depends on the model alone (and dt): worked out once
+         * for a run of cars of one model. */
+        if (car->model != last_model) {
+            last_model = car->model;
+            last_substeps = kerb_car_substeps(car, ch->dt);
+        }
+        substeps[l] = last_substeps;
         if (substeps[l] > most) most = substeps[l];
         before[l] = *car; /* stepped in place: the copy puts a car back if its step fails */
     }

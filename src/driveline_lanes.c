@@ -49,8 +49,12 @@ KERB_LANES_INLINE vd simple_secant(vd sx, vd sy, vd slide) {
     const vd s = kerb_vsqrt(sx * sx + sy * sy);
     const vd inv_s = one / s;
     const vd x = kerb_vabs(s);
-    const vd d = x - 1.0;
-    const vd shape = kerb_vsel(x <= one, x * (2.0 - x), slide + (1.0 - slide) / (1.0 + 0.5 * d * d));
+    const vm rising = x <= one;
+    vd shape = x * (2.0 - x);
+    if (~kerb_vbits(rising) & ((1u << KERB_LANES) - 1u)) { /* past the peak in some lane: divide only then */
+        const vd d = x - 1.0;
+        shape = kerb_vsel(rising, shape, slide + (1.0 - slide) / (1.0 + 0.5 * d * d));
+    }
     return kerb_vsel(s > zero, shape * inv_s, zero);
 }
 
@@ -302,9 +306,11 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
             limit = kerb_vsel(grows, kerb_vmin(limit, mu_n[i] * kerb_vsqrt(cx * cx + cy * cy)), limit);
         }
         const vm over = mag > limit;
-        const vd sc = limit / mag;
-        f[2 * i] = kerb_vsel(over, f[2 * i] * sc, f[2 * i]);
-        f[2 * i + 1] = kerb_vsel(over, f[2 * i + 1] * sc, f[2 * i + 1]);
+        if (kerb_vbits(over)) {
+            const vd sc = limit / mag;
+            f[2 * i] = kerb_vsel(over, f[2 * i] * sc, f[2 * i]);
+            f[2 * i + 1] = kerb_vsel(over, f[2 * i + 1] * sc, f[2 * i + 1]);
+        }
     }
 
     /* The body's response, so each patch's velocity along its wheel after

@@ -112,7 +112,7 @@ KERB_LANES_INLINE void kerb_vsincos(kerb_vd x, kerb_vd *s_out, kerb_vd *c_out) {
 KERB_LANES_INLINE kerb_vd kerb_vatan(kerb_vd x) {
     const kerb_vd ax = kerb_vabs(x), one = kerb_vsplat(1.0);
     const kerb_vm inverted = ax > one;
-    const kerb_vd a = kerb_vsel(inverted, one / ax, ax);
+    const kerb_vd a = kerb_vbits(inverted) ? kerb_vsel(inverted, one / ax, ax) : ax;
     const kerb_vm finite = a == a;
     const kerb_vm k = __builtin_convertvector(kerb_vsel(finite, a * 8.0 + 0.5, kerb_vsplat(0.0)), kerb_vm);
     const kerb_vd ck = 0.125 * __builtin_convertvector(k, kerb_vd);

@@ -37,7 +37,16 @@ int kerb_lanes_available(void) {
 static const kerb_car_model *common_model(kerb_car *const *cars, const int active[KERB_LANES], int n,
                                           int *how_many) {
     const kerb_car_model *best = NULL;
-    int best_count = 0;
+    int best_count = 0, first = 0, actives = 0, with_first = 0;
+    while (first < n && !active[first]) ++first;
+    for (int l = first; l < n; ++l) {
+        actives += active[l];
+        with_first += active[l] && cars[l]->model == cars[first]->model;
+    }
+    if (2 * with_first > actives) { /* the common case, one model: no search */
+        *how_many = with_first;
+        return cars[first]->model;
+    }
     for (int l = 0; l < n; ++l) {
         if (!active[l]) continue;
         int same = 0;

@@ -15,8 +15,8 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   assists.c
   car.c
   batch.c
-  car_lanes.c
-  driveline_lanes.c
+  lanes_avx512.c
+  lanes_avx2.c
   body.c
   track.c
   report.c

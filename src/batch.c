@@ -1,4 +1,4 @@
-/* The batch step: many cars at once, KERB_LANES at a time. Each car runs
+/* The batch step: many cars at once, a lane width (8 or 4) at a time. Each car runs
  * the same three phases as kerb_car_step_on() and kerb_car_compute_forces()
  * (kerb_substep_begin, the wheel solve, kerb_substep_end). The cars of a
  * chunk that share a model run the set-up and the end in SIMD lanes
@@ -8,7 +8,7 @@
 #include <string.h>
 
 #include "kerb_internal.h"
-#include "kerb_lanes.h"
+#include "kerb_batch.h"
 
 /* One chunk's cars, and what the chunk is asked to do. */
 typedef struct chunk {
@@ -19,22 +19,57 @@ typedef struct chunk {
     const kerb_body_state *bodies;        /* forces only: the bodies to read */
     kerb_car_forces *out;                 /* forces only: where they go */
     double dt;
-    int lanes;             /* kerb_lanes_available() */
+    int lanes;             /* lane width, 8 or 4, or 0 for none */
     long *lane_substeps;   /* may be NULL: counts car sub-steps set up in lanes */
     kerb_result *results;
 } chunk;
 
 int kerb_lanes_available(void) {
-#if KERB_LANES > 1
+#if KERB_HAVE_LANES
     __builtin_cpu_init();
-    return __builtin_cpu_supports("x86-64-v4") != 0;
-#else
-    return 0;
+    if (__builtin_cpu_supports("x86-64-v4")) return 8;
+    if (__builtin_cpu_supports("x86-64-v3")) return 4;
 #endif
+    return 0;
 }
 
+int kerb_wheels_lanes_key(const kerb_substep *st) {
+    int key = st->par.axle_locked[0] | st->par.axle_locked[1] << 1;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        if (st->wi[i].tyre->model != KERB_TYRE_SIMPLE) return -1;
+        if (st->wi[i].drive_weight > 0.0) key |= 1 << (2 + i);
+    }
+    /* The engine's coupling changes the solve only where it turns several
+     * spins: one driven spin (a locked driven axle) just carries it. */
+    int driven_spins = 0;
+    for (int a = 0; a < 2; ++a) {
+        const int w0 = key >> (2 + 2 * a) & 1, w1 = key >> (3 + 2 * a) & 1;
+        driven_spins += st->par.axle_locked[a] ? (w0 | w1) : w0 + w1;
+    }
+    if (st->par.engine_inertia > 0.0 && driven_spins > 1) key |= 1 << 6;
+    return key;
+}
+
+#if KERB_HAVE_LANES
+/* The lane functions of one width. */
+static unsigned solve_lanes(int width, kerb_substep *const st[], int count) {
+    return width == 8 ? kerb_wheels_solve_lanes8(st, count) : kerb_wheels_solve_lanes4(st, count);
+}
+static void begin_lanes(int width, kerb_car *const car[], const kerb_car_input *const in[],
+                        const kerb_surface_contact *const surf[], int count, double h, int telemetry,
+                        kerb_substep *const st[]) {
+    if (width == 8) kerb_substep_begin_lanes8(car, in, surf, count, h, telemetry, st);
+    else kerb_substep_begin_lanes4(car, in, surf, count, h, telemetry, st);
+}
+static void end_lanes(int width, kerb_car *const car[], int count, kerb_substep *const st[], int integrate,
+                      kerb_car_forces *const out[]) {
+    if (width == 8) kerb_substep_end_lanes8(car, count, st, integrate, out);
+    else kerb_substep_end_lanes4(car, count, st, integrate, out);
+}
+#endif
+
 /* The model most of the active lanes share, and how many share it. */
-static const kerb_car_model *common_model(kerb_car *const *cars, const int active[KERB_LANES], int n,
+static const kerb_car_model *common_model(kerb_car *const *cars, const int active[KERB_LANES_MAX], int n,
                                           int *how_many) {
     const kerb_car_model *best = NULL;
     int best_count = 0, first = 0, actives = 0, with_first = 0;
@@ -67,16 +102,16 @@ static const kerb_car_model *common_model(kerb_car *const *cars, const int activ
 /* Every active lane's wheel solve: lanes of one structure share a solve,
  * for every structure MIN_SHARED_SOLVE or more lanes have; the rest, and
  * any lane a shared solve leaves, solve alone. */
-static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANES], int n, int use_lanes) {
+static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_LANES_MAX], int n, int width) {
     unsigned solved = 0;
-#if KERB_LANES > 1
-    int key[KERB_LANES];
-    for (int l = 0; l < n; ++l) key[l] = use_lanes && active[l] ? kerb_wheels_lanes_key(&st[l]) : -1;
+#if KERB_HAVE_LANES
+    int key[KERB_LANES_MAX];
+    for (int l = 0; l < n; ++l) key[l] = width && active[l] ? kerb_wheels_lanes_key(&st[l]) : -1;
     unsigned grouped = 0;
     for (int first = 0; first < n; ++first) {
         if (key[first] < 0 || (grouped >> first & 1)) continue;
-        kerb_substep *lanes[KERB_LANES];
-        int lane_of[KERB_LANES], solving = 0;
+        kerb_substep *lanes[KERB_LANES_MAX];
+        int lane_of[KERB_LANES_MAX], solving = 0;
         for (int l = first; l < n; ++l)
             if (key[l] == key[first]) {
                 grouped |= 1u << l;
@@ -84,15 +119,15 @@ static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANE
                 lanes[solving++] = &st[l];
             }
         if (solving < MIN_SHARED_SOLVE) continue;
-        for (int j = solving; j < KERB_LANES; ++j) lanes[j] = lanes[0];
-        const unsigned done = kerb_wheels_solve_lanes(lanes, solving);
+        for (int j = solving; j < width; ++j) lanes[j] = lanes[0];
+        const unsigned done = solve_lanes(width, lanes, solving);
         for (int j = 0; j < solving; ++j)
             if (done >> j & 1) solved |= 1u << lane_of[j];
     }
 #else
-    (void)use_lanes;
+    (void)width;
 #endif
-    for (int l = 0; l < KERB_LANES; ++l) {
+    for (int l = 0; l < KERB_LANES_MAX; ++l) {
         kerb_substep *s = &st[l];
         if (l < n && active[l] && !(solved >> l & 1)) kerb_wheels_solve(s->wi, &s->par, s->wo, s->transfer);
     }
@@ -100,21 +135,21 @@ static void solve_wheels(kerb_substep st[KERB_LANES], const int active[KERB_LANE
 
 /* One sub-step of the active lanes (h[l] each; integrate, or write forces
  * to out[l]). */
-static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const double h[KERB_LANES],
-                          const int telemetry[KERB_LANES], int integrate, kerb_car_forces *const out[KERB_LANES],
-                          kerb_substep st[KERB_LANES]) {
+static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], const double h[KERB_LANES_MAX],
+                          const int telemetry[KERB_LANES_MAX], int integrate, kerb_car_forces *const out[KERB_LANES_MAX],
+                          kerb_substep st[KERB_LANES_MAX]) {
     const int n = ch->n;
-    int in_lanes[KERB_LANES] = {0};
+    int in_lanes[KERB_LANES_MAX] = {0};
     int sharing = 0, count = 0;
     const kerb_car_model *model = common_model(ch->cars, active, n, &sharing);
-#if KERB_LANES > 1
+#if KERB_HAVE_LANES
     /* The cars of the most common model (if two or more) run the set-up and
      * the end in lanes. Cars of one model split dt alike: they share h. */
-    kerb_car *lane_car[KERB_LANES];
-    const kerb_car_input *lane_in[KERB_LANES];
-    const kerb_surface_contact *lane_surf[KERB_LANES];
-    kerb_substep *lane_st[KERB_LANES];
-    kerb_car_forces *lane_out[KERB_LANES];
+    kerb_car *lane_car[KERB_LANES_MAX];
+    const kerb_car_input *lane_in[KERB_LANES_MAX];
+    const kerb_surface_contact *lane_surf[KERB_LANES_MAX];
+    kerb_substep *lane_st[KERB_LANES_MAX];
+    kerb_car_forces *lane_out[KERB_LANES_MAX];
     int first = -1;
     if (ch->lanes && sharing >= 2) {
         for (int l = 0; l < n; ++l)
@@ -127,14 +162,14 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const d
                 lane_out[count] = out ? out[l] : NULL;
                 lane_st[count++] = &st[l];
             }
-        for (int j = count; j < KERB_LANES; ++j) {
+        for (int j = count; j < ch->lanes; ++j) {
             lane_car[j] = lane_car[0];
             lane_in[j] = lane_in[0];
             lane_surf[j] = lane_surf[0];
             lane_out[j] = lane_out[0];
             lane_st[j] = lane_st[0];
         }
-        kerb_substep_begin_lanes(lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st);
+        begin_lanes(ch->lanes, lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st);
         if (ch->lane_substeps) *ch->lane_substeps += count;
     }
 #else
@@ -157,16 +192,16 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES], const d
         const kerb_body_def *b = &car->model->def.body;
         kerb_body_integrate(&car->body, b->mass, b->yaw_inertia, f.total_force, f.total_torque, h[l]);
     }
-#if KERB_LANES > 1
-    if (count > 0) kerb_substep_end_lanes(lane_car, count, lane_st, integrate, out ? lane_out : NULL);
+#if KERB_HAVE_LANES
+    if (count > 0) end_lanes(ch->lanes, lane_car, count, lane_st, integrate, out ? lane_out : NULL);
 #endif
 }
 
-/* Up to KERB_LANES cars, each by dt on kerb's integrator. */
+/* Up to a lane width of cars, each by dt on kerb's integrator. */
 static void step_chunk(const chunk *ch) {
-    kerb_car before[KERB_LANES];
-    kerb_substep st[KERB_LANES];
-    int substeps[KERB_LANES], most = 0, last_substeps = 0;
+    kerb_car before[KERB_LANES_MAX];
+    kerb_substep st[KERB_LANES_MAX];
+    int substeps[KERB_LANES_MAX], most = 0, last_substeps = 0;
     const kerb_car_model *last_model = NULL;
     for (int l = 0; l < ch->n; ++l) {
         kerb_car *car = ch->cars[l];
@@ -184,8 +219,8 @@ static void step_chunk(const chunk *ch) {
         before[l] = *car; /* stepped in place: the copy puts a car back if its step fails */
     }
     for (int step = 0; step < most; ++step) {
-        int active[KERB_LANES], telemetry[KERB_LANES];
-        double h[KERB_LANES];
+        int active[KERB_LANES_MAX], telemetry[KERB_LANES_MAX];
+        double h[KERB_LANES_MAX];
         for (int l = 0; l < ch->n; ++l) {
             active[l] = step < substeps[l];
             h[l] = active[l] ? ch->dt / substeps[l] : 0.0;
@@ -200,13 +235,13 @@ static void step_chunk(const chunk *ch) {
     }
 }
 
-/* Up to KERB_LANES cars' forces over dt. */
+/* Up to a lane width of cars' forces over dt. */
 static void forces_chunk(const chunk *ch) {
-    kerb_car before[KERB_LANES];
-    kerb_substep st[KERB_LANES];
-    kerb_car_forces forces[KERB_LANES], *out[KERB_LANES];
-    int active[KERB_LANES], telemetry[KERB_LANES];
-    double h[KERB_LANES];
+    kerb_car before[KERB_LANES_MAX];
+    kerb_substep st[KERB_LANES_MAX];
+    kerb_car_forces forces[KERB_LANES_MAX], *out[KERB_LANES_MAX];
+    int active[KERB_LANES_MAX], telemetry[KERB_LANES_MAX];
+    double h[KERB_LANES_MAX];
     for (int l = 0; l < ch->n; ++l) {
         kerb_car *car = ch->cars[l];
         out[l] = &forces[l];
@@ -231,18 +266,19 @@ static void forces_chunk(const chunk *ch) {
     }
 }
 
-/* Runs `run` over the cars in chunks of KERB_LANES; per-car results into
+/* Runs `run` over the cars in chunks of a lane width; per-car results into
  * results (may be NULL); returns the first error, or KERB_OK. */
 static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count) {
     kerb_result first = KERB_OK;
     kerb_result *results = whole.results;
+    const int width = whole.lanes ? whole.lanes : KERB_LANES_MAX;
     for (int base = 0; base < count; base += whole.n) {
-        kerb_result chunk_results[KERB_LANES];
+        kerb_result chunk_results[KERB_LANES_MAX];
         chunk ch = whole;
         /* A chunk ends before a car it already holds: a car listed twice
          * then steps twice, in order, as two single-car calls would. */
         ch.n = 1;
-        while (ch.n < KERB_LANES && ch.n < count - base) {
+        while (ch.n < width && ch.n < count - base) {
             int repeated = 0;
             for (int j = 0; j < ch.n; ++j) repeated |= whole.cars[base + j] == whole.cars[base + ch.n];
             if (repeated) break;
@@ -265,7 +301,7 @@ static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count
 }
 
 kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                            int count, double dt, kerb_result results[], int use_lanes, long *lane_substeps) {
+                            int count, double dt, kerb_result results[], int width, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
     chunk whole;
@@ -274,7 +310,7 @@ kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[
     whole.inputs = inputs;
     whole.surfaces = surfaces;
     whole.dt = dt;
-    whole.lanes = use_lanes;
+    whole.lanes = width;
     whole.lane_substeps = lane_substeps;
     whole.results = results;
     return run_chunks(step_chunk, whole, count);
@@ -282,7 +318,7 @@ kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[
 
 kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
                               const kerb_surface_contact surfaces[], int count, double dt, kerb_car_forces out[],
-                              kerb_result results[], int use_lanes, long *lane_substeps) {
+                              kerb_result results[], int width, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !bodies || !inputs || !out)) return KERB_ERROR_NULL_ARGUMENT;
     chunk whole;
@@ -293,7 +329,7 @@ kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodi
     whole.surfaces = surfaces;
     whole.out = out;
     whole.dt = dt;
-    whole.lanes = use_lanes;
+    whole.lanes = width;
     whole.lane_substeps = lane_substeps;
     whole.results = results;
     return run_chunks(forces_chunk, whole, count);

@@ -1,21 +1,22 @@
 /* kerb_substep_begin() and kerb_substep_end() of car.c for several cars of
- * one model at once, one car per SIMD lane, with the same sub-step. The
+ * one model at once, one car per SIMD lane, with the same sub-step;
+ * lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4. The
  * arithmetic runs in lanes, operation for operation as car.c has it, so
  * each car's result is bit-identical to stepping it alone (test_batch);
  * the parts that branch on a car's own state (gearbox, engine coupling,
  * traction control, the Ackermann split when the steering moved, the
  * limited-slip differential, the stability assist) call car.c's own
  * functions car by car. */
+#include "kerb_batch.h"
+
+/* Built only through lanes_avx512.c and lanes_avx2.c, which set KERB_LANES. */
+#ifdef KERB_LANES
+
 #include <float.h>
 #include <stddef.h>
 
 #include "kerb_internal.h"
 #include "kerb_lanes.h"
-
-#if KERB_LANES > 1
-
-typedef kerb_vd vd;
-typedef kerb_vm vm;
 
 #define CAR_FIELD(field) offsetof(kerb_car, field)
 #define WHEEL_STATE(i, field) \
@@ -36,8 +37,7 @@ KERB_LANES_INLINE void scatter(void *const base[KERB_LANES], int count, size_t o
 /* A surface factor per lane, 1 where the lane has no surfaces. */
 KERB_LANES_INLINE vd surface(const kerb_surface_contact *const surf[KERB_LANES], int rolling, int wheel) {
 #define SURFACE_LANE(l) (surf[l] ? (rolling ? surf[l]->rolling[wheel] : surf[l]->grip[wheel]) : 1.0)
-    return (vd){SURFACE_LANE(0), SURFACE_LANE(1), SURFACE_LANE(2), SURFACE_LANE(3),
-                SURFACE_LANE(4), SURFACE_LANE(5), SURFACE_LANE(6), SURFACE_LANE(7)};
+    return (vd){KERB_EACH_LANE(SURFACE_LANE)};
 #undef SURFACE_LANE
 }
 
@@ -96,10 +96,15 @@ static void begin_motion(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     const kerb_body_def *bd = &d->body;
     const void *const *cars = (const void *const *)car;
     const vd zero = kerb_vsplat(0.0);
-    b->pedal = (vd){in[0].brake, in[1].brake, in[2].brake, in[3].brake, in[4].brake, in[5].brake, in[6].brake, in[7].brake};
-    b->handbrake = (vd){in[0].handbrake, in[1].handbrake, in[2].handbrake, in[3].handbrake,
-                        in[4].handbrake, in[5].handbrake, in[6].handbrake, in[7].handbrake};
-    b->steer_in = (vd){in[0].steer, in[1].steer, in[2].steer, in[3].steer, in[4].steer, in[5].steer, in[6].steer, in[7].steer};
+#define PEDAL_LANE(l) in[l].brake
+#define HANDBRAKE_LANE(l) in[l].handbrake
+#define STEER_LANE(l) in[l].steer
+    b->pedal = (vd){KERB_EACH_LANE(PEDAL_LANE)};
+    b->handbrake = (vd){KERB_EACH_LANE(HANDBRAKE_LANE)};
+    b->steer_in = (vd){KERB_EACH_LANE(STEER_LANE)};
+#undef PEDAL_LANE
+#undef HANDBRAKE_LANE
+#undef STEER_LANE
     vd c, s;
     kerb_vsincos(gather(cars, CAR_FIELD(body.heading)), &s, &c);
     const vd vx = gather(cars, CAR_FIELD(body.velocity.x)), vy = gather(cars, CAR_FIELD(body.velocity.y));
@@ -277,9 +282,9 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     scatter(steps, count, SUBSTEP_FIELD(surface_grip_avg), surface_grip_avg);
 }
 
-void kerb_substep_begin_lanes(kerb_car *const car[KERB_LANES], const kerb_car_input *const raw[KERB_LANES],
-                              const kerb_surface_contact *const surf[KERB_LANES], int count, double h,
-                              int telemetry, kerb_substep *const st[KERB_LANES]) {
+void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb_car_input *const raw[],
+                                               const kerb_surface_contact *const surf[], int count, double h,
+                                               int telemetry, kerb_substep *const st[]) {
     const kerb_car_model *m = car[0]->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
@@ -431,8 +436,8 @@ static void end_body(const kerb_car_model *m, kerb_car *const car[KERB_LANES], i
     scatter(cars_out, count, CAR_FIELD(body.heading), heading);
 }
 
-void kerb_substep_end_lanes(kerb_car *const car[KERB_LANES], int count, kerb_substep *const st[KERB_LANES],
-                            int integrate, kerb_car_forces *const out[KERB_LANES]) {
+void KERB_LANES_NAME(kerb_substep_end_lanes)(kerb_car *const car[], int count, kerb_substep *const st[], int integrate,
+                                             kerb_car_forces *const out[]) {
     const kerb_car_model *m = car[0]->model;
     const kerb_car_def *d = &m->def;
     const double h = st[0]->h;
@@ -474,5 +479,11 @@ void kerb_substep_end_lanes(kerb_car *const car[KERB_LANES], int count, kerb_sub
                                                            h);
     end_body(m, car, count, st, integrate, out, &e);
 }
+
+#undef CAR_FIELD
+#undef WHEEL_STATE
+#undef SUBSTEP_FIELD
+#undef WHEEL_IN
+#undef WHEEL_OUT
 
 #endif

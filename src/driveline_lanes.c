@@ -1,41 +1,25 @@
 /* The wheel solve of driveline.c for several cars at once, one car per SIMD
- * lane. It takes the common case, in which every car of a call has the same
+ * lane; lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4.
+ * It takes the common case, in which every car of a call has the same
  * structure (the same axles locked, the same driven wheels, the engine
  * coupled or not, the seed's simple tyre curve) and no brake stops a wheel
  * within the step. It follows kerb_wheels_solve() operation for operation,
  * so each lane's result is that function's, bit for bit (test_batch checks
  * it); a lane outside the common case is left to kerb_wheels_solve(). */
+#include "kerb_batch.h"
+
+/* Built only through lanes_avx512.c and lanes_avx2.c, which set KERB_LANES. */
+#ifdef KERB_LANES
+
 #include <stddef.h>
 
 #include "kerb_internal.h"
 #include "kerb_lanes.h"
 
-int kerb_wheels_lanes_key(const kerb_substep *st) {
-    int key = st->par.axle_locked[0] | st->par.axle_locked[1] << 1;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        if (st->wi[i].tyre->model != KERB_TYRE_SIMPLE) return -1;
-        if (st->wi[i].drive_weight > 0.0) key |= 1 << (2 + i);
-    }
-    /* The engine's coupling changes the solve only where it turns several
-     * spins: one driven spin (a locked driven axle) just carries it. */
-    int driven_spins = 0;
-    for (int a = 0; a < 2; ++a) {
-        const int w0 = key >> (2 + 2 * a) & 1, w1 = key >> (3 + 2 * a) & 1;
-        driven_spins += st->par.axle_locked[a] ? (w0 | w1) : w0 + w1;
-    }
-    if (st->par.engine_inertia > 0.0 && driven_spins > 1) key |= 1 << 6;
-    return key;
-}
-
-#if KERB_LANES > 1
-
-typedef kerb_vd vd;
-typedef kerb_vm vm;
-
 #define N_FORCES (2 * KERB_WHEEL_COUNT)
 #define MAX_RANK 6
 
-KERB_LANES_INLINE vd gather(kerb_substep *const st[KERB_LANES], size_t offset) {
+KERB_LANES_INLINE vd gather_substeps(kerb_substep *const st[], size_t offset) {
     return kerb_vgather((const void *const *)st, offset);
 }
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
@@ -101,10 +85,10 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
 }
 
 KERB_LANES_TARGETS
-unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) {
+unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count) {
     const vd zero = kerb_vsplat(0.0);
-    const vd h = gather(st, SUBSTEP_FIELD(par.h));
-    const vd engine_inertia = gather(st, SUBSTEP_FIELD(par.engine_inertia));
+    const vd h = gather_substeps(st, SUBSTEP_FIELD(par.h));
+    const vd engine_inertia = gather_substeps(st, SUBSTEP_FIELD(par.engine_inertia));
     vd radius[KERB_WHEEL_COUNT], inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], spin0[KERB_WHEEL_COUNT];
     vd inv_vden[KERB_WHEEL_COUNT], tan_alpha0[KERB_WHEEL_COUNT], stiff_long[KERB_WHEEL_COUNT],
         stiff_lat[KERB_WHEEL_COUNT], mu_n[KERB_WHEEL_COUNT], sx0[KERB_WHEEL_COUNT], slide[KERB_WHEEL_COUNT];
@@ -112,22 +96,20 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
 
     /* The tyres' secant stiffness at the slip they have now (tyre_prepare). */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-#define TYRE_LANE(l, field) st[l]->wi[i].tyre->field
-        radius[i] = (vd){TYRE_LANE(0, radius), TYRE_LANE(1, radius), TYRE_LANE(2, radius), TYRE_LANE(3, radius),
-                         TYRE_LANE(4, radius), TYRE_LANE(5, radius), TYRE_LANE(6, radius), TYRE_LANE(7, radius)};
-        slide[i] = (vd){TYRE_LANE(0, slide_friction_ratio), TYRE_LANE(1, slide_friction_ratio),
-                        TYRE_LANE(2, slide_friction_ratio), TYRE_LANE(3, slide_friction_ratio),
-                        TYRE_LANE(4, slide_friction_ratio), TYRE_LANE(5, slide_friction_ratio),
-                        TYRE_LANE(6, slide_friction_ratio), TYRE_LANE(7, slide_friction_ratio)};
-#undef TYRE_LANE
-        inertia[i] = gather(st, WHEEL_FIELD(i, inertia));
-        weight[i] = gather(st, WHEEL_FIELD(i, drive_weight));
-        spin0[i] = gather(st, WHEEL_FIELD(i, spin));
-        inv_peak_ratio[i] = gather(st, WHEEL_FIELD(i, inv_peak_ratio));
-        inv_tan_peak_angle[i] = gather(st, WHEEL_FIELD(i, inv_tan_peak_angle));
-        mu_n[i] = gather(st, WHEEL_FIELD(i, mu_n));
-        const vd v_long0 = gather(st, WHEEL_FIELD(i, v_long0)), v_lat0 = gather(st, WHEEL_FIELD(i, v_lat0));
-        const vd load = gather(st, WHEEL_FIELD(i, load));
+#define RADIUS_LANE(l) st[l]->wi[i].tyre->radius
+#define SLIDE_LANE(l) st[l]->wi[i].tyre->slide_friction_ratio
+        radius[i] = (vd){KERB_EACH_LANE(RADIUS_LANE)};
+        slide[i] = (vd){KERB_EACH_LANE(SLIDE_LANE)};
+#undef RADIUS_LANE
+#undef SLIDE_LANE
+        inertia[i] = gather_substeps(st, WHEEL_FIELD(i, inertia));
+        weight[i] = gather_substeps(st, WHEEL_FIELD(i, drive_weight));
+        spin0[i] = gather_substeps(st, WHEEL_FIELD(i, spin));
+        inv_peak_ratio[i] = gather_substeps(st, WHEEL_FIELD(i, inv_peak_ratio));
+        inv_tan_peak_angle[i] = gather_substeps(st, WHEEL_FIELD(i, inv_tan_peak_angle));
+        mu_n[i] = gather_substeps(st, WHEEL_FIELD(i, mu_n));
+        const vd v_long0 = gather_substeps(st, WHEEL_FIELD(i, v_long0)), v_lat0 = gather_substeps(st, WHEEL_FIELD(i, v_lat0));
+        const vd load = gather_substeps(st, WHEEL_FIELD(i, load));
         inv_vden[i] = 1.0 / kerb_vmax(kerb_vabs(v_long0), kerb_vsplat(KERB_SLIP_SPEED_FLOOR));
         const vd kappa0 = (spin0[i] * radius[i] - v_long0) * inv_vden[i];
         tan_alpha0[i] = v_lat0 * inv_vden[i];
@@ -190,9 +172,9 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
     vd accel[KERB_WHEEL_COUNT], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int k = dofs.of_wheel[i];
-        torque[k] += gather(st, WHEEL_FIELD(i, drive_torque));
+        torque[k] += gather_substeps(st, WHEEL_FIELD(i, drive_torque));
         dof_spin[k] += spin0[i] * inertia[i] / dofs.wheels_inertia[k];
-        brake_torque[i] = gather(st, WHEEL_FIELD(i, brake_torque));
+        brake_torque[i] = gather_substeps(st, WHEEL_FIELD(i, brake_torque));
     }
     apply_inverse(&dofs, torque, accel);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
@@ -231,9 +213,9 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
     int rank = 3;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int kl = 2 * i, kt = 2 * i + 1;
-        const vd c = gather(st, WHEEL_FIELD(i, cos_steer)), sn = gather(st, WHEEL_FIELD(i, sin_steer));
-        const vd rx = gather(st, WHEEL_FIELD(i, offset.x)), ry = gather(st, WHEEL_FIELD(i, offset.y));
-        v_long[i] = gather(st, WHEEL_FIELD(i, v_long));
+        const vd c = gather_substeps(st, WHEEL_FIELD(i, cos_steer)), sn = gather_substeps(st, WHEEL_FIELD(i, sin_steer));
+        const vd rx = gather_substeps(st, WHEEL_FIELD(i, offset.x)), ry = gather_substeps(st, WHEEL_FIELD(i, offset.y));
+        v_long[i] = gather_substeps(st, WHEEL_FIELD(i, v_long));
         u[0][kl] = c;
         u[1][kl] = sn;
         u[0][kt] = -sn;
@@ -241,14 +223,14 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
         u[2][kl] = rx * sn - ry * c;
         u[2][kt] = rx * c + ry * sn;
         slip[kl] = spin[i] * radius[i] - v_long[i];
-        slip[kt] = -gather(st, WHEEL_FIELD(i, v_lat));
+        slip[kt] = -gather_substeps(st, WHEEL_FIELD(i, v_lat));
         const int k = dofs.of_wheel[i];
         const vd spin_c = dofs.shared[i / 2] ? zero : h * radius[i] * radius[i] * dofs.inv_inertia[k];
         const vd k_long = kerb_vmax(stiff_long[i], kerb_vsplat(1e-9));
         inv_d[kl] = k_long / (1.0 + k_long * spin_c);
         inv_d[kt] = kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9));
     }
-    const vd mass = gather(st, SUBSTEP_FIELD(par.mass)), yaw_inertia = gather(st, SUBSTEP_FIELD(par.yaw_inertia));
+    const vd mass = gather_substeps(st, SUBSTEP_FIELD(par.mass)), yaw_inertia = gather_substeps(st, SUBSTEP_FIELD(par.yaw_inertia));
     w[0] = w[1] = h / mass;
     w[2] = h / yaw_inertia;
     for (int a = 0; a < 2; ++a) {
@@ -355,5 +337,10 @@ unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count) 
     }
     return solved;
 }
+
+#undef SUBSTEP_FIELD
+#undef WHEEL_FIELD
+#undef N_FORCES
+#undef MAX_RANK
 
 #endif

@@ -1,5 +1,6 @@
 /* Lanes: several cars' doubles side by side in one SIMD vector, for the
- * batch step (batch.c, driveline_lanes.c). Private, not installed.
+ * lane functions (car_lanes.c, driveline_lanes.c). The including file sets
+ * KERB_LANES to 8 (one AVX-512 register) or 4 (one AVX2 register). Private.
  *
  * The vector types are GCC vector extensions. Every lane
  * computes exactly what the scalar code computes, operation for operation
@@ -14,18 +15,32 @@
 
 #include "kerb_internal.h"
 
-/* Eight doubles are one AVX-512 register: on x86-64 with GCC the lane
- * functions are built for x86-64-v4 (AVX-512) and used only where the CPU
- * has it (kerb_lanes_available()). At any other width GCC breaks the
- * vectors' comparisons into scalar code, slower than stepping cars alone,
- * so other CPUs and compilers step the cars one by one. (GCC 12 is the
- * first to ask the CPU for x86-64-v4.) */
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12 && defined(__x86_64__)
+#include "kerb_batch.h"
 
-#define KERB_LANES 8 /* the helpers below spell out eight lanes */
+/* A vector must be exactly one register of the instruction set its code is
+ * built for: wider, GCC breaks its comparisons into scalar code, slower
+ * than stepping the cars alone. So the lane functions are built twice, for
+ * x86-64-v4 and for x86-64-v3, and batch.c picks the one the CPU runs. */
+#if !KERB_HAVE_LANES
+#error "lane functions need GCC 12 or later on x86-64"
+#endif
+#if KERB_LANES == 8
+#define KERB_LANES_TARGETS __attribute__((target("arch=x86-64-v4")))
+#define KERB_EACH_LANE(F) F(0), F(1), F(2), F(3), F(4), F(5), F(6), F(7)
+#define KERB_LANES_NAME(name) name##8
+#elif KERB_LANES == 4
+#define KERB_LANES_TARGETS __attribute__((target("arch=x86-64-v3")))
+#define KERB_EACH_LANE(F) F(0), F(1), F(2), F(3)
+#define KERB_LANES_NAME(name) name##4
+#else
+#error "KERB_LANES must be 8 or 4"
+#endif
 
 typedef double kerb_vd __attribute__((vector_size(8 * KERB_LANES)));
 typedef int64_t kerb_vm __attribute__((vector_size(8 * KERB_LANES))); /* masks: -1 true, 0 false */
+/* The short names the lane functions use. */
+typedef kerb_vd vd;
+typedef kerb_vm vm;
 
 /* Helpers take and return vectors by value, so they must inline into the
  * function compiled for the wider instruction set; that no call passes a
@@ -33,15 +48,19 @@ typedef int64_t kerb_vm __attribute__((vector_size(8 * KERB_LANES))); /* masks: 
  * ABI of such calls do not apply. */
 #pragma GCC diagnostic ignored "-Wpsabi"
 #define KERB_LANES_INLINE static inline __attribute__((always_inline))
-#define KERB_LANES_TARGETS __attribute__((target("arch=x86-64-v4")))
 
-KERB_LANES_INLINE kerb_vd kerb_vsplat(double x) { return (kerb_vd){x, x, x, x, x, x, x, x}; }
+KERB_LANES_INLINE kerb_vd kerb_vsplat(double x) {
+#define KERB_SPLAT_LANE(l) x
+    return (kerb_vd){KERB_EACH_LANE(KERB_SPLAT_LANE)};
+#undef KERB_SPLAT_LANE
+}
 
-/* One field of eight structs, at a byte offset into each. */
+/* One field of KERB_LANES structs, at a byte offset into each. Built from
+ * registers: writing a vector's lanes one by one goes through memory, and
+ * reading it back whole then waits for every store. */
 KERB_LANES_INLINE kerb_vd kerb_vgather(const void *const base[KERB_LANES], size_t offset) {
 #define KERB_GATHER_LANE(l) (*(const double *)(const void *)((const char *)base[l] + offset))
-    return (kerb_vd){KERB_GATHER_LANE(0), KERB_GATHER_LANE(1), KERB_GATHER_LANE(2), KERB_GATHER_LANE(3),
-                     KERB_GATHER_LANE(4), KERB_GATHER_LANE(5), KERB_GATHER_LANE(6), KERB_GATHER_LANE(7)};
+    return (kerb_vd){KERB_EACH_LANE(KERB_GATHER_LANE)};
 #undef KERB_GATHER_LANE
 }
 /* m ? a : b, lane by lane. */
@@ -52,7 +71,9 @@ KERB_LANES_INLINE kerb_vd kerb_vsel(kerb_vm m, kerb_vd a, kerb_vd b) {
 KERB_LANES_INLINE kerb_vd kerb_vmin(kerb_vd a, kerb_vd b) { return kerb_vsel(a < b, a, b); }
 KERB_LANES_INLINE kerb_vd kerb_vmax(kerb_vd a, kerb_vd b) { return kerb_vsel(a > b, a, b); }
 KERB_LANES_INLINE kerb_vd kerb_vabs(kerb_vd a) {
-    const kerb_vm magnitude = {INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX, INT64_MAX};
+#define KERB_MAGNITUDE_LANE(l) INT64_MAX
+    const kerb_vm magnitude = {KERB_EACH_LANE(KERB_MAGNITUDE_LANE)};
+#undef KERB_MAGNITUDE_LANE
     return (kerb_vd)((kerb_vm)a & magnitude);
 }
 KERB_LANES_INLINE kerb_vd kerb_vsqrt(kerb_vd a) {
@@ -120,63 +141,18 @@ KERB_LANES_INLINE kerb_vd kerb_vatan(kerb_vd x) {
     const kerb_vd z = t * t;
     kerb_vd p = kerb_vsplat(1.0 / 15.0);
     const kerb_vd series = KERB_ATAN_SERIES(t, z, p);
-    const kerb_vd hi = {kerb_atan_hi[k[0]], kerb_atan_hi[k[1]], kerb_atan_hi[k[2]], kerb_atan_hi[k[3]],
-                        kerb_atan_hi[k[4]], kerb_atan_hi[k[5]], kerb_atan_hi[k[6]], kerb_atan_hi[k[7]]};
-    const kerb_vd lo = {kerb_atan_lo[k[0]], kerb_atan_lo[k[1]], kerb_atan_lo[k[2]], kerb_atan_lo[k[3]],
-                        kerb_atan_lo[k[4]], kerb_atan_lo[k[5]], kerb_atan_lo[k[6]], kerb_atan_lo[k[7]]};
+#define KERB_ATAN_HI_LANE(l) kerb_atan_hi[k[l]]
+#define KERB_ATAN_LO_LANE(l) kerb_atan_lo[k[l]]
+    const kerb_vd hi = {KERB_EACH_LANE(KERB_ATAN_HI_LANE)}, lo = {KERB_EACH_LANE(KERB_ATAN_LO_LANE)};
+#undef KERB_ATAN_HI_LANE
+#undef KERB_ATAN_LO_LANE
     kerb_vd r = hi + (series + lo);
     r = kerb_vsel(inverted, KERB_PIO2_HI - (r - KERB_PIO2_LO), r);
-    const kerb_vm sign = {INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN, INT64_MIN};
+#define KERB_SIGN_LANE(l) INT64_MIN
+    const kerb_vm sign = {KERB_EACH_LANE(KERB_SIGN_LANE)};
+#undef KERB_SIGN_LANE
     r = (kerb_vd)(((kerb_vm)kerb_vabs(r)) | ((kerb_vm)x & sign)); /* copysign(r, x) */
     return kerb_vsel(finite, r, x);
 }
-
-
-#else
-
-#define KERB_LANES 1
-
-#endif
-
-/* kerb_cars_step() and kerb_cars_compute_forces() with the lanes on or off
- * (on only where kerb_lanes_available()); *lane_substeps (may be NULL)
- * counts the car sub-steps whose set-up ran in lanes. */
-kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                            int count, double dt, kerb_result results[], int use_lanes, long *lane_substeps);
-kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
-                              const kerb_surface_contact surfaces[], int count, double dt, kerb_car_forces out[],
-                              kerb_result results[], int use_lanes, long *lane_substeps);
-
-/* 1 if the lane functions can run here (built with them, on a CPU with
- * AVX-512), else 0: then the batch step takes each car alone. */
-int kerb_lanes_available(void);
-
-/* The structure of a sub-step's wheel solve, as a small number: sub-steps
- * with the same key can share kerb_wheels_solve_lanes(). -1 if that
- * function cannot take the sub-step at all (a Pacejka tyre). */
-int kerb_wheels_lanes_key(const kerb_substep *st);
-
-/* kerb_wheels_solve() for st[0..count-1] (count <= KERB_LANES), which must
- * share one key; st[count..KERB_LANES-1] must point at valid sub-steps
- * (any of the first count again): they are computed and thrown away.
- * Returns a bit per sub-step solved into its wo and transfer; the others
- * (a brake stops a wheel within the step) are left untouched for
- * kerb_wheels_solve(). Only where kerb_lanes_available(). */
-unsigned kerb_wheels_solve_lanes(kerb_substep *const st[KERB_LANES], int count);
-
-#if KERB_LANES > 1
-/* kerb_substep_begin() for car[0..count-1] (count <= KERB_LANES), which
- * must share one model, with one sub-step h; entries from count on must
- * point at valid cars, inputs and sub-steps, which are read and not
- * written. surf[l] may be NULL. */
-void kerb_substep_begin_lanes(kerb_car *const car[KERB_LANES], const kerb_car_input *const raw[KERB_LANES],
-                              const kerb_surface_contact *const surf[KERB_LANES], int count, double h,
-                              int telemetry, kerb_substep *const st[KERB_LANES]);
-/* kerb_substep_end() for the same cars once their wheels are solved; with
- * integrate, also kerb_body_integrate() with the forces. out may be NULL,
- * else out[l] receives car l's forces. */
-void kerb_substep_end_lanes(kerb_car *const car[KERB_LANES], int count, kerb_substep *const st[KERB_LANES],
-                            int integrate, kerb_car_forces *const out[KERB_LANES]);
-#endif
 
 #endif

@@ -19,7 +19,7 @@
 #include <string.h>
 
 #include "kerb/kerb.h"
-#include "kerb_lanes.h"
+#include "kerb_batch.h"
 
 #define DEF_COUNT 9
 /* Fleets: three cars of different defs, then eight of each def side by
@@ -86,13 +86,22 @@ static void add_odd_cars(kerb_car *cars, int count) {
     cars[count - 1].body.yaw_rate = 1e300;
 }
 
-/* A fleet stepped in batches, with the lanes on (where the CPU has them)
- * and off, and its twin stepped car by car stay bit-identical, through
- * every step, with and without surfaces; the lanes really take cars. */
+/* The lane widths a fleet is stepped with: the widest the CPU runs, four
+ * (AVX2, which AVX-512 CPUs run too) and none. */
+#define WAYS 3
+static int way_width(int k) {
+    const int widest = kerb_lanes_available();
+    return k == 0 ? widest : (k == 1 && widest >= 4 ? 4 : 0);
+}
+static const char *const way_name[WAYS] = {"widest", "four", "off"};
+
+/* A fleet stepped in batches, with the lanes of each width and with none,
+ * and its twin stepped car by car stay bit-identical, through every step,
+ * with and without surfaces; the lanes really take cars. */
 static void batch_equals_car_by_car(void **state) {
     (void)state;
-    static kerb_car batch[2][FLEET], alone[FLEET];
-    kerb_car *batch_ptr[2][FLEET];
+    static kerb_car batch[WAYS][FLEET], alone[FLEET];
+    kerb_car *batch_ptr[WAYS][FLEET];
     kerb_car_input in[FLEET];
     kerb_surface_contact surf[FLEET];
     for (int c = 0; c < FLEET; ++c) {
@@ -101,12 +110,12 @@ static void batch_equals_car_by_car(void **state) {
     }
     add_odd_cars(alone, FLEET);
     for (int c = 0; c < FLEET; ++c)
-        for (int k = 0; k < 2; ++k) {
+        for (int k = 0; k < WAYS; ++k) {
             batch[k][c] = alone[c];
             batch_ptr[k][c] = &batch[k][c];
         }
     int held[FLEET] = {0};
-    long lane_substeps = 0, failures = 0;
+    long lane_substeps[WAYS] = {0, 0, 0}, failures = 0;
     for (int step = 0; step < 1200; ++step) {
         for (int c = 0; c < FLEET; ++c) {
             if (--held[c] <= 0) {
@@ -119,25 +128,28 @@ static void batch_equals_car_by_car(void **state) {
             }
         }
         const int on_surfaces = step % 3 == 0;
-        kerb_result results[2][FLEET];
+        kerb_result results[WAYS][FLEET];
         const double dt = step % 50 == 49 ? 1.0 / 30.0 : 1.0 / 60.0;
-        kerb_batch_step(batch_ptr[0], in, on_surfaces ? surf : NULL, FLEET, dt, results[0], kerb_lanes_available(),
-                        &lane_substeps);
-        kerb_batch_step(batch_ptr[1], in, on_surfaces ? surf : NULL, FLEET, dt, results[1], 0, NULL);
+        for (int k = 0; k < WAYS; ++k)
+            kerb_batch_step(batch_ptr[k], in, on_surfaces ? surf : NULL, FLEET, dt, results[k], way_width(k),
+                            &lane_substeps[k]);
         for (int c = 0; c < FLEET; ++c) {
             const kerb_result r = kerb_car_step_on(&alone[c], &in[c], on_surfaces ? &surf[c] : NULL, dt);
             failures += r != KERB_OK;
-            for (int k = 0; k < 2; ++k) {
+            for (int k = 0; k < WAYS; ++k) {
                 assert_int_equal(results[k][c], r);
                 if (kerb_car_checksum(&batch[k][c]) != kerb_car_checksum(&alone[c]))
-                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c),
-                             k == 0 ? "on" : "off", step);
+                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c), way_name[k], step);
             }
         }
     }
     assert_int_equal(failures, 1200); /* the absurd car, every step */
-    print_message("lanes set up %ld car sub-steps in %ld car steps\n", lane_substeps, 1200L * FLEET);
-    if (kerb_lanes_available()) assert_true(lane_substeps > 1200L * FLEET / 2);
+    for (int k = 0; k < WAYS; ++k) {
+        print_message("lanes %s (%d wide) set up %ld car sub-steps in %ld car steps\n", way_name[k], way_width(k),
+                      lane_substeps[k], 1200L * FLEET);
+        if (way_width(k)) assert_true(lane_substeps[k] > 1200L * FLEET / 2);
+        else assert_int_equal(lane_substeps[k], 0);
+    }
 }
 
 /* A car listed twice steps twice, in order, as two single-car calls. */
@@ -166,17 +178,17 @@ static void batch_steps_a_repeated_car_twice(void **state) {
  * by kerb's own integrator), on surfaces every other step. */
 static void batch_forces_equal_car_by_car(void **state) {
     (void)state;
-    static kerb_car batch[2][FLEET], alone[FLEET];
-    kerb_car *batch_ptr[2][FLEET];
+    static kerb_car batch[WAYS][FLEET], alone[FLEET];
+    kerb_car *batch_ptr[WAYS][FLEET];
     kerb_car_input in[FLEET];
     kerb_body_state bodies[FLEET];
     kerb_surface_contact surf[FLEET];
-    kerb_car_forces out[2][FLEET];
+    kerb_car_forces out[WAYS][FLEET];
     for (int c = 0; c < FLEET; ++c) random_car(&alone[c], &models[DEF_OF(c)]);
     add_odd_cars(alone, FLEET);
     for (int c = 0; c < FLEET; ++c) {
         bodies[c] = alone[c].body;
-        for (int k = 0; k < 2; ++k) {
+        for (int k = 0; k < WAYS; ++k) {
             batch[k][c] = alone[c];
             batch_ptr[k][c] = &batch[k][c];
         }
@@ -185,32 +197,32 @@ static void batch_forces_equal_car_by_car(void **state) {
             surf[c].rolling[i] = 1.0 + 3.0 * rng_unit();
         }
     }
-    long lane_substeps = 0;
+    long lane_substeps[WAYS] = {0, 0, 0};
     for (int step = 0; step < 600; ++step) {
         for (int c = 0; c < FLEET; ++c)
             if (step % 20 == 0) in[c] = random_input();
         const kerb_surface_contact *on = step % 2 ? surf : NULL;
-        kerb_result results[2][FLEET];
-        kerb_batch_forces(batch_ptr[0], bodies, in, on, FLEET, 1.0 / 60.0, out[0], results[0], kerb_lanes_available(),
-                          &lane_substeps);
-        kerb_batch_forces(batch_ptr[1], bodies, in, on, FLEET, 1.0 / 60.0, out[1], results[1], 0, NULL);
+        kerb_result results[WAYS][FLEET];
+        for (int k = 0; k < WAYS; ++k)
+            kerb_batch_forces(batch_ptr[k], bodies, in, on, FLEET, 1.0 / 60.0, out[k], results[k], way_width(k),
+                              &lane_substeps[k]);
         for (int c = 0; c < FLEET; ++c) {
             kerb_car_forces f;
             const kerb_result r = kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], on ? &on[c] : NULL, 1.0 / 60.0, &f);
-            for (int k = 0; k < 2; ++k) {
+            for (int k = 0; k < WAYS; ++k) {
                 assert_int_equal(results[k][c], r);
                 if (r != KERB_OK) continue;
                 assert_memory_equal(&out[k][c], &f, sizeof f);
                 if (kerb_car_checksum(&batch[k][c]) != kerb_car_checksum(&alone[c]))
-                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c),
-                             k == 0 ? "on" : "off", step);
+                    fail_msg("car %d (def %d, lanes %s) differs after step %d", c, DEF_OF(c), way_name[k], step);
             }
             if (r != KERB_OK) continue;
             kerb_body_integrate(&bodies[c], alone[c].model->def.body.mass, alone[c].model->def.body.yaw_inertia,
                                 f.total_force, f.total_torque, 1.0 / 60.0);
         }
     }
-    if (kerb_lanes_available()) assert_true(lane_substeps > 600L * FLEET / 2);
+    for (int k = 0; k < WAYS; ++k)
+        if (way_width(k)) assert_true(lane_substeps[k] > 600L * FLEET / 2);
 }
 
 /* Bad arguments and a failing car: each car gets its own result, a failing
@@ -250,57 +262,60 @@ static void batch_reports_each_car(void **state) {
  * it solves equals kerb_wheels_solve() bit for bit. */
 static void lanes_solve_equals_wheels_solve(void **state) {
     (void)state;
-#if KERB_LANES > 1
+#if KERB_HAVE_LANES
     if (!kerb_lanes_available()) {
-        print_message("this CPU has no AVX-512: the batch step runs car by car\n");
+        print_message("this CPU has neither AVX-512 nor AVX2: the batch step runs car by car\n");
         skip();
     }
     static const int defs_with_lanes[] = {0, 2, 3, 4, 5, 6, 7, 8};
-    long taken = 0, offered = 0;
-    for (size_t which = 0; which < sizeof defs_with_lanes / sizeof defs_with_lanes[0]; ++which) {
-        const kerb_car_model *model = &models[defs_with_lanes[which]];
-        kerb_car cars[KERB_LANES];
-        kerb_car_input in[KERB_LANES];
-        for (int l = 0; l < KERB_LANES; ++l) {
-            random_car(&cars[l], model);
-            in[l] = random_input();
-        }
-        for (int step = 0; step < 300; ++step) {
-            kerb_substep st[KERB_LANES], ref[KERB_LANES];
-            kerb_substep *lanes[KERB_LANES];
-            int count = 0;
-            for (int l = 0; l < KERB_LANES; ++l) {
-                if (step % 25 == 0) in[l] = random_input();
-                kerb_car probe = cars[l];
-                kerb_substep_begin(&probe, &in[l], NULL, 1.0 / 60.0, 1, &st[count]);
-                /* Only lanes of the first lane's structure share the solve. */
-                if (count > 0 && kerb_wheels_lanes_key(&st[count]) != kerb_wheels_lanes_key(&st[0])) continue;
-                ref[count] = st[count];
-                lanes[count] = &st[count];
-                ++count;
+    for (int width = kerb_lanes_available(); width >= 4; width /= 2) {
+        long taken = 0, offered = 0;
+        for (size_t which = 0; which < sizeof defs_with_lanes / sizeof defs_with_lanes[0]; ++which) {
+            const kerb_car_model *model = &models[defs_with_lanes[which]];
+            kerb_car cars[KERB_LANES_MAX];
+            kerb_car_input in[KERB_LANES_MAX];
+            for (int l = 0; l < width; ++l) {
+                random_car(&cars[l], model);
+                in[l] = random_input();
             }
-            assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
-            for (int j = count; j < KERB_LANES; ++j) lanes[j] = lanes[0];
-            const unsigned done = kerb_wheels_solve_lanes(lanes, count);
-            offered += count;
-            for (int j = 0; j < count; ++j) {
-                kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
-                if (!(done >> j & 1)) continue;
-                ++taken;
-                for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-                    const kerb_wheel_solve_out *a = &st[j].wo[i], *b = &ref[j].wo[i];
-                    const double got[] = {a->spin, a->force_long, a->force_lat, a->slip_ratio, a->slip_angle};
-                    const double want[] = {b->spin, b->force_long, b->force_lat, b->slip_ratio, b->slip_angle};
-                    assert_memory_equal(got, want, sizeof got);
-                    assert_int_equal(a->held, b->held);
+            for (int step = 0; step < 300; ++step) {
+                kerb_substep st[KERB_LANES_MAX], ref[KERB_LANES_MAX];
+                kerb_substep *lanes[KERB_LANES_MAX];
+                int count = 0;
+                for (int l = 0; l < width; ++l) {
+                    if (step % 25 == 0) in[l] = random_input();
+                    kerb_car probe = cars[l];
+                    kerb_substep_begin(&probe, &in[l], NULL, 1.0 / 60.0, 1, &st[count]);
+                    /* Only lanes of the first lane's structure share the solve. */
+                    if (count > 0 && kerb_wheels_lanes_key(&st[count]) != kerb_wheels_lanes_key(&st[0])) continue;
+                    ref[count] = st[count];
+                    lanes[count] = &st[count];
+                    ++count;
                 }
-                assert_memory_equal(st[j].transfer, ref[j].transfer, sizeof st[j].transfer);
+                assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
+                for (int j = count; j < width; ++j) lanes[j] = lanes[0];
+                const unsigned done =
+                    width == 8 ? kerb_wheels_solve_lanes8(lanes, count) : kerb_wheels_solve_lanes4(lanes, count);
+                offered += count;
+                for (int j = 0; j < count; ++j) {
+                    kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
+                    if (!(done >> j & 1)) continue;
+                    ++taken;
+                    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+                        const kerb_wheel_solve_out *a = &st[j].wo[i], *b = &ref[j].wo[i];
+                        const double got[] = {a->spin, a->force_long, a->force_lat, a->slip_ratio, a->slip_angle};
+                        const double want[] = {b->spin, b->force_long, b->force_lat, b->slip_ratio, b->slip_angle};
+                        assert_memory_equal(got, want, sizeof got);
+                        assert_int_equal(a->held, b->held);
+                    }
+                    assert_memory_equal(st[j].transfer, ref[j].transfer, sizeof st[j].transfer);
+                }
+                for (int l = 0; l < width; ++l) kerb_car_step(&cars[l], &in[l], 1.0 / 60.0);
             }
-            for (int l = 0; l < KERB_LANES; ++l) kerb_car_step(&cars[l], &in[l], 1.0 / 60.0);
         }
+        print_message("%d-wide lanes took %ld of %ld sub-steps\n", width, taken, offered);
+        assert_true(taken > offered * 3 / 4);
     }
-    print_message("lanes took %ld of %ld sub-steps\n", taken, offered);
-    assert_true(taken > offered * 3 / 4);
 #else
     skip();
 #endif

@@ -453,8 +453,9 @@ int main(int argc, char **argv) {
                "%s run\n",
                kerb_version_string(), 1.0 / def.max_substep, BENCH_HZ, quick ? "quick" : "full");
         printf("state per car: %zu bytes (sizeof(kerb_car)); shared model: %zu bytes "
-               "(sizeof(kerb_car_model), once)\n\n",
+               "(sizeof(kerb_car_model), once)\n",
                state_bytes, model_bytes);
+        printf("batch mode: %d car(s) per SIMD step (kerb_cars_lane_width())\n\n", kerb_cars_lane_width());
         printf("%-10s %8s %7s %4s  %-6s %12s %14s %11s\n", "mode", "cars", "steps", "sub",
                "max_h", "ns/car-step", "car-steps/s", "ns/substep");
     } else if (fmt == OUT_CSV) {

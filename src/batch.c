@@ -335,6 +335,11 @@ kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodi
     return run_chunks(forces_chunk, whole, count);
 }
 
+int kerb_cars_lane_width(void) {
+    const int width = kerb_lanes_available();
+    return width ? width : 1;
+}
+
 kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
                            const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]) {
     return kerb_batch_step(cars, inputs, surfaces, count, dt, results, kerb_lanes_available(), NULL);

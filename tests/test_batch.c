@@ -225,6 +225,20 @@ static void batch_forces_equal_car_by_car(void **state) {
         if (way_width(k)) assert_true(lane_substeps[k] > 600L * FLEET / 2);
 }
 
+/* The width the API reports follows the CPU as documented: 8 with
+ * AVX-512, 4 with AVX2, 1 without (or without lanes in the build). */
+static void lane_width_follows_the_cpu(void **state) {
+    (void)state;
+    int expected = 1;
+#if KERB_HAVE_LANES
+    __builtin_cpu_init();
+    expected = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") ? 8
+               : __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")    ? 4
+                                                                                     : 1;
+#endif
+    assert_int_equal(kerb_cars_lane_width(), expected);
+}
+
 /* Bad arguments and a failing car: each car gets its own result, a failing
  * car is unchanged and the others still step. */
 static void batch_reports_each_car(void **state) {
@@ -328,6 +342,7 @@ int main(void) {
         cmocka_unit_test(batch_steps_a_repeated_car_twice),
         cmocka_unit_test(batch_forces_equal_car_by_car),
         cmocka_unit_test(batch_reports_each_car),
+        cmocka_unit_test(lane_width_follows_the_cpu),
         cmocka_unit_test(lanes_solve_equals_wheels_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -554,6 +554,10 @@ KERB_API kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input
                                     const kerb_surface_contact surfaces[], int count, double dt,
                                     kerb_result results[]);
 
+/** How many cars the batch functions step at once on this CPU: 8 (AVX-512),
+ *  4 (AVX2), or 1 when they step the cars one by one. */
+KERB_API int kerb_cars_lane_width(void);
+
 /** kerb_car_compute_forces() for *cars[0..count-1]: car i reads bodies[i],
  *  drives inputs[i] on surfaces[i] (surfaces may be NULL) and writes
  *  out[i], bit-identical to the single-car calls in order, with the lanes

@@ -300,10 +300,9 @@ static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count
     return first;
 }
 
-kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                            int count, double dt, kerb_result results[], int width, long *lane_substeps) {
-    if (count < 0) return KERB_ERROR_INVALID_INPUT;
-    if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
+/* The arguments every batch call has, as the whole call's chunk. */
+static chunk whole_call(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                        double dt, kerb_result results[], int width, long *lane_substeps) {
     chunk whole;
     memset(&whole, 0, sizeof whole);
     whole.cars = cars;
@@ -313,7 +312,14 @@ kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[
     whole.lanes = width;
     whole.lane_substeps = lane_substeps;
     whole.results = results;
-    return run_chunks(step_chunk, whole, count);
+    return whole;
+}
+
+kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                            int count, double dt, kerb_result results[], int width, long *lane_substeps) {
+    if (count < 0) return KERB_ERROR_INVALID_INPUT;
+    if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
+    return run_chunks(step_chunk, whole_call(cars, inputs, surfaces, dt, results, width, lane_substeps), count);
 }
 
 kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
@@ -321,17 +327,9 @@ kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodi
                               kerb_result results[], int width, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !bodies || !inputs || !out)) return KERB_ERROR_NULL_ARGUMENT;
-    chunk whole;
-    memset(&whole, 0, sizeof whole);
-    whole.cars = cars;
+    chunk whole = whole_call(cars, inputs, surfaces, dt, results, width, lane_substeps);
     whole.bodies = bodies;
-    whole.inputs = inputs;
-    whole.surfaces = surfaces;
     whole.out = out;
-    whole.dt = dt;
-    whole.lanes = width;
-    whole.lane_substeps = lane_substeps;
-    whole.results = results;
     return run_chunks(forces_chunk, whole, count);
 }
 

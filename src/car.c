@@ -143,7 +143,7 @@ static kerb_result check_surfaces(const kerb_surface_contact *s) {
 }
 
 /* Gear requests, the automatic box and the shift timer. */
-void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
+static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
     const kerb_gearbox_def *g = &car->model->def.gearbox;
     if (car->shift_timer > 0.0) {
         car->shift_timer -= h;
@@ -203,8 +203,10 @@ void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_f
     }
 }
 
-double kerb_car_traction_cut(const kerb_car *car, const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
-                             double driven_peak) {
+/* The factor traction control leaves of the engine's torque (1 when off),
+ * from each tyre's peak force left after cornering and the driven ones' sum. */
+static double traction_cut(const kerb_car *car, const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                           double driven_peak) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
@@ -254,7 +256,10 @@ static int lsd_unlock(kerb_wheels_params *par, kerb_wheel_solve_in wi[KERB_WHEEL
     return 1;
 }
 
-void kerb_substep_differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st) {
+/* A limited-slip axle's limit, and its first trial (held, or slipping as
+ * the last step ended): sets st->lsd, lsd_limit, slip_dir, slip_kept and
+ * adjusts st->wi and st->par. Needs st->wi, st->par and st->h. */
+static void differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     st->lsd_limit[0] = st->lsd_limit[1] = 0.0;
@@ -283,17 +288,68 @@ void kerb_substep_differential_trial(const kerb_car *car, double axle_torque_tot
     }
 }
 
+kerb_car_input kerb_input_clamped(const kerb_car_input *raw) {
+    kerb_car_input in = *raw;
+    in.throttle = kerb_clamp(in.throttle, 0.0, 1.0);
+    in.brake = kerb_clamp(in.brake, 0.0, 1.0);
+    in.steer = kerb_clamp(in.steer, -1.0, 1.0);
+    in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
+    return in;
+}
+
+void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
+                            kerb_engine_coupling *eng) {
+    const kerb_car_model *m = car->model;
+    update_gearbox(car, in, v_forward, h);
+    const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
+    const double driven_spin =
+        m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
+        m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
+    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in->throttle, car->engine_rpm, h, eng);
+}
+
+void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                            double driven_peak) {
+    eng->axle_torque *= traction_cut(car, eng, peak, driven_peak);
+    car->engine_rpm = eng->rpm;
+    car->engine_torque = eng->engine_torque;
+    car->clutch_slip = eng->clutch_slip;
+}
+
+void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const kerb_engine_coupling *eng,
+                            kerb_substep *st) {
+    const kerb_car_model *m = car->model;
+    const kerb_car_def *d = &m->def;
+    /* Solve the tyres, all four together. A driven axle with a locked
+     * differential turns as one piece; a limited-slip one too, while the
+     * torque it moves between the wheels stays within its limit; past it the
+     * wheels turn apart with the limit's torque moved to the gripping side. */
+    kerb_wheels_params *const par = &st->par;
+    par->mass = d->body.mass;
+    par->yaw_inertia = d->body.yaw_inertia;
+    par->h = h;
+    par->engine_inertia = eng->reflected_inertia;
+    for (int axle = 0; axle < 2; ++axle)
+        par->axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+    st->h = h;
+    st->telemetry = telemetry;
+    st->friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
+    /* A limited-slip axle is a clutch: held together while the torque it
+     * must move stays within its limit, slipping with the limit's torque
+     * moved to the slower wheel past it. Which of the two holds is found by
+     * trying one and checking it: first the state the last step ended in
+     * (an axle slipping through a long corner is tried slipping, and stays
+     * so while its wheels keep turning apart the same way), else held. */
+    differential_trial(car, eng->axle_torque, st);
+}
+
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
                         int telemetry, kerb_substep *st) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
 
-    kerb_car_input in = *raw;
-    in.throttle = kerb_clamp(in.throttle, 0.0, 1.0);
-    in.brake = kerb_clamp(in.brake, 0.0, 1.0);
-    in.steer = kerb_clamp(in.steer, -1.0, 1.0);
-    in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
+    const kerb_car_input in = kerb_input_clamped(raw);
 
     double c, s;
     kerb_sincos(car->body.heading, &s, &c);
@@ -363,13 +419,8 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) load[i] = kerb_max(load[i], 0.0); /* a lifted wheel carries nothing */
 
     /* Gearbox and engine. */
-    kerb_car_update_gearbox(car, &in, v_local.x, h);
-    const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
-    const double driven_spin =
-        m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
-        m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
     kerb_engine_coupling eng;
-    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in.throttle, car->engine_rpm, h, &eng);
+    kerb_car_couple_engine(car, &in, v_local.x, h, &eng);
     /* Peak force of each tyre now, for the assists. */
     double peak[KERB_WHEEL_COUNT], friction_load[KERB_WHEEL_COUNT], driven_peak = 0.0, all_peak = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -385,17 +436,12 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         all_peak += peak[i];
         if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
     }
-    eng.axle_torque *= kerb_car_traction_cut(car, &eng, peak, driven_peak);
-
-    car->engine_rpm = eng.rpm;
-    car->engine_torque = eng.engine_torque;
-    car->clutch_slip = eng.clutch_slip;
+    kerb_car_engine_settle(car, &eng, peak, driven_peak);
 
     double brake[KERB_WHEEL_COUNT];
     kerb_brakes_wheel_torques(&d->brakes, in.brake, in.handbrake, brake);
 
     /* Tyres and wheel spin, wheel by wheel. */
-    st->friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
     st->surface_grip_avg = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) st->surface_grip_avg += 0.25 * (surf ? surf->grip[i] : 1.0);
     kerb_wheel_solve_in *const wi = st->wi;
@@ -449,22 +495,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
      * differential turns as one piece; a limited-slip one too, while the
      * torque it moves between the wheels stays within its limit; past it the
      * wheels turn apart with the limit's torque moved to the gripping side. */
-    kerb_wheels_params *const par = &st->par;
-    par->mass = bd->mass;
-    par->yaw_inertia = bd->yaw_inertia;
-    par->h = h;
-    par->engine_inertia = eng.reflected_inertia;
-    for (int axle = 0; axle < 2; ++axle)
-        par->axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
-    /* A limited-slip axle is a clutch: held together while the torque it
-     * must move stays within its limit, slipping with the limit's torque
-     * moved to the slower wheel past it. Which of the two holds is found by
-     * trying one and checking it: first the state the last step ended in
-     * (an axle slipping through a long corner is tried slipping, and stays
-     * so while its wheels keep turning apart the same way), else held. */
-    st->h = h;
-    st->telemetry = telemetry;
-    kerb_substep_differential_trial(car, eng.axle_torque, st);
+    kerb_substep_set_solve(car, h, telemetry, &eng, st);
     st->heading_c = c;
     st->heading_s = s;
     st->v_local = v_local;
@@ -510,38 +541,43 @@ void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st) {
     for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
 }
 
+void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st) {
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        kerb_wheel_state *w = &car->wheels[i];
+        const kerb_wheel_solve_out *o = &st->wo[i];
+        w->spin = o->spin;
+        w->force_long = o->force_long;
+        w->force_lat = o->force_lat;
+        w->slip_ratio = o->slip_ratio;
+        w->slip_angle = o->slip_angle;
+        w->locked = o->held;
+        w->load = st->load[i];
+        w->steer_angle = st->steer[i];
+        w->drive_torque = st->wi[i].drive_torque;
+        w->brake_torque = st->wi[i].brake_torque;
+        w->rotation += st->h * w->spin;
+        if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
+            /* Back into [0, 2 pi): a turn or two per step at most. */
+            w->rotation -= 2.0 * KERB_PI * floor(w->rotation * (0.5 / KERB_PI));
+            if (!(w->rotation >= 0.0 && w->rotation < 2.0 * KERB_PI)) w->rotation = 0.0;
+        }
+    }
+}
+
 void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
     const double h = st->h, c = st->heading_c, s = st->heading_s;
     const kerb_vec2 v_local = st->v_local, res_local = st->res_local;
-    const kerb_wheel_solve_in *const wi = st->wi;
     const kerb_wheel_solve_out *const wo = st->wo;
     kerb_substep_settle_differential(car, st);
+    kerb_substep_store_wheels(car, st);
 
     kerb_vec2 total_force = kerb_v2(0.0, 0.0), wheel_force_local[KERB_WHEEL_COUNT];
     double total_torque = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        kerb_wheel_state *w = &car->wheels[i];
         const kerb_vec2 r = m->wheel_offset[i];
-        w->spin = wo[i].spin;
-        w->force_long = wo[i].force_long;
-        w->force_lat = wo[i].force_lat;
-        w->slip_ratio = wo[i].slip_ratio;
-        w->slip_angle = wo[i].slip_angle;
-        w->locked = wo[i].held;
-        w->load = st->load[i];
-        w->steer_angle = st->steer[i];
-        w->drive_torque = wi[i].drive_torque;
-        w->brake_torque = wi[i].brake_torque;
-        w->rotation += h * w->spin;
-        if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
-            /* Back into [0, 2 pi): a turn or two per step at most. */
-            w->rotation -= 2.0 * KERB_PI * floor(w->rotation * (0.5 / KERB_PI));
-            if (!(w->rotation >= 0.0 && w->rotation < 2.0 * KERB_PI)) w->rotation = 0.0;
-        }
-
         /* Force in car axes, its moment about the CG, then world axes. */
         const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), st->wheel_c[i], st->wheel_s[i]);
         total_torque += r.x * f_local.y - r.y * f_local.x;

@@ -289,13 +289,7 @@ void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
     kerb_car_input in[KERB_LANES];
-    for (int l = 0; l < KERB_LANES; ++l) {
-        in[l] = *raw[l];
-        in[l].throttle = kerb_clamp(in[l].throttle, 0.0, 1.0);
-        in[l].brake = kerb_clamp(in[l].brake, 0.0, 1.0);
-        in[l].steer = kerb_clamp(in[l].steer, -1.0, 1.0);
-        in[l].handbrake = kerb_clamp(in[l].handbrake, 0.0, 1.0);
-    }
+    for (int l = 0; l < KERB_LANES; ++l) in[l] = kerb_input_clamped(raw[l]);
     begin_state b;
     begin_motion(m, car, in, surf, count, h, &b);
     /* The Ackermann split the lanes left, then gearbox and engine, car by
@@ -309,39 +303,19 @@ void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb
             b.steer[0][l] = left;
             b.steer[1][l] = right;
         }
-        kerb_car_update_gearbox(cl, &in[l], b.lx[l], h);
-        const int engaged = cl->shift_timer <= 0.0 && cl->gear != KERB_GEAR_NEUTRAL;
-        const double driven_spin = m->axle_drive_share[0] * 0.5 * (cl->wheels[0].spin + cl->wheels[1].spin) +
-                                   m->axle_drive_share[1] * 0.5 * (cl->wheels[2].spin + cl->wheels[3].spin);
-        kerb_driveline_engine(m, cl->gear, engaged, driven_spin, in[l].throttle, cl->engine_rpm, h, &eng[l]);
+        kerb_car_couple_engine(cl, &in[l], b.lx[l], h, &eng[l]);
     }
     begin_grip(m, car, surf, &b);
     for (int l = 0; l < KERB_LANES; ++l) {
         if (l < count) {
             const double peak[KERB_WHEEL_COUNT] = {b.peak[0][l], b.peak[1][l], b.peak[2][l], b.peak[3][l]};
-            eng[l].axle_torque *= kerb_car_traction_cut(car[l], &eng[l], peak, b.driven_peak[l]);
-            car[l]->engine_rpm = eng[l].rpm;
-            car[l]->engine_torque = eng[l].engine_torque;
-            car[l]->clutch_slip = eng[l].clutch_slip;
+            kerb_car_engine_settle(car[l], &eng[l], peak, b.driven_peak[l]);
         }
         b.axle_torque[l] = eng[l < count ? l : 0].axle_torque;
         b.reflected[l] = eng[l < count ? l : 0].reflected_inertia;
     }
     begin_wheels(m, car, surf, count, telemetry, &b, st);
-    const double friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);
-    for (int l = 0; l < count; ++l) {
-        kerb_substep *t = st[l];
-        t->friction_avg = friction_avg;
-        t->par.mass = bd->mass;
-        t->par.yaw_inertia = bd->yaw_inertia;
-        t->par.h = h;
-        t->par.engine_inertia = eng[l].reflected_inertia;
-        for (int axle = 0; axle < 2; ++axle)
-            t->par.axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
-        t->h = h;
-        t->telemetry = telemetry;
-        kerb_substep_differential_trial(car[l], eng[l].axle_torque, t);
-    }
+    for (int l = 0; l < count; ++l) kerb_substep_set_solve(car[l], h, telemetry, &eng[l], st[l]);
 }
 
 /* What the end's two lane parts pass on: the stability assist runs car by
@@ -444,27 +418,8 @@ void KERB_LANES_NAME(kerb_substep_end_lanes)(kerb_car *const car[], int count, k
     /* The differential settles first (it may solve again); then the wheels
      * take their new states. */
     for (int l = 0; l < count; ++l) {
-        kerb_car *cl = car[l];
-        kerb_substep *t = st[l];
-        kerb_substep_settle_differential(cl, t);
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-            kerb_wheel_state *w = &cl->wheels[i];
-            w->spin = t->wo[i].spin;
-            w->force_long = t->wo[i].force_long;
-            w->force_lat = t->wo[i].force_lat;
-            w->slip_ratio = t->wo[i].slip_ratio;
-            w->slip_angle = t->wo[i].slip_angle;
-            w->locked = t->wo[i].held;
-            w->load = t->load[i];
-            w->steer_angle = t->steer[i];
-            w->drive_torque = t->wi[i].drive_torque;
-            w->brake_torque = t->wi[i].brake_torque;
-            w->rotation += h * w->spin;
-            if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
-                w->rotation -= 2.0 * KERB_PI * floor(w->rotation * (0.5 / KERB_PI));
-                if (!(w->rotation >= 0.0 && w->rotation < 2.0 * KERB_PI)) w->rotation = 0.0;
-            }
-        }
+        kerb_substep_settle_differential(car[l], st[l]);
+        kerb_substep_store_wheels(car[l], st[l]);
     }
     end_state e;
     end_tyre_forces(m, car, st, &e);

@@ -191,19 +191,27 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
                         int telemetry, kerb_substep *st);
 void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
 
-/* Pieces of the sub-step that the lanes (car_lanes.c) run car by car. */
-void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h);
-/* The factor traction control leaves of the engine's torque (1 when off),
- * from each tyre's peak force left after cornering and the driven ones' sum. */
-double kerb_car_traction_cut(const kerb_car *car, const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
-                             double driven_peak);
-/* A limited-slip axle's limit, and its first trial (held, or slipping as
- * the last step ended): sets st->lsd, lsd_limit, slip_dir, slip_kept and
- * adjusts st->wi and st->par. Needs st->wi, st->par and st->h. */
-void kerb_substep_differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st);
-/* After the solve: checks the trial and solves again if the axle slips (or
- * holds after all); stores the differential's state in the car. */
+/* Pieces of the sub-step that both kerb_substep_begin()/_end() and the
+ * lanes (car_lanes.c) run, car by car:
+ * - the input with every control clamped to its range;
+ * - the gearbox's update and the engine's coupling to the wheels;
+ * - traction control's cut of the engine's torque (from each tyre's peak
+ *   force left after cornering, and the driven ones' sum), and the engine's
+ *   new state stored in the car;
+ * - the solve's parameters in st (h, telemetry, the stability assist's
+ *   friction) and the limited-slip differential's first trial;
+ * - after the solve, the differential's check (solving again if it slips
+ *   or holds after all) with its state stored in the car;
+ * - the wheels' new states stored in the car. */
+kerb_car_input kerb_input_clamped(const kerb_car_input *raw);
+void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
+                            kerb_engine_coupling *eng);
+void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                            double driven_peak);
+void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const kerb_engine_coupling *eng,
+                            kerb_substep *st);
 void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st);
+void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);
 
 /* The parts of kerb_car_step_on() that the batch step shares: the checks
  * of its arguments (KERB_OK or the error), the number of sub-steps dt

@@ -50,7 +50,6 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
  * has now, and what its brake does. */
 typedef struct wheel_prep {
     double spin;       /* after drive torque and brakes (rad/s) */
-    int held;          /* held still by its brake (alone, or with its locked axle) */
     double hold_torque;   /* signed torque that stops its spin within the step (N*m) */
     double brake;         /* brake torque on it, or on its locked axle (N*m) */
     double brake_inertia; /* the inertia the brake acts on (kg*m^2) */
@@ -150,70 +149,77 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
 }
 
 /* The wheels' spins as degrees of freedom: a free wheel is one, an axle
- * with a locked differential is one, a wheel held by its brake is none. The
- * engine (through a closed clutch) turns with a weighted mean of them, so
- * its reflected inertia couples them: the spins' inertia matrix is
- * M = D + I_e c c^T (D their own inertias, c the drive weights), and
- * M^-1 = D^-1 - beta g g^T with g = D^-1 c, beta = I_e / (1 + I_e c.g)
+ * with a locked differential is one. A spin held by its brake stays in the
+ * layout but drops out of the solve: its inverse inertia is zero, so no
+ * torque moves it and the engine does not turn it. Keeping the layout
+ * fixed gives the solve one shape for every car of a structure, held
+ * wheels or not, so cars can share it in SIMD lanes (driveline_lanes.c).
+ * The engine (through a closed clutch) turns with a weighted mean of the
+ * free spins, so its reflected inertia couples them: the spins' inertia
+ * matrix is M = D + I_e c c^T (D their own inertias, c the drive weights),
+ * and M^-1 = D^-1 - beta g g^T with g = D^-1 c, beta = I_e / (1 + I_e c.g)
  * (Sherman-Morrison). An open differential so passes equal torque and lets
  * one wheel spin up against the other while the engine resists only their
  * mean, as the real gears do. */
 typedef struct spin_dofs {
     int count;
-    int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel, -1 if held */
+    int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel */
+    int shared[2];                  /* the axle's two wheels are one dof */
+    int held[KERB_WHEEL_COUNT];     /* per dof: held by its brake, out of the solve */
     double inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
     double wheels_inertia[KERB_WHEEL_COUNT]; /* the wheels' own, without the engine */
     double beta;
 } spin_dofs;
 
 static void dofs_finish(spin_dofs *d, double engine_inertia) {
-    /* The engine turning with a single spin (a locked axle, the only one
-     * driven) is simply more inertia on it. */
+    /* The engine turning a single free spin (a locked axle, the only one
+     * driven) is simply more inertia on it; turning none, it couples
+     * nothing. */
     int driven = 0, last = -1;
-    for (int k = 0; k < d->count; ++k)
-        if (d->weight[k] > 0.0) {
+    for (int k = 0; k < d->count; ++k) {
+        d->inertia[k] = d->wheels_inertia[k];
+        if (!d->held[k] && d->weight[k] > 0.0) {
             ++driven;
             last = k;
         }
-    if (driven == 1) {
-        d->inertia[last] += engine_inertia * d->weight[last] * d->weight[last];
-        engine_inertia = 0.0;
     }
+    if (driven == 1) d->inertia[last] += engine_inertia * d->weight[last] * d->weight[last];
+    if (driven < 2) engine_inertia = 0.0;
     double cg = 0.0;
     for (int k = 0; k < d->count; ++k) {
-        d->inv_inertia[k] = 1.0 / d->inertia[k];
+        d->inv_inertia[k] = d->held[k] ? 0.0 : 1.0 / d->inertia[k];
         d->g[k] = d->weight[k] * d->inv_inertia[k];
         cg += d->weight[k] * d->g[k];
     }
     d->beta = engine_inertia > 0.0 ? engine_inertia / (1.0 + engine_inertia * cg) : 0.0;
 }
 
-/* x = M^-1 q over the dofs. */
+/* x = M^-1 q over the dofs (zero for the held ones). */
 static void dofs_apply_inverse(const spin_dofs *d, const double *q, double *x) {
     double gq = 0.0;
     for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
     for (int k = 0; k < d->count; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
 }
 
+/* The layout, none held. */
 static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int locked_axle[2],
-                       const int held[KERB_WHEEL_COUNT], double engine_inertia, spin_dofs *d) {
+                       double engine_inertia, spin_dofs *d) {
     d->count = 0;
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (locked_axle[a] && !held[i0] && !held[i1]) {
+        d->shared[a] = locked_axle[a];
+        if (locked_axle[a]) {
             d->of_wheel[i0] = d->of_wheel[i1] = d->count;
-            d->inertia[d->count] = d->wheels_inertia[d->count] = in[i0].inertia + in[i1].inertia;
+            d->held[d->count] = 0;
+            d->wheels_inertia[d->count] = in[i0].inertia + in[i1].inertia;
             d->weight[d->count] = in[i0].drive_weight + in[i1].drive_weight;
             ++d->count;
             continue;
         }
         for (int i = i0; i <= i1; ++i) {
-            if (held[i]) {
-                d->of_wheel[i] = -1;
-                continue;
-            }
             d->of_wheel[i] = d->count;
-            d->inertia[d->count] = d->wheels_inertia[d->count] = in[i].inertia;
+            d->held[d->count] = 0;
+            d->wheels_inertia[d->count] = in[i].inertia;
             d->weight[d->count] = in[i].drive_weight;
             ++d->count;
         }
@@ -264,9 +270,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
 
     /* 1. Drive torque spins the wheels up, through the coupled inertia
      *    (seed 2.3). */
-    int none_held[KERB_WHEEL_COUNT] = {0, 0, 0, 0};
     spin_dofs dofs;
-    build_dofs(in, par->axle_locked, none_held, par->engine_inertia, &dofs);
+    build_dofs(in, par->axle_locked, par->engine_inertia, &dofs);
     double spin[KERB_WHEEL_COUNT], torque[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, accel[KERB_WHEEL_COUNT];
     double dof_spin[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -290,19 +295,18 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    alone, on the inertia its spin has with the engine attached,
      *    1 / (M^-1)_kk, and held if its brake can stop it. Computed for
      *    every wheel here; those the joint result stands for take it below. */
-    int held[KERB_WHEEL_COUNT], axle_held[2] = {0, 0};
+    int held[KERB_WHEEL_COUNT];
     double braked_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < dofs.count; ++k)
         braked_inertia[k] = 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (dofs.of_wheel[i0] == dofs.of_wheel[i1]) {
+        if (dofs.shared[a]) {
             const double brake = in[i0].brake_torque + in[i1].brake_torque;
             const double inertia = braked_inertia[dofs.of_wheel[i0]];
             double hold;
             const double s_axle = brake_spin(spin[i0], brake, inertia, h, &held[i0], &hold);
             held[i1] = held[i0];
-            axle_held[a] = held[i0];
             spin[i0] = spin[i1] = s_axle;
             /* A held locked axle is weighed as one (see step 4). */
             for (int i = i0; i <= i1; ++i) {
@@ -324,14 +328,14 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             spin[i] = spin_braked[i];
             held[i] = 0;
         }
-        for (int a = 0; a < 2; ++a) axle_held[a] = axle_held[a] && held[2 * a] && held[2 * a + 1];
     }
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        p[i].spin = spin[i];
-        p[i].held = held[i];
-    }
-    /* The spins the tyres act on: held wheels drop out. */
-    if (held[0] || held[1] || held[2] || held[3]) build_dofs(in, par->axle_locked, held, par->engine_inertia, &dofs);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) p[i].spin = spin[i];
+    /* The spins the tyres act on: held ones drop out. The layout keeps the
+     * engine's row (and a locked axle's) whenever the car has one; where
+     * holds leave it nothing to couple it is inert (see below). */
+    const int engine_row = dofs.beta > 0.0;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) dofs.held[dofs.of_wheel[i]] = held[i];
+    if (held[0] || held[1] || held[2] || held[3]) dofs_finish(&dofs, par->engine_inertia);
 
     /* 3. The tyres, all four together. Unknowns: each wheel's force along
      *    (2i) and across (2i+1) itself. Each force is its tyre's stiffness
@@ -368,10 +372,9 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         u[2][kt] = r.x * c + r.y * sn;
         slip[kl] = p[i].spin * in[i].tyre->radius - in[i].v_long;
         slip[kt] = -in[i].v_lat;
-        const int k = dofs.of_wheel[i];
-        const int alone = k >= 0 && (i % 2 == 0 ? dofs.of_wheel[i + 1] != k : dofs.of_wheel[i - 1] != k);
         const double R = in[i].tyre->radius;
-        spin_c[kl] = alone ? h * R * R * dofs.inv_inertia[k] : 0.0;
+        /* Zero for a held wheel: its inverse inertia is. */
+        spin_c[kl] = dofs.shared[i / 2] ? 0.0 : h * R * R * dofs.inv_inertia[dofs.of_wheel[i]];
         spin_c[kt] = 0.0;
         /* A tyre without stiffness (a lifted wheel) gets a huge compliance:
          * its force comes out zero. */
@@ -382,20 +385,29 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
+    /* A row the holds leave inert is all zeros with a weight of +-1: it
+     * adds exact zeros to the other rows' sums, and its own unknown is 0. */
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
-        if (k < 0 || dofs.of_wheel[i1] != k) continue;
+        if (!dofs.shared[a]) continue;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
-        u[rank][2 * i0] = in[i0].tyre->radius;
-        u[rank][2 * i1] = in[i1].tyre->radius;
-        w[rank] = h * dofs.inv_inertia[k];
+        if (dofs.held[k]) {
+            w[rank] = 1.0;
+        } else {
+            u[rank][2 * i0] = in[i0].tyre->radius;
+            u[rank][2 * i1] = in[i1].tyre->radius;
+            w[rank] = h * dofs.inv_inertia[k];
+        }
         ++rank;
     }
-    if (dofs.beta > 0.0) {
+    if (engine_row) {
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-            if (dofs.of_wheel[i] >= 0) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
-        w[rank] = -h * dofs.beta;
+        if (dofs.beta > 0.0) {
+            for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
+            w[rank] = -h * dofs.beta;
+        } else {
+            w[rank] = -1.0;
+        }
         ++rank;
     }
     /* y = D^-1 s;  c = W^-1 + U^T D^-1 U;  z = c^-1 U^T y;  F = y - D^-1 U z. */
@@ -479,11 +491,11 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    stays held while its brake covers it. */
     double q[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, dw[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        if (dofs.of_wheel[i] >= 0) q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
+        q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
     dofs_apply_inverse(&dofs, q, dw);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (axle_held[a]) {
+        if (dofs.shared[a] && dofs.held[dofs.of_wheel[i0]]) {
             const double tyre = -(f[2 * i0] * in[i0].tyre->radius + f[2 * i1] * in[i1].tyre->radius);
             const double road = 0.5 * (v_long_after[i0] / in[i0].tyre->radius + v_long_after[i1] / in[i1].tyre->radius);
             int held_now;
@@ -494,7 +506,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         }
         for (int i = i0; i <= i1; ++i) {
             const int k = dofs.of_wheel[i];
-            if (k >= 0) {
+            if (!dofs.held[k]) {
                 out[i].spin = p[i].spin - h * dw[k];
                 out[i].held = 0;
                 continue;
@@ -507,7 +519,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
         /* The torque a locked differential moves to the left wheel. */
-        transfer[a] = dofs.of_wheel[i0] >= 0 && dofs.of_wheel[i0] == dofs.of_wheel[i1]
+        transfer[a] = dofs.shared[a] && !dofs.held[dofs.of_wheel[i0]]
                           ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
                           : 0.0;
     }

@@ -330,7 +330,8 @@ void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const 
     par->h = h;
     par->engine_inertia = eng->reflected_inertia;
     for (int axle = 0; axle < 2; ++axle)
-        par->axle_locked[axle] = m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
+        par->axle_locked[axle] = par->axle_lockable[axle] =
+            m->axle_drive_share[axle] > 0.0 && d->driveline.differential != KERB_DIFF_OPEN;
     st->h = h;
     st->telemetry = telemetry;
     st->friction_avg = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction);

@@ -148,12 +148,16 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
         for (int k = i + 1; k < r; ++k) b[i] -= c[k][i] * b[k];
 }
 
-/* The wheels' spins as degrees of freedom: a free wheel is one, an axle
- * with a locked differential is one. A spin held by its brake stays in the
- * layout but drops out of the solve: its inverse inertia is zero, so no
- * torque moves it and the engine does not turn it. Keeping the layout
- * fixed gives the solve one shape for every car of a structure, held
- * wheels or not, so cars can share it in SIMD lanes (driveline_lanes.c).
+/* The wheels' spins as degrees of freedom, one slot per wheel. A free
+ * wheel turns with its own; an axle whose differential is locked (for now,
+ * if it is a limited-slip one) turns as one, with the first wheel's slot,
+ * and the second's is empty. A spin held by its brake keeps its slot but
+ * drops out of the solve. An empty or held slot has zero inverse inertia,
+ * so no torque moves it and the engine does not turn it. The layout so
+ * depends only on the car's structure (which axles can lock, which wheels
+ * are driven), not on its state: cars of one structure can share the solve
+ * in SIMD lanes (driveline_lanes.c), whatever their differentials, clutches
+ * and brakes are doing.
  * The engine (through a closed clutch) turns with a weighted mean of the
  * free spins, so its reflected inertia couples them: the spins' inertia
  * matrix is M = D + I_e c c^T (D their own inertias, c the drive weights),
@@ -161,13 +165,16 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
  * (Sherman-Morrison). An open differential so passes equal torque and lets
  * one wheel spin up against the other while the engine resists only their
  * mean, as the real gears do. */
+#define N_DOFS KERB_WHEEL_COUNT
 typedef struct spin_dofs {
-    int count;
-    int of_wheel[KERB_WHEEL_COUNT]; /* dof of each wheel */
-    int shared[2];                  /* the axle's two wheels are one dof */
-    int held[KERB_WHEEL_COUNT];     /* per dof: held by its brake, out of the solve */
-    double inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
-    double wheels_inertia[KERB_WHEEL_COUNT]; /* the wheels' own, without the engine */
+    int of_wheel[KERB_WHEEL_COUNT]; /* the slot each wheel turns with */
+    int locked[2];                  /* per axle: its wheels turn as one now */
+    int lockable[2];                /* per axle: the layout has its shared row */
+    int engine_row;                 /* the layout has the engine's row: two or more driven wheels */
+    int empty[N_DOFS];              /* the second slot of a locked axle */
+    int held[N_DOFS];               /* held by its brake, out of the solve */
+    double inertia[N_DOFS], inv_inertia[N_DOFS], weight[N_DOFS], g[N_DOFS];
+    double wheels_inertia[N_DOFS]; /* the wheels' own, without the engine */
     double beta;
 } spin_dofs;
 
@@ -176,9 +183,9 @@ static void dofs_finish(spin_dofs *d, double engine_inertia) {
      * driven) is simply more inertia on it; turning none, it couples
      * nothing. */
     int driven = 0, last = -1;
-    for (int k = 0; k < d->count; ++k) {
+    for (int k = 0; k < N_DOFS; ++k) {
         d->inertia[k] = d->wheels_inertia[k];
-        if (!d->held[k] && d->weight[k] > 0.0) {
+        if (!d->empty[k] && !d->held[k] && d->weight[k] > 0.0) {
             ++driven;
             last = k;
         }
@@ -186,45 +193,45 @@ static void dofs_finish(spin_dofs *d, double engine_inertia) {
     if (driven == 1) d->inertia[last] += engine_inertia * d->weight[last] * d->weight[last];
     if (driven < 2) engine_inertia = 0.0;
     double cg = 0.0;
-    for (int k = 0; k < d->count; ++k) {
-        d->inv_inertia[k] = d->held[k] ? 0.0 : 1.0 / d->inertia[k];
+    for (int k = 0; k < N_DOFS; ++k) {
+        d->inv_inertia[k] = d->empty[k] || d->held[k] ? 0.0 : 1.0 / d->inertia[k];
         d->g[k] = d->weight[k] * d->inv_inertia[k];
         cg += d->weight[k] * d->g[k];
     }
     d->beta = engine_inertia > 0.0 ? engine_inertia / (1.0 + engine_inertia * cg) : 0.0;
 }
 
-/* x = M^-1 q over the dofs (zero for the held ones). */
+/* x = M^-1 q over the dofs (zero for the empty and held ones). */
 static void dofs_apply_inverse(const spin_dofs *d, const double *q, double *x) {
     double gq = 0.0;
-    for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
-    for (int k = 0; k < d->count; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
+    for (int k = 0; k < N_DOFS; ++k) gq += d->g[k] * q[k];
+    for (int k = 0; k < N_DOFS; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
 }
 
-/* The layout, none held. */
-static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const int locked_axle[2],
-                       double engine_inertia, spin_dofs *d) {
-    d->count = 0;
+/* The layout and the spins' inertias, none held. */
+static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par, spin_dofs *d) {
+    int driven_wheels = 0;
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        d->shared[a] = locked_axle[a];
-        if (locked_axle[a]) {
-            d->of_wheel[i0] = d->of_wheel[i1] = d->count;
-            d->held[d->count] = 0;
-            d->wheels_inertia[d->count] = in[i0].inertia + in[i1].inertia;
-            d->weight[d->count] = in[i0].drive_weight + in[i1].drive_weight;
-            ++d->count;
-            continue;
-        }
+        d->lockable[a] = par->axle_lockable[a];
+        d->locked[a] = par->axle_locked[a];
         for (int i = i0; i <= i1; ++i) {
-            d->of_wheel[i] = d->count;
-            d->held[d->count] = 0;
-            d->wheels_inertia[d->count] = in[i].inertia;
-            d->weight[d->count] = in[i].drive_weight;
-            ++d->count;
+            d->of_wheel[i] = i;
+            d->empty[i] = d->held[i] = 0;
+            d->wheels_inertia[i] = in[i].inertia;
+            d->weight[i] = in[i].drive_weight;
+            driven_wheels += in[i].drive_weight > 0.0;
+        }
+        if (d->locked[a]) {
+            d->of_wheel[i1] = i0;
+            d->empty[i1] = 1;
+            d->wheels_inertia[i0] = in[i0].inertia + in[i1].inertia;
+            d->weight[i0] = in[i0].drive_weight + in[i1].drive_weight;
+            d->weight[i1] = 0.0;
         }
     }
-    dofs_finish(d, engine_inertia);
+    d->engine_row = driven_wheels >= 2;
+    dofs_finish(d, par->engine_inertia);
 }
 
 /* Every brake sliding, its torque against its spin, all through M^-1 at
@@ -247,10 +254,10 @@ static int brakes_slide_together(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT],
         braked |= in[i].brake_torque > 0.0;
     }
     if (!braked) return 0; /* nothing to do: the spins stand as they are */
-    for (int k = 0; k < dofs->count; ++k) torque[k] = -kerb_sign(now[k]) * brake[k];
+    for (int k = 0; k < N_DOFS; ++k) torque[k] = -kerb_sign(now[k]) * brake[k];
     dofs_apply_inverse(dofs, torque, change);
     int alone = 0, coupled = 0;
-    for (int k = 0; k < dofs->count; ++k) {
+    for (int k = 0; k < N_DOFS; ++k) {
         const double next = now[k] + h * change[k];
         if (brake[k] > 0.0 && (now[k] == 0.0 || next * now[k] <= 0.0)) {
             alone |= 1 << k;
@@ -271,7 +278,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     /* 1. Drive torque spins the wheels up, through the coupled inertia
      *    (seed 2.3). */
     spin_dofs dofs;
-    build_dofs(in, par->axle_locked, par->engine_inertia, &dofs);
+    build_dofs(in, par, &dofs);
     double spin[KERB_WHEEL_COUNT], torque[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, accel[KERB_WHEEL_COUNT];
     double dof_spin[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0};
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -297,11 +304,11 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    every wheel here; those the joint result stands for take it below. */
     int held[KERB_WHEEL_COUNT];
     double braked_inertia[KERB_WHEEL_COUNT];
-    for (int k = 0; k < dofs.count; ++k)
-        braked_inertia[k] = 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
+    for (int k = 0; k < N_DOFS; ++k)
+        braked_inertia[k] = dofs.empty[k] ? 0.0 : 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (dofs.shared[a]) {
+        if (dofs.locked[a]) {
             const double brake = in[i0].brake_torque + in[i1].brake_torque;
             const double inertia = braked_inertia[dofs.of_wheel[i0]];
             double hold;
@@ -333,7 +340,6 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     /* The spins the tyres act on: held ones drop out. The layout keeps the
      * engine's row (and a locked axle's) whenever the car has one; where
      * holds leave it nothing to couple it is inert (see below). */
-    const int engine_row = dofs.beta > 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) dofs.held[dofs.of_wheel[i]] = held[i];
     if (held[0] || held[1] || held[2] || held[3]) dofs_finish(&dofs, par->engine_inertia);
 
@@ -374,7 +380,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         slip[kt] = -in[i].v_lat;
         const double R = in[i].tyre->radius;
         /* Zero for a held wheel: its inverse inertia is. */
-        spin_c[kl] = dofs.shared[i / 2] ? 0.0 : h * R * R * dofs.inv_inertia[dofs.of_wheel[i]];
+        spin_c[kl] = dofs.locked[i / 2] ? 0.0 : h * R * R * dofs.inv_inertia[dofs.of_wheel[i]];
         spin_c[kt] = 0.0;
         /* A tyre without stiffness (a lifted wheel) gets a huge compliance:
          * its force comes out zero. */
@@ -385,13 +391,14 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
-    /* A row the holds leave inert is all zeros with a weight of +-1: it
+    /* A row the state leaves inert (an axle turning apart or held, the
+     * engine with fewer than two free driven spins to couple) is all zeros with a weight of +-1: it
      * adds exact zeros to the other rows' sums, and its own unknown is 0. */
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
-        if (!dofs.shared[a]) continue;
+        if (!dofs.lockable[a]) continue;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
-        if (dofs.held[k]) {
+        if (!dofs.locked[a] || dofs.held[k]) {
             w[rank] = 1.0;
         } else {
             u[rank][2 * i0] = in[i0].tyre->radius;
@@ -400,7 +407,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         }
         ++rank;
     }
-    if (engine_row) {
+    if (dofs.engine_row) {
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
         if (dofs.beta > 0.0) {
             for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
@@ -495,7 +502,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     dofs_apply_inverse(&dofs, q, dw);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (dofs.shared[a] && dofs.held[dofs.of_wheel[i0]]) {
+        if (dofs.locked[a] && dofs.held[i0]) {
             const double tyre = -(f[2 * i0] * in[i0].tyre->radius + f[2 * i1] * in[i1].tyre->radius);
             const double road = 0.5 * (v_long_after[i0] / in[i0].tyre->radius + v_long_after[i1] / in[i1].tyre->radius);
             int held_now;
@@ -519,7 +526,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
         /* The torque a locked differential moves to the left wheel. */
-        transfer[a] = dofs.shared[a] && !dofs.held[dofs.of_wheel[i0]]
+        transfer[a] = dofs.locked[a] && !dofs.held[i0]
                           ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
                           : 0.0;
     }

@@ -152,6 +152,7 @@ typedef struct kerb_wheels_params {
     double mass, yaw_inertia; /* the body (kg, kg*m^2) */
     double h;                 /* step (s) */
     int axle_locked[2];       /* front, rear: both wheels share one spin */
+    int axle_lockable[2];     /* front, rear: the differential can lock (locked or limited-slip, driven) */
     double engine_inertia;    /* engine inertia seen at the wheels, I * ratio^2 (kg*m^2); 0 if the clutch is open */
 } kerb_wheels_params;
 

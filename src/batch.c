@@ -52,8 +52,9 @@ int kerb_wheels_lanes_key(const kerb_substep *st) {
 
 #if KERB_HAVE_LANES
 /* The lane functions of one width. */
-static unsigned solve_lanes(int width, kerb_substep *const st[], int count) {
-    return width == 8 ? kerb_wheels_solve_lanes8(st, count) : kerb_wheels_solve_lanes4(st, count);
+static void solve_lanes(int width, kerb_substep *const st[], int count) {
+    if (width == 8) kerb_wheels_solve_lanes8(st, count);
+    else kerb_wheels_solve_lanes4(st, count);
 }
 static void begin_lanes(int width, kerb_car *const car[], const kerb_car_input *const in[],
                         const kerb_surface_contact *const surf[], int count, double h, int telemetry,
@@ -100,8 +101,8 @@ static const kerb_car_model *common_model(kerb_car *const *cars, const int activ
 #define MIN_SHARED_SOLVE 3
 
 /* Every active lane's wheel solve: lanes of one structure share a solve,
- * for every structure MIN_SHARED_SOLVE or more lanes have; the rest, and
- * any lane a shared solve leaves, solve alone. */
+ * for every structure MIN_SHARED_SOLVE or more lanes have; the rest solve
+ * alone. */
 static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_LANES_MAX], int n, int width) {
     unsigned solved = 0;
 #if KERB_HAVE_LANES
@@ -120,9 +121,8 @@ static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_
             }
         if (solving < MIN_SHARED_SOLVE) continue;
         for (int j = solving; j < width; ++j) lanes[j] = lanes[0];
-        const unsigned done = solve_lanes(width, lanes, solving);
-        for (int j = 0; j < solving; ++j)
-            if (done >> j & 1) solved |= 1u << lane_of[j];
+        solve_lanes(width, lanes, solving);
+        for (int j = 0; j < solving; ++j) solved |= 1u << lane_of[j];
     }
 #else
     (void)width;

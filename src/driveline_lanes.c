@@ -1,11 +1,11 @@
 /* The wheel solve of driveline.c for several cars at once, one car per SIMD
  * lane; lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4.
- * It takes the common case, in which every car of a call has the same
- * structure (the same axles locked, the same driven wheels, the engine
- * coupled or not, the seed's simple tyre curve) and no brake stops a wheel
- * within the step. It follows kerb_wheels_solve() operation for operation,
- * so each lane's result is that function's, bit for bit (test_batch checks
- * it); a lane outside the common case is left to kerb_wheels_solve(). */
+ * Every car of a call has the same structure (the same axles locked, the
+ * same driven wheels, the engine coupled or not, the seed's simple tyre
+ * curve); which spins their brakes hold may differ, since held spins keep
+ * their place in the layout. It follows kerb_wheels_solve() operation for
+ * operation, so each lane's result is that function's, bit for bit
+ * (test_batch checks it). */
 #include "kerb_batch.h"
 
 /* Built only through lanes_avx512.c and lanes_avx2.c, which set KERB_LANES. */
@@ -42,12 +42,13 @@ KERB_LANES_INLINE vd simple_secant(vd sx, vd sy, vd slide) {
     return kerb_vsel(s > zero, shape * inv_s, zero);
 }
 
-/* The spins' degrees of freedom, as driveline.c's spin_dofs with no wheel
- * held: the layout is the same in every lane, the values differ. */
+/* The spins' degrees of freedom, as driveline.c's spin_dofs: the layout is
+ * the same in every lane, the values (and which spins are held) differ. */
 typedef struct lane_dofs {
     int count;
     int of_wheel[KERB_WHEEL_COUNT];
     int shared[2]; /* the axle's wheels are one dof */
+    int driven[KERB_WHEEL_COUNT]; /* per dof: its drive weight is positive */
     vd inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
     vd wheels_inertia[KERB_WHEEL_COUNT];
     vd beta;
@@ -85,7 +86,7 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
 }
 
 KERB_LANES_TARGETS
-unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count) {
+void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count) {
     const vd zero = kerb_vsplat(0.0);
     const vd h = gather_substeps(st, SUBSTEP_FIELD(par.h));
     const vd engine_inertia = gather_substeps(st, SUBSTEP_FIELD(par.engine_inertia));
@@ -149,6 +150,7 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
     for (int k = 0; k < dofs.count; ++k) {
         int weighted = 0;
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) weighted |= dofs.of_wheel[i] == k && (key >> (2 + i) & 1);
+        dofs.driven[k] = weighted;
         if (weighted) {
             ++driven;
             last = k;
@@ -180,11 +182,17 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
 
     /* 2. Every brake sliding, together through the coupled inertia
-     *    (brakes_slide_together). A lane in which a brake would stop its
-     *    spin within the step is not this function's. */
+     *    (brakes_slide_together): it stands for every spin it does not stop
+     *    or reverse within the step, unless one it does is coupled to the
+     *    others through the engine. */
     vm braked = zero < zero;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) braked |= brake_torque[i] > zero;
-    vm stops = zero < zero;
+    vd spin_braked[KERB_WHEEL_COUNT];
+    vm alone[KERB_WHEEL_COUNT], coupled = zero < zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        spin_braked[i] = spin[i];
+        alone[i] = coupled;
+    }
     if (kerb_vbits(braked)) {
         vd brake[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, now[KERB_WHEEL_COUNT] = {zero, zero, zero, zero};
         vd brake_dof_torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
@@ -196,15 +204,79 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
         apply_inverse(&dofs, brake_dof_torque, change);
         for (int k = 0; k < dofs.count; ++k) {
             const vd next = now[k] + h * change[k];
-            stops |= (brake[k] > zero) & ((now[k] == zero) | (next * now[k] <= zero));
+            alone[k] = braked & (brake[k] > zero) & ((now[k] == zero) | (next * now[k] <= zero));
+            coupled |= alone[k] & (dofs.beta > zero) & (dofs.g[k] != zero);
         }
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
             const int k = dofs.of_wheel[i];
-            spin[i] = kerb_vsel(braked, now[k] + h * change[k], spin[i]);
+            spin_braked[i] = kerb_vsel(braked, now[k] + h * change[k], spin[i]);
         }
     }
-    const unsigned solved = ~kerb_vbits(braked & stops) & ((1u << count) - 1u);
-    if (!solved) return 0;
+    /*    The others are weighed alone, a locked axle as a whole, on the
+     *    inertia the spin has with the engine attached (brake_spin). */
+    vd braked_inertia[KERB_WHEEL_COUNT], hold_torque[KERB_WHEEL_COUNT], brake_of[KERB_WHEEL_COUNT],
+        brake_inertia[KERB_WHEEL_COUNT], spin_alone[KERB_WHEEL_COUNT];
+    vm held_alone[KERB_WHEEL_COUNT];
+    for (int k = 0; k < dofs.count; ++k)
+        braked_inertia[k] = 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
+    for (int a = 0; a < 2; ++a) {
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        for (int i = i0; i <= i1; ++i) {
+            const int k = dofs.of_wheel[i];
+            if (dofs.shared[a] && i == i1) {
+                brake_of[i1] = brake_of[i0];
+                brake_inertia[i1] = brake_inertia[i0];
+                hold_torque[i1] = hold_torque[i0];
+                spin_alone[i1] = spin_alone[i0];
+                continue;
+            }
+            brake_of[i] = dofs.shared[a] ? brake_torque[i0] + brake_torque[i1] : brake_torque[i];
+            brake_inertia[i] = braked_inertia[k];
+            const vd brake_dw = h * brake_of[i] / brake_inertia[i];
+            hold_torque[i] = spin[i] * brake_inertia[i] / h;
+            held_alone[k] = (brake_of[i] > zero) & (kerb_vabs(spin[i]) <= brake_dw);
+            spin_alone[i] = kerb_vsel(held_alone[k], zero, spin[i] - kerb_vsign(spin[i]) * brake_dw);
+        }
+    }
+    vm held[KERB_WHEEL_COUNT], any_held = zero < zero; /* per dof */
+    for (int k = 0; k < dofs.count; ++k) {
+        const vm weighed = coupled | alone[k];
+        held[k] = weighed & held_alone[k];
+        any_held |= held[k];
+        alone[k] = weighed;
+    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = kerb_vsel(alone[dofs.of_wheel[i]], spin_alone[i], spin_braked[i]);
+
+    /*    Held spins drop out of the solve: zero inverse inertia, and the
+     *    engine couples only the free driven ones (dofs_finish). */
+    const int engine_slot = dofs.engine_row;
+    if (kerb_vbits(any_held)) {
+        vd free_driven = zero;
+        vm later = zero < zero;
+        vm last_free[KERB_WHEEL_COUNT];
+        for (int k = dofs.count - 1; k >= 0; --k) {
+            last_free[k] = zero < zero;
+            if (!dofs.driven[k]) continue;
+            const vm free = ~held[k];
+            last_free[k] = free & ~later;
+            later |= free;
+            free_driven += kerb_vsel(free, kerb_vsplat(1.0), zero);
+        }
+        const vm one_driven = free_driven == 1.0;
+        cg = zero;
+        for (int k = 0; k < dofs.count; ++k) {
+            dofs.inertia[k] = dofs.wheels_inertia[k];
+            if (dofs.driven[k])
+                dofs.inertia[k] += kerb_vsel(one_driven & last_free[k], engine_inertia * dofs.weight[k] * dofs.weight[k], zero);
+            dofs.inv_inertia[k] = kerb_vsel(held[k], zero, 1.0 / dofs.inertia[k]);
+            dofs.g[k] = dofs.weight[k] * dofs.inv_inertia[k];
+            cg += dofs.weight[k] * dofs.g[k];
+        }
+        if (engine_slot) {
+            const vd coupling = kerb_vsel(free_driven >= 2.0, engine_inertia, zero);
+            dofs.beta = kerb_vsel(coupling > zero, coupling / (1.0 + coupling * cg), zero);
+        }
+    }
 
     /* 3. The tyres, all four together: (D + U W U^T) F = s by Woodbury. */
     vd u[MAX_RANK][N_FORCES], w[MAX_RANK], inv_d[N_FORCES], f[N_FORCES], slip[N_FORCES];
@@ -236,16 +308,22 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
         if (!dofs.shared[a]) continue;
+        /* A held axle's row is inert: zeros, weight 1. */
+        const vm axle_held = held[dofs.of_wheel[i0]];
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
-        u[rank][2 * i0] = radius[i0];
-        u[rank][2 * i1] = radius[i1];
-        w[rank] = h * dofs.inv_inertia[dofs.of_wheel[i0]];
+        u[rank][2 * i0] = kerb_vsel(axle_held, zero, radius[i0]);
+        u[rank][2 * i1] = kerb_vsel(axle_held, zero, radius[i1]);
+        w[rank] = kerb_vsel(axle_held, kerb_vsplat(1.0), h * dofs.inv_inertia[dofs.of_wheel[i0]]);
         ++rank;
     }
-    if (dofs.engine_row) {
+    if (engine_slot) {
+        /* Inert (zeros, weight -1) where the holds leave the engine fewer
+         * than two free spins to couple. */
+        const vm coupling = dofs.beta > zero;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = radius[i] * dofs.g[dofs.of_wheel[i]];
-        w[rank] = -h * dofs.beta;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+            u[rank][2 * i] = kerb_vsel(coupling, radius[i] * dofs.g[dofs.of_wheel[i]], zero);
+        w[rank] = kerb_vsel(coupling, -h * dofs.beta, kerb_vsplat(-1.0));
         positive[rank] = 0;
         ++rank;
     }
@@ -312,21 +390,58 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) q[dofs.of_wheel[i]] += radius[i] * f[2 * i];
     apply_inverse(&dofs, q, dw);
     vd spin_out[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT], slip_angle[KERB_WHEEL_COUNT], transfer[2];
+    /*    A held spin (a held locked axle as one) stays held while its
+     *    brake covers the torque that stopping it takes plus the tyres'
+     *    (release_spin). */
+    vm held_out[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         spin_out[i] = spin[i] - h * dw[dofs.of_wheel[i]];
+        held_out[i] = zero < zero;
+    }
+    if (kerb_vbits(any_held)) {
+        for (int a = 0; a < 2; ++a) {
+            const int i0 = 2 * a, i1 = 2 * a + 1;
+            for (int i = i0; i <= i1; ++i) {
+                const vm was_held = held[dofs.of_wheel[i]];
+                if (!kerb_vbits(was_held)) continue;
+                vd tyre, road;
+                if (dofs.shared[a]) {
+                    if (i == i1) {
+                        spin_out[i1] = spin_out[i0];
+                        held_out[i1] = held_out[i0];
+                        continue;
+                    }
+                    tyre = -(f[2 * i0] * radius[i0] + f[2 * i1] * radius[i1]);
+                    road = 0.5 * (v_long_after[i0] / radius[i0] + v_long_after[i1] / radius[i1]);
+                } else {
+                    tyre = -f[2 * i] * radius[i];
+                    road = v_long_after[i] / radius[i];
+                }
+                const vd net = hold_torque[i] + tyre;
+                const vm stays = kerb_vabs(net) <= brake_of[i];
+                const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) / brake_inertia[i];
+                const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
+                                              kerb_vmax(turns, kerb_vmin(road, zero)));
+                spin_out[i] = kerb_vsel(was_held, kerb_vsel(stays, zero, released), spin_out[i]);
+                held_out[i] = was_held & stays;
+            }
+        }
+    }
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         slip_ratio[i] = (spin_out[i] * radius[i] - v_long_after[i]) * inv_vden[i];
         slip_angle[i] = kerb_vatan(tan_alpha0[i]); /* kept where a lane wants telemetry */
     }
     for (int a = 0; a < 2; ++a)
-        transfer[a] = dofs.shared[a] ? 0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]) : zero;
+        transfer[a] = dofs.shared[a] ? kerb_vsel(held[dofs.of_wheel[2 * a]], zero,
+                                                 0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]))
+                                     : zero;
 
     for (int l = 0; l < count; ++l) {
-        if (!(solved >> l & 1)) continue;
         kerb_substep *s = st[l];
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
             kerb_wheel_solve_out *o = &s->wo[i];
             o->spin = spin_out[i][l];
-            o->held = 0;
+            o->held = held_out[i][l] != 0;
             o->force_long = f[2 * i][l];
             o->force_lat = f[2 * i + 1][l];
             o->slip_ratio = slip_ratio[i][l];
@@ -335,7 +450,6 @@ unsigned KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int 
         s->transfer[0] = transfer[0][l];
         s->transfer[1] = transfer[1][l];
     }
-    return solved;
 }
 
 #undef SUBSTEP_FIELD

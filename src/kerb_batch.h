@@ -41,8 +41,8 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * kerb_wheels_solve_lanesW(): kerb_wheels_solve() for st[0..count-1]
  * (count <= W), which must share one key; st[count..W-1] must point at
  * valid sub-steps (any of the first count again): they are computed and
- * thrown away. Returns a bit per sub-step solved into its wo and transfer;
- * the others (a brake stops a wheel within the step) are left untouched.
+ * thrown away. Each sub-step's wo and transfer receive what
+ * kerb_wheels_solve() gives it, held wheels included.
  *
  * kerb_substep_begin_lanesW(): kerb_substep_begin() for car[0..count-1],
  * which must share one model, with one sub-step h; entries from count to
@@ -53,7 +53,7 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * their wheels are solved; with integrate, also kerb_body_integrate() with
  * the forces. out may be NULL, else out[l] receives car l's forces. */
 #define KERB_DECLARE_LANES(W)                                                                                   \
-    unsigned kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count);                                \
+    void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count);                                    \
     void kerb_substep_begin_lanes##W(kerb_car *const car[], const kerb_car_input *const raw[],              \
                                      const kerb_surface_contact *const surf[], int count, double h,         \
                                      int telemetry, kerb_substep *const st[]);                              \

@@ -271,9 +271,10 @@ static void batch_reports_each_car(void **state) {
     for (int c = 0; c < 3; ++c) assert_int_equal(results[c], KERB_ERROR_INVALID_DT);
 }
 
-/* The lane solve itself: for cars of one structure it solves most
- * sub-steps (all but those in which a brake stops a wheel), and each one
- * it solves equals kerb_wheels_solve() bit for bit. */
+/* The lane solve itself: for cars of one structure each lane equals
+ * kerb_wheels_solve() bit for bit, wheels held by their brakes included
+ * (the random inputs pull the handbrake and brake hard often enough that a
+ * good share of the sub-steps hold a wheel). */
 static void lanes_solve_equals_wheels_solve(void **state) {
     (void)state;
 #if KERB_HAVE_LANES
@@ -283,7 +284,7 @@ static void lanes_solve_equals_wheels_solve(void **state) {
     }
     static const int defs_with_lanes[] = {0, 2, 3, 4, 5, 6, 7, 8};
     for (int width = kerb_lanes_available(); width >= 4; width /= 2) {
-        long taken = 0, offered = 0;
+        long compared = 0, holding = 0;
         for (size_t which = 0; which < sizeof defs_with_lanes / sizeof defs_with_lanes[0]; ++which) {
             const kerb_car_model *model = &models[defs_with_lanes[which]];
             kerb_car cars[KERB_LANES_MAX];
@@ -308,13 +309,14 @@ static void lanes_solve_equals_wheels_solve(void **state) {
                 }
                 assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
                 for (int j = count; j < width; ++j) lanes[j] = lanes[0];
-                const unsigned done =
-                    width == 8 ? kerb_wheels_solve_lanes8(lanes, count) : kerb_wheels_solve_lanes4(lanes, count);
-                offered += count;
+                if (width == 8) kerb_wheels_solve_lanes8(lanes, count);
+                else kerb_wheels_solve_lanes4(lanes, count);
                 for (int j = 0; j < count; ++j) {
                     kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
-                    if (!(done >> j & 1)) continue;
-                    ++taken;
+                    ++compared;
+                    int held = 0;
+                    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) held |= ref[j].wo[i].held;
+                    holding += held;
                     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
                         const kerb_wheel_solve_out *a = &st[j].wo[i], *b = &ref[j].wo[i];
                         const double got[] = {a->spin, a->force_long, a->force_lat, a->slip_ratio, a->slip_angle};
@@ -327,8 +329,8 @@ static void lanes_solve_equals_wheels_solve(void **state) {
                 for (int l = 0; l < width; ++l) kerb_car_step(&cars[l], &in[l], 1.0 / 60.0);
             }
         }
-        print_message("%d-wide lanes took %ld of %ld sub-steps\n", width, taken, offered);
-        assert_true(taken > offered * 3 / 4);
+        print_message("%d-wide lanes: %ld sub-steps equal, %ld of them with a wheel held\n", width, compared, holding);
+        assert_true(holding > compared / 20);
     }
 #else
     skip();

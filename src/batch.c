@@ -34,19 +34,13 @@ int kerb_lanes_available(void) {
 }
 
 int kerb_wheels_lanes_key(const kerb_substep *st) {
-    int key = st->par.axle_locked[0] | st->par.axle_locked[1] << 1;
+    /* The solve's layout depends only on the car's structure (driveline.c):
+     * which axles can lock and which wheels are driven. */
+    int key = st->par.axle_lockable[0] | st->par.axle_lockable[1] << 1;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         if (st->wi[i].tyre->model != KERB_TYRE_SIMPLE) return -1;
         if (st->wi[i].drive_weight > 0.0) key |= 1 << (2 + i);
     }
-    /* The engine's coupling changes the solve only where it turns several
-     * spins: one driven spin (a locked driven axle) just carries it. */
-    int driven_spins = 0;
-    for (int a = 0; a < 2; ++a) {
-        const int w0 = key >> (2 + 2 * a) & 1, w1 = key >> (3 + 2 * a) & 1;
-        driven_spins += st->par.axle_locked[a] ? (w0 | w1) : w0 + w1;
-    }
-    if (st->par.engine_inertia > 0.0 && driven_spins > 1) key |= 1 << 6;
     return key;
 }
 

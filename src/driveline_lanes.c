@@ -42,23 +42,69 @@ KERB_LANES_INLINE vd simple_secant(vd sx, vd sy, vd slide) {
     return kerb_vsel(s > zero, shape * inv_s, zero);
 }
 
-/* The spins' degrees of freedom, as driveline.c's spin_dofs: the layout is
- * the same in every lane, the values (and which spins are held) differ. */
+/* The spins' slots, as driveline.c's spin_dofs: the layout (which axles
+ * can lock, the engine's row) is the same in every lane; which axles are
+ * locked, which slots are empty or held, and the values differ. */
+#define N_DOFS KERB_WHEEL_COUNT
 typedef struct lane_dofs {
-    int count;
-    int of_wheel[KERB_WHEEL_COUNT];
-    int shared[2]; /* the axle's wheels are one dof */
-    int driven[KERB_WHEEL_COUNT]; /* per dof: its drive weight is positive */
-    vd inertia[KERB_WHEEL_COUNT], inv_inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], g[KERB_WHEEL_COUNT];
-    vd wheels_inertia[KERB_WHEEL_COUNT];
+    int lockable[2];
+    int engine_row;
+    vm locked[2];                  /* per axle */
+    vm inert[N_DOFS];              /* empty (a locked axle's second) or held */
+    vd inertia[N_DOFS], inv_inertia[N_DOFS], weight[N_DOFS], g[N_DOFS];
+    vd wheels_inertia[N_DOFS];
     vd beta;
-    int engine_row; /* beta > 0: the engine couples several dofs */
 } lane_dofs;
+
+/* x[slot of wheel i]: a locked axle's second wheel turns with the first's. */
+KERB_LANES_INLINE vd of_wheel(const lane_dofs *d, const vd *x, int i) {
+    return (i & 1) && d->lockable[i / 2] ? kerb_vsel(d->locked[i / 2], x[i - 1], x[i]) : x[i];
+}
+KERB_LANES_INLINE vm mask_of_wheel(const lane_dofs *d, const vm *x, int i) {
+    return (i & 1) && d->lockable[i / 2] ? (d->locked[i / 2] & x[i - 1]) | (~d->locked[i / 2] & x[i]) : x[i];
+}
+/* sum[slot of wheel i] += v, with the zeros the other lanes add exact. */
+KERB_LANES_INLINE void add_to_wheel_slot(const lane_dofs *d, vd *sum, int i, vd v) {
+    if ((i & 1) && d->lockable[i / 2]) {
+        const vd zero = kerb_vsplat(0.0);
+        sum[i - 1] += kerb_vsel(d->locked[i / 2], v, zero);
+        sum[i] += kerb_vsel(d->locked[i / 2], zero, v);
+    } else {
+        sum[i] += v;
+    }
+}
+
+/* dofs_finish() in lanes. */
+KERB_LANES_INLINE void finish(lane_dofs *d, vd engine_inertia) {
+    const vd zero = kerb_vsplat(0.0);
+    vd free_driven = zero;
+    vm later = zero < zero;
+    vm last[N_DOFS];
+    for (int k = N_DOFS - 1; k >= 0; --k) {
+        const vm driving = ~d->inert[k] & (d->weight[k] > zero);
+        last[k] = driving & ~later;
+        later |= driving;
+        free_driven += kerb_vsel(driving, kerb_vsplat(1.0), zero);
+    }
+    const vm one_driven = free_driven == 1.0;
+    vd cg = zero;
+    for (int k = 0; k < N_DOFS; ++k) {
+        d->inertia[k] = d->wheels_inertia[k] + kerb_vsel(one_driven & last[k], engine_inertia * d->weight[k] * d->weight[k], zero);
+        d->inv_inertia[k] = kerb_vsel(d->inert[k], zero, 1.0 / d->inertia[k]);
+        d->g[k] = d->weight[k] * d->inv_inertia[k];
+        cg += d->weight[k] * d->g[k];
+    }
+    d->beta = zero;
+    if (d->engine_row) {
+        const vd coupling = kerb_vsel(free_driven >= 2.0, engine_inertia, zero);
+        d->beta = kerb_vsel(coupling > zero, coupling / (1.0 + coupling * cg), zero);
+    }
+}
 
 KERB_LANES_INLINE void apply_inverse(const lane_dofs *d, const vd *q, vd *x) {
     vd gq = kerb_vsplat(0.0);
-    for (int k = 0; k < d->count; ++k) gq += d->g[k] * q[k];
-    for (int k = 0; k < d->count; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
+    for (int k = 0; k < N_DOFS; ++k) gq += d->g[k] * q[k];
+    for (int k = 0; k < N_DOFS; ++k) x[k] = q[k] * d->inv_inertia[k] - d->beta * d->g[k] * gq;
 }
 
 /* solve_small() of driveline.c in lanes; positive[j]: row j's weight is. */
@@ -125,61 +171,45 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         stiff_lat[i] = per_speed * g * inv_tan_peak_angle[i];
     }
 
-    /* 1. The spins as dofs (build_dofs, dofs_finish) and the drive torque. */
+    /* 1. The spins' slots (build_dofs) and the drive torque. */
     const int key = kerb_wheels_lanes_key(st[0]);
     lane_dofs dofs;
-    dofs.count = 0;
+    int driven_wheels = 0;
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        dofs.shared[a] = st[0]->par.axle_locked[a];
-        if (dofs.shared[a]) {
-            dofs.of_wheel[i0] = dofs.of_wheel[i1] = dofs.count;
-            dofs.inertia[dofs.count] = dofs.wheels_inertia[dofs.count] = inertia[i0] + inertia[i1];
-            dofs.weight[dofs.count] = weight[i0] + weight[i1];
-            ++dofs.count;
-            continue;
-        }
+        dofs.lockable[a] = key >> a & 1;
+#define LOCKED_LANE(l) (st[l]->par.axle_locked[a] ? (int64_t)-1 : 0)
+        dofs.locked[a] = dofs.lockable[a] ? (vm){KERB_EACH_LANE(LOCKED_LANE)} : zero < zero;
+#undef LOCKED_LANE
         for (int i = i0; i <= i1; ++i) {
-            dofs.of_wheel[i] = dofs.count;
-            dofs.inertia[dofs.count] = dofs.wheels_inertia[dofs.count] = inertia[i];
-            dofs.weight[dofs.count] = weight[i];
-            ++dofs.count;
+            dofs.inert[i] = zero < zero;
+            dofs.wheels_inertia[i] = inertia[i];
+            dofs.weight[i] = weight[i];
+            driven_wheels += key >> (2 + i) & 1;
+        }
+        if (dofs.lockable[a]) {
+            const vm locked = dofs.locked[a];
+            dofs.inert[i1] = locked;
+            dofs.wheels_inertia[i0] = kerb_vsel(locked, inertia[i0] + inertia[i1], inertia[i0]);
+            dofs.weight[i0] = kerb_vsel(locked, weight[i0] + weight[i1], weight[i0]);
+            dofs.weight[i1] = kerb_vsel(locked, zero, weight[i1]);
         }
     }
-    int driven = 0, last = -1;
-    for (int k = 0; k < dofs.count; ++k) {
-        int weighted = 0;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) weighted |= dofs.of_wheel[i] == k && (key >> (2 + i) & 1);
-        dofs.driven[k] = weighted;
-        if (weighted) {
-            ++driven;
-            last = k;
-        }
-    }
-    vd coupled_inertia = engine_inertia;
-    if (driven == 1) {
-        dofs.inertia[last] += engine_inertia * dofs.weight[last] * dofs.weight[last];
-        coupled_inertia = zero;
-    }
-    vd cg = zero;
-    for (int k = 0; k < dofs.count; ++k) {
-        dofs.inv_inertia[k] = 1.0 / dofs.inertia[k];
-        dofs.g[k] = dofs.weight[k] * dofs.inv_inertia[k];
-        cg += dofs.weight[k] * dofs.g[k];
-    }
-    dofs.engine_row = driven != 1 && (key >> 6 & 1);
-    dofs.beta = dofs.engine_row ? coupled_inertia / (1.0 + coupled_inertia * cg) : zero;
+    dofs.engine_row = driven_wheels >= 2;
+    finish(&dofs, engine_inertia);
 
-    vd torque[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, dof_spin[KERB_WHEEL_COUNT] = {zero, zero, zero, zero};
-    vd accel[KERB_WHEEL_COUNT], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
+    vd torque[N_DOFS] = {zero, zero, zero, zero}, dof_spin[N_DOFS] = {zero, zero, zero, zero};
+    vd accel[N_DOFS], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        const int k = dofs.of_wheel[i];
-        torque[k] += gather_substeps(st, WHEEL_FIELD(i, drive_torque));
-        dof_spin[k] += spin0[i] * inertia[i] / dofs.wheels_inertia[k];
+        add_to_wheel_slot(&dofs, torque, i, gather_substeps(st, WHEEL_FIELD(i, drive_torque)));
+        add_to_wheel_slot(&dofs, dof_spin, i, spin0[i] * inertia[i] / of_wheel(&dofs, dofs.wheels_inertia, i));
         brake_torque[i] = gather_substeps(st, WHEEL_FIELD(i, brake_torque));
     }
     apply_inverse(&dofs, torque, accel);
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = dof_spin[dofs.of_wheel[i]] + h * accel[dofs.of_wheel[i]];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const vd own = dof_spin[i] + h * accel[i];
+        spin[i] = (i & 1) && dofs.lockable[i / 2] ? kerb_vsel(dofs.locked[i / 2], spin[i - 1], own) : own;
+    }
 
     /* 2. Every brake sliding, together through the coupled inertia
      *    (brakes_slide_together): it stands for every spin it does not stop
@@ -188,94 +218,74 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     vm braked = zero < zero;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) braked |= brake_torque[i] > zero;
     vd spin_braked[KERB_WHEEL_COUNT];
-    vm alone[KERB_WHEEL_COUNT], coupled = zero < zero;
+    vm alone[N_DOFS], coupled = zero < zero;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         spin_braked[i] = spin[i];
         alone[i] = coupled;
     }
     if (kerb_vbits(braked)) {
-        vd brake[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, now[KERB_WHEEL_COUNT] = {zero, zero, zero, zero};
-        vd brake_dof_torque[KERB_WHEEL_COUNT], change[KERB_WHEEL_COUNT];
+        vd brake[N_DOFS] = {zero, zero, zero, zero}, now[N_DOFS] = {zero, zero, zero, zero};
+        vd brake_dof_torque[N_DOFS], change[N_DOFS];
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-            brake[dofs.of_wheel[i]] += brake_torque[i];
-            now[dofs.of_wheel[i]] = spin[i];
+            add_to_wheel_slot(&dofs, brake, i, brake_torque[i]);
+            if ((i & 1) && dofs.lockable[i / 2]) {
+                now[i - 1] = kerb_vsel(dofs.locked[i / 2], spin[i], now[i - 1]);
+                now[i] = kerb_vsel(dofs.locked[i / 2], now[i], spin[i]);
+            } else {
+                now[i] = spin[i];
+            }
         }
-        for (int k = 0; k < dofs.count; ++k) brake_dof_torque[k] = -kerb_vsign(now[k]) * brake[k];
+        for (int k = 0; k < N_DOFS; ++k) brake_dof_torque[k] = -kerb_vsign(now[k]) * brake[k];
         apply_inverse(&dofs, brake_dof_torque, change);
-        for (int k = 0; k < dofs.count; ++k) {
+        for (int k = 0; k < N_DOFS; ++k) {
             const vd next = now[k] + h * change[k];
             alone[k] = braked & (brake[k] > zero) & ((now[k] == zero) | (next * now[k] <= zero));
             coupled |= alone[k] & (dofs.beta > zero) & (dofs.g[k] != zero);
         }
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-            const int k = dofs.of_wheel[i];
-            spin_braked[i] = kerb_vsel(braked, now[k] + h * change[k], spin[i]);
-        }
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
+            spin_braked[i] = kerb_vsel(braked, of_wheel(&dofs, now, i) + h * of_wheel(&dofs, change, i), spin[i]);
     }
     /*    The others are weighed alone, a locked axle as a whole, on the
      *    inertia the spin has with the engine attached (brake_spin). */
-    vd braked_inertia[KERB_WHEEL_COUNT], hold_torque[KERB_WHEEL_COUNT], brake_of[KERB_WHEEL_COUNT],
+    vd braked_inertia[N_DOFS], hold_torque[KERB_WHEEL_COUNT], brake_of[KERB_WHEEL_COUNT],
         brake_inertia[KERB_WHEEL_COUNT], spin_alone[KERB_WHEEL_COUNT];
     vm held_alone[KERB_WHEEL_COUNT];
-    for (int k = 0; k < dofs.count; ++k)
-        braked_inertia[k] = 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
-    for (int a = 0; a < 2; ++a) {
-        const int i0 = 2 * a, i1 = 2 * a + 1;
-        for (int i = i0; i <= i1; ++i) {
-            const int k = dofs.of_wheel[i];
-            if (dofs.shared[a] && i == i1) {
-                brake_of[i1] = brake_of[i0];
-                brake_inertia[i1] = brake_inertia[i0];
-                hold_torque[i1] = hold_torque[i0];
-                spin_alone[i1] = spin_alone[i0];
-                continue;
-            }
-            brake_of[i] = dofs.shared[a] ? brake_torque[i0] + brake_torque[i1] : brake_torque[i];
-            brake_inertia[i] = braked_inertia[k];
-            const vd brake_dw = h * brake_of[i] / brake_inertia[i];
-            hold_torque[i] = spin[i] * brake_inertia[i] / h;
-            held_alone[k] = (brake_of[i] > zero) & (kerb_vabs(spin[i]) <= brake_dw);
-            spin_alone[i] = kerb_vsel(held_alone[k], zero, spin[i] - kerb_vsign(spin[i]) * brake_dw);
+    for (int k = 0; k < N_DOFS; ++k)
+        braked_inertia[k] =
+            kerb_vsel(dofs.inert[k], zero, 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]));
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const int a = i / 2;
+        brake_of[i] = brake_torque[i];
+        if (!(i & 1) && dofs.lockable[a]) /* a locked axle is braked as one */
+            brake_of[i] = kerb_vsel(dofs.locked[a], brake_torque[i] + brake_torque[i + 1], brake_torque[i]);
+        brake_inertia[i] = braked_inertia[i];
+        const vd brake_dw = h * brake_of[i] / brake_inertia[i];
+        hold_torque[i] = spin[i] * brake_inertia[i] / h;
+        held_alone[i] = (brake_of[i] > zero) & (kerb_vabs(spin[i]) <= brake_dw);
+        spin_alone[i] = kerb_vsel(held_alone[i], zero, spin[i] - kerb_vsign(spin[i]) * brake_dw);
+        if ((i & 1) && dofs.lockable[a]) { /* a locked axle's second wheel: as its first */
+            const vm locked = dofs.locked[a];
+            brake_of[i] = kerb_vsel(locked, brake_of[i - 1], brake_of[i]);
+            brake_inertia[i] = kerb_vsel(locked, brake_inertia[i - 1], brake_inertia[i]);
+            hold_torque[i] = kerb_vsel(locked, hold_torque[i - 1], hold_torque[i]);
+            spin_alone[i] = kerb_vsel(locked, spin_alone[i - 1], spin_alone[i]);
+            held_alone[i] = (locked & held_alone[i - 1]) | (~locked & held_alone[i]);
         }
     }
-    vm held[KERB_WHEEL_COUNT], any_held = zero < zero; /* per dof */
-    for (int k = 0; k < dofs.count; ++k) {
-        const vm weighed = coupled | alone[k];
-        held[k] = weighed & held_alone[k];
-        any_held |= held[k];
-        alone[k] = weighed;
+    vm held[N_DOFS], any_held = zero < zero;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const vm weighed = coupled | mask_of_wheel(&dofs, alone, i);
+        spin[i] = kerb_vsel(weighed, spin_alone[i], spin_braked[i]);
+        held[i] = weighed & held_alone[i];
     }
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = kerb_vsel(alone[dofs.of_wheel[i]], spin_alone[i], spin_braked[i]);
+    for (int a = 0; a < 2; ++a)
+        if (dofs.lockable[a]) held[2 * a + 1] &= ~dofs.locked[a]; /* the empty slot holds nothing */
+    for (int k = 0; k < N_DOFS; ++k) any_held |= held[k];
 
-    /*    Held spins drop out of the solve: zero inverse inertia, and the
-     *    engine couples only the free driven ones (dofs_finish). */
-    const int engine_slot = dofs.engine_row;
+    /*    Held spins drop out of the solve (dofs_finish again). */
     if (kerb_vbits(any_held)) {
-        vd free_driven = zero;
-        vm later = zero < zero;
-        vm last_free[KERB_WHEEL_COUNT];
-        for (int k = dofs.count - 1; k >= 0; --k) {
-            last_free[k] = zero < zero;
-            if (!dofs.driven[k]) continue;
-            const vm free = ~held[k];
-            last_free[k] = free & ~later;
-            later |= free;
-            free_driven += kerb_vsel(free, kerb_vsplat(1.0), zero);
-        }
-        const vm one_driven = free_driven == 1.0;
-        cg = zero;
-        for (int k = 0; k < dofs.count; ++k) {
-            dofs.inertia[k] = dofs.wheels_inertia[k];
-            if (dofs.driven[k])
-                dofs.inertia[k] += kerb_vsel(one_driven & last_free[k], engine_inertia * dofs.weight[k] * dofs.weight[k], zero);
-            dofs.inv_inertia[k] = kerb_vsel(held[k], zero, 1.0 / dofs.inertia[k]);
-            dofs.g[k] = dofs.weight[k] * dofs.inv_inertia[k];
-            cg += dofs.weight[k] * dofs.g[k];
-        }
-        if (engine_slot) {
-            const vd coupling = kerb_vsel(free_driven >= 2.0, engine_inertia, zero);
-            dofs.beta = kerb_vsel(coupling > zero, coupling / (1.0 + coupling * cg), zero);
-        }
+        for (int k = 0; k < N_DOFS; ++k) dofs.inert[k] |= held[k];
+        finish(&dofs, engine_inertia);
     }
 
     /* 3. The tyres, all four together: (D + U W U^T) F = s by Woodbury. */
@@ -296,8 +306,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         u[2][kt] = rx * c + ry * sn;
         slip[kl] = spin[i] * radius[i] - v_long[i];
         slip[kt] = -gather_substeps(st, WHEEL_FIELD(i, v_lat));
-        const int k = dofs.of_wheel[i];
-        const vd spin_c = dofs.shared[i / 2] ? zero : h * radius[i] * radius[i] * dofs.inv_inertia[k];
+        const vd free_spin_c = h * radius[i] * radius[i] * dofs.inv_inertia[i];
+        const vd spin_c = dofs.lockable[i / 2] ? kerb_vsel(dofs.locked[i / 2], zero, free_spin_c) : free_spin_c;
         const vd k_long = kerb_vmax(stiff_long[i], kerb_vsplat(1e-9));
         inv_d[kl] = k_long / (1.0 + k_long * spin_c);
         inv_d[kt] = kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9));
@@ -307,22 +317,22 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     w[2] = h / yaw_inertia;
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        if (!dofs.shared[a]) continue;
-        /* A held axle's row is inert: zeros, weight 1. */
-        const vm axle_held = held[dofs.of_wheel[i0]];
+        if (!dofs.lockable[a]) continue;
+        /* Inert (zeros, weight 1) where the axle turns apart or is held. */
+        const vm shared = dofs.locked[a] & ~held[i0];
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
-        u[rank][2 * i0] = kerb_vsel(axle_held, zero, radius[i0]);
-        u[rank][2 * i1] = kerb_vsel(axle_held, zero, radius[i1]);
-        w[rank] = kerb_vsel(axle_held, kerb_vsplat(1.0), h * dofs.inv_inertia[dofs.of_wheel[i0]]);
+        u[rank][2 * i0] = kerb_vsel(shared, radius[i0], zero);
+        u[rank][2 * i1] = kerb_vsel(shared, radius[i1], zero);
+        w[rank] = kerb_vsel(shared, h * dofs.inv_inertia[i0], kerb_vsplat(1.0));
         ++rank;
     }
-    if (engine_slot) {
-        /* Inert (zeros, weight -1) where the holds leave the engine fewer
-         * than two free spins to couple. */
+    if (dofs.engine_row) {
+        /* Inert (zeros, weight -1) where the engine has fewer than two free
+         * driven spins to couple. */
         const vm coupling = dofs.beta > zero;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = zero;
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-            u[rank][2 * i] = kerb_vsel(coupling, radius[i] * dofs.g[dofs.of_wheel[i]], zero);
+            u[rank][2 * i] = kerb_vsel(coupling, radius[i] * of_wheel(&dofs, dofs.g, i), zero);
         w[rank] = kerb_vsel(coupling, -h * dofs.beta, kerb_vsplat(-1.0));
         positive[rank] = 0;
         ++rank;
@@ -386,8 +396,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
                           u[2][2 * i] * body_response[2];
 
     /* 4. The tyres' reaction on the spins. */
-    vd q[KERB_WHEEL_COUNT] = {zero, zero, zero, zero}, dw[KERB_WHEEL_COUNT];
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) q[dofs.of_wheel[i]] += radius[i] * f[2 * i];
+    vd q[N_DOFS] = {zero, zero, zero, zero}, dw[N_DOFS];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) add_to_wheel_slot(&dofs, q, i, radius[i] * f[2 * i]);
     apply_inverse(&dofs, q, dw);
     vd spin_out[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT], slip_angle[KERB_WHEEL_COUNT], transfer[2];
     /*    A held spin (a held locked axle as one) stays held while its
@@ -395,35 +405,31 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
      *    (release_spin). */
     vm held_out[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        spin_out[i] = spin[i] - h * dw[dofs.of_wheel[i]];
+        spin_out[i] = spin[i] - h * of_wheel(&dofs, dw, i);
         held_out[i] = zero < zero;
     }
     if (kerb_vbits(any_held)) {
-        for (int a = 0; a < 2; ++a) {
-            const int i0 = 2 * a, i1 = 2 * a + 1;
-            for (int i = i0; i <= i1; ++i) {
-                const vm was_held = held[dofs.of_wheel[i]];
-                if (!kerb_vbits(was_held)) continue;
-                vd tyre, road;
-                if (dofs.shared[a]) {
-                    if (i == i1) {
-                        spin_out[i1] = spin_out[i0];
-                        held_out[i1] = held_out[i0];
-                        continue;
-                    }
-                    tyre = -(f[2 * i0] * radius[i0] + f[2 * i1] * radius[i1]);
-                    road = 0.5 * (v_long_after[i0] / radius[i0] + v_long_after[i1] / radius[i1]);
-                } else {
-                    tyre = -f[2 * i] * radius[i];
-                    road = v_long_after[i] / radius[i];
-                }
-                const vd net = hold_torque[i] + tyre;
-                const vm stays = kerb_vabs(net) <= brake_of[i];
-                const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) / brake_inertia[i];
-                const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
-                                              kerb_vmax(turns, kerb_vmin(road, zero)));
-                spin_out[i] = kerb_vsel(was_held, kerb_vsel(stays, zero, released), spin_out[i]);
-                held_out[i] = was_held & stays;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            const int a = i / 2, i0 = 2 * a, i1 = 2 * a + 1;
+            const vm was_held = mask_of_wheel(&dofs, held, i);
+            if (!kerb_vbits(was_held)) continue;
+            vd tyre = -f[2 * i] * radius[i], road = v_long_after[i] / radius[i];
+            if (i == i0 && dofs.lockable[a]) { /* a held locked axle is weighed as one */
+                const vm locked = dofs.locked[a];
+                tyre = kerb_vsel(locked, -(f[2 * i0] * radius[i0] + f[2 * i1] * radius[i1]), tyre);
+                road = kerb_vsel(locked, 0.5 * (v_long_after[i0] / radius[i0] + v_long_after[i1] / radius[i1]), road);
+            }
+            const vd net = hold_torque[i] + tyre;
+            const vm stays = kerb_vabs(net) <= brake_of[i];
+            const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) / brake_inertia[i];
+            const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
+                                          kerb_vmax(turns, kerb_vmin(road, zero)));
+            spin_out[i] = kerb_vsel(was_held, kerb_vsel(stays, zero, released), spin_out[i]);
+            held_out[i] = was_held & stays;
+            if (i == i1 && dofs.lockable[a]) { /* the locked axle's second wheel: as its first */
+                const vm locked = dofs.locked[a];
+                spin_out[i1] = kerb_vsel(locked, spin_out[i0], spin_out[i1]);
+                held_out[i1] = (locked & held_out[i0]) | (~locked & held_out[i1]);
             }
         }
     }
@@ -432,9 +438,9 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         slip_angle[i] = kerb_vatan(tan_alpha0[i]); /* kept where a lane wants telemetry */
     }
     for (int a = 0; a < 2; ++a)
-        transfer[a] = dofs.shared[a] ? kerb_vsel(held[dofs.of_wheel[2 * a]], zero,
-                                                 0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]))
-                                     : zero;
+        transfer[a] = dofs.lockable[a] ? kerb_vsel(dofs.locked[a] & ~held[2 * a], 
+                                                   0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]), zero)
+                                       : zero;
 
     for (int l = 0; l < count; ++l) {
         kerb_substep *s = st[l];

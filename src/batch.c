@@ -176,6 +176,18 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
             kerb_substep_begin(ch->cars[l], &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, h[l],
                                telemetry[l], &st[l]);
     solve_wheels(st, active, n, ch->lanes);
+    /* The limited-slip differentials' checks, and the solves again they
+     * call for, shared too (kerb_substep_settle_differential). */
+    int again[KERB_LANES_MAX] = {0};
+    for (int round = 0; round < 2; ++round) {
+        int any = 0;
+        for (int l = 0; l < n; ++l) {
+            again[l] = (round == 0 ? active[l] : again[l]) && kerb_substep_differential_retry(&st[l], round);
+            any |= again[l];
+        }
+        if (!any) break;
+        solve_wheels(st, again, n, ch->lanes);
+    }
     for (int l = 0; l < n; ++l) {
         if (!active[l] || in_lanes[l]) continue;
         kerb_car *car = ch->cars[l];

@@ -503,16 +503,15 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     st->res_local = res_local;
 }
 
-void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st) {
+int kerb_substep_differential_retry(kerb_substep *st, int again) {
     kerb_wheel_solve_in *const wi = st->wi;
-    kerb_wheel_solve_out *const wo = st->wo;
+    const kerb_wheel_solve_out *const wo = st->wo;
     kerb_wheels_params *const par = &st->par;
-    double *const transfer = st->transfer, *const lsd_limit = st->lsd_limit;
+    const double *const transfer = st->transfer, *const lsd_limit = st->lsd_limit;
     int *const slip_dir = st->slip_dir, *const slip_kept = st->slip_kept;
-    const int lsd = st->lsd;
     int resolve = 0;
-    for (int axle = 0; lsd && axle < 2; ++axle) {
-        if (slip_kept[axle]) {
+    for (int axle = 0; st->lsd && axle < 2; ++axle) {
+        if (!again && slip_kept[axle]) {
             /* Tried slipping: if the wheels' spins crossed, the clutch held
              * them within the step. */
             const double gap = wo[2 * axle + 1].spin - wo[2 * axle].spin;
@@ -528,21 +527,20 @@ void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st) {
         if (par->axle_locked[axle] && lsd_unlock(par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
             resolve = 1;
     }
-    if (resolve) {
-        kerb_wheels_solve(wi, par, wo, transfer);
-        /* The held axles, one held again after its slipping trial among
-         * them, must respect the limit in this solve too: past it, they
-         * slip. (A third solve at most.) */
-        resolve = 0;
-        for (int axle = 0; axle < 2; ++axle)
-            if (par->axle_locked[axle] && lsd_unlock(par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
-                resolve = 1;
-        if (resolve) kerb_wheels_solve(wi, par, wo, transfer);
-    }
-    for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = slip_dir[axle];
+    return resolve;
+}
+
+void kerb_substep_settle_differential(kerb_substep *st) {
+    /* The held axles, one held again after its slipping trial among them,
+     * must respect the limit in the second solve too: past it, they slip
+     * (a third solve at most). */
+    if (!kerb_substep_differential_retry(st, 0)) return;
+    kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
+    if (kerb_substep_differential_retry(st, 1)) kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
 }
 
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st) {
+    for (int axle = 0; axle < 2; ++axle) car->differential_slip[axle] = st->slip_dir[axle];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         kerb_wheel_state *w = &car->wheels[i];
         const kerb_wheel_solve_out *o = &st->wo[i];
@@ -572,7 +570,6 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
     const double h = st->h, c = st->heading_c, s = st->heading_s;
     const kerb_vec2 v_local = st->v_local, res_local = st->res_local;
     const kerb_wheel_solve_out *const wo = st->wo;
-    kerb_substep_settle_differential(car, st);
     kerb_substep_store_wheels(car, st);
 
     kerb_vec2 total_force = kerb_v2(0.0, 0.0), wheel_force_local[KERB_WHEEL_COUNT];
@@ -628,6 +625,7 @@ static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     kerb_substep st;
     kerb_substep_begin(car, raw, surf, h, telemetry, &st);
     kerb_wheels_solve(st.wi, &st.par, st.wo, st.transfer);
+    kerb_substep_settle_differential(&st);
     kerb_substep_end(car, &st, out);
 }
 

@@ -415,12 +415,8 @@ void KERB_LANES_NAME(kerb_substep_end_lanes)(kerb_car *const car[], int count, k
     const kerb_car_model *m = car[0]->model;
     const kerb_car_def *d = &m->def;
     const double h = st[0]->h;
-    /* The differential settles first (it may solve again); then the wheels
-     * take their new states. */
-    for (int l = 0; l < count; ++l) {
-        kerb_substep_settle_differential(car[l], st[l]);
-        kerb_substep_store_wheels(car[l], st[l]);
-    }
+    /* The wheels (and the differential) take their new states. */
+    for (int l = 0; l < count; ++l) kerb_substep_store_wheels(car[l], st[l]);
     end_state e;
     end_tyre_forces(m, car, st, &e);
     /* The stability assist adds its torque whether on or not (0 when off),

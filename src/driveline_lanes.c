@@ -22,6 +22,12 @@
 KERB_LANES_INLINE vd gather_substeps(kerb_substep *const st[], size_t offset) {
     return kerb_vgather((const void *const *)st, offset);
 }
+/* A field that comes from the car's model (and the sub-step, which cars of
+ * one model share): one load when every lane has the same model. */
+KERB_LANES_INLINE vd gather_model(kerb_substep *const st[], size_t offset, int one_model) {
+    return one_model ? kerb_vsplat(*(const double *)(const void *)((const char *)st[0] + offset))
+                     : gather_substeps(st, offset);
+}
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
 #define WHEEL_FIELD(i, field) \
     (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
@@ -134,6 +140,9 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
 KERB_LANES_TARGETS
 void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count) {
     const vd zero = kerb_vsplat(0.0);
+    /* A tyre is its model's: the same pointer in every lane, the same model. */
+    int one_model = 1;
+    for (int l = 1; l < KERB_LANES; ++l) one_model &= st[l]->wi[0].tyre == st[0]->wi[0].tyre;
     const vd h = gather_substeps(st, SUBSTEP_FIELD(par.h));
     const vd engine_inertia = gather_substeps(st, SUBSTEP_FIELD(par.engine_inertia));
     vd radius[KERB_WHEEL_COUNT], inertia[KERB_WHEEL_COUNT], weight[KERB_WHEEL_COUNT], spin0[KERB_WHEEL_COUNT];
@@ -145,15 +154,15 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
 #define RADIUS_LANE(l) st[l]->wi[i].tyre->radius
 #define SLIDE_LANE(l) st[l]->wi[i].tyre->slide_friction_ratio
-        radius[i] = (vd){KERB_EACH_LANE(RADIUS_LANE)};
-        slide[i] = (vd){KERB_EACH_LANE(SLIDE_LANE)};
+        radius[i] = one_model ? kerb_vsplat(RADIUS_LANE(0)) : (vd){KERB_EACH_LANE(RADIUS_LANE)};
+        slide[i] = one_model ? kerb_vsplat(SLIDE_LANE(0)) : (vd){KERB_EACH_LANE(SLIDE_LANE)};
 #undef RADIUS_LANE
 #undef SLIDE_LANE
-        inertia[i] = gather_substeps(st, WHEEL_FIELD(i, inertia));
-        weight[i] = gather_substeps(st, WHEEL_FIELD(i, drive_weight));
+        inertia[i] = gather_model(st, WHEEL_FIELD(i, inertia), one_model);
+        weight[i] = gather_model(st, WHEEL_FIELD(i, drive_weight), one_model);
         spin0[i] = gather_substeps(st, WHEEL_FIELD(i, spin));
-        inv_peak_ratio[i] = gather_substeps(st, WHEEL_FIELD(i, inv_peak_ratio));
-        inv_tan_peak_angle[i] = gather_substeps(st, WHEEL_FIELD(i, inv_tan_peak_angle));
+        inv_peak_ratio[i] = gather_model(st, WHEEL_FIELD(i, inv_peak_ratio), one_model);
+        inv_tan_peak_angle[i] = gather_model(st, WHEEL_FIELD(i, inv_tan_peak_angle), one_model);
         mu_n[i] = gather_substeps(st, WHEEL_FIELD(i, mu_n));
         const vd v_long0 = gather_substeps(st, WHEEL_FIELD(i, v_long0)), v_lat0 = gather_substeps(st, WHEEL_FIELD(i, v_lat0));
         const vd load = gather_substeps(st, WHEEL_FIELD(i, load));
@@ -296,7 +305,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int kl = 2 * i, kt = 2 * i + 1;
         const vd c = gather_substeps(st, WHEEL_FIELD(i, cos_steer)), sn = gather_substeps(st, WHEEL_FIELD(i, sin_steer));
-        const vd rx = gather_substeps(st, WHEEL_FIELD(i, offset.x)), ry = gather_substeps(st, WHEEL_FIELD(i, offset.y));
+        const vd rx = gather_model(st, WHEEL_FIELD(i, offset.x), one_model);
+        const vd ry = gather_model(st, WHEEL_FIELD(i, offset.y), one_model);
         v_long[i] = gather_substeps(st, WHEEL_FIELD(i, v_long));
         u[0][kl] = c;
         u[1][kl] = sn;
@@ -312,7 +322,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         inv_d[kl] = k_long / (1.0 + k_long * spin_c);
         inv_d[kt] = kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9));
     }
-    const vd mass = gather_substeps(st, SUBSTEP_FIELD(par.mass)), yaw_inertia = gather_substeps(st, SUBSTEP_FIELD(par.yaw_inertia));
+    const vd mass = gather_model(st, SUBSTEP_FIELD(par.mass), one_model);
+    const vd yaw_inertia = gather_model(st, SUBSTEP_FIELD(par.yaw_inertia), one_model);
     w[0] = w[1] = h / mass;
     w[2] = h / yaw_inertia;
     for (int a = 0; a < 2; ++a) {

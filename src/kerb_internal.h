@@ -166,9 +166,11 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
  * middle one (batch.c): kerb_substep_begin() runs the model up to the wheel
  * solve (steering, resistance, loads, gearbox, engine, assists, brakes) and
  * fills st; the caller then solves st->wi / st->par into st->wo and
- * st->transfer (kerb_wheels_solve, or several cars at once); and
- * kerb_substep_end() settles the limited-slip differential (solving again if
- * it slips), stores the wheels' states and writes the forces for the body. */
+ * st->transfer (kerb_wheels_solve, or several cars at once) and settles
+ * the limited-slip differential, solving again if it slips or holds after
+ * all (kerb_substep_settle_differential, or several cars at once); and
+ * kerb_substep_end() stores the wheels' states and writes the forces for
+ * the body. */
 typedef struct kerb_substep {
     double h;                              /* the sub-step (s) */
     int telemetry;                         /* fill the telemetry fields */
@@ -201,9 +203,7 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
  *   new state stored in the car;
  * - the solve's parameters in st (h, telemetry, the stability assist's
  *   friction) and the limited-slip differential's first trial;
- * - after the solve, the differential's check (solving again if it slips
- *   or holds after all) with its state stored in the car;
- * - the wheels' new states stored in the car. */
+ * - the wheels' and the differential's new states stored in the car. */
 kerb_car_input kerb_input_clamped(const kerb_car_input *raw);
 void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
                             kerb_engine_coupling *eng);
@@ -211,7 +211,13 @@ void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const doub
                             double driven_peak);
 void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const kerb_engine_coupling *eng,
                             kerb_substep *st);
-void kerb_substep_settle_differential(kerb_car *car, kerb_substep *st);
+/* After a solve, the limited-slip differential's check: returns 1 if an
+ * axle slips (or, tried slipping, holds after all) and st is set up to
+ * solve again. again: the check after a second solve, in which only a held
+ * axle can start slipping. kerb_substep_settle_differential() runs the
+ * checks and the solves (two at most) car by car. */
+int kerb_substep_differential_retry(kerb_substep *st, int again);
+void kerb_substep_settle_differential(kerb_substep *st);
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);
 
 /* The parts of kerb_car_step_on() that the batch step shares: the checks

@@ -143,7 +143,7 @@ static kerb_result check_surfaces(const kerb_surface_contact *s) {
 }
 
 /* Gear requests, the automatic box and the shift timer. */
-static void update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
+void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h) {
     const kerb_gearbox_def *g = &car->model->def.gearbox;
     if (car->shift_timer > 0.0) {
         car->shift_timer -= h;
@@ -300,7 +300,7 @@ kerb_car_input kerb_input_clamped(const kerb_car_input *raw) {
 void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
                             kerb_engine_coupling *eng) {
     const kerb_car_model *m = car->model;
-    update_gearbox(car, in, v_forward, h);
+    kerb_car_update_gearbox(car, in, v_forward, h);
     const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
     const double driven_spin =
         m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +

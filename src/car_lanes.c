@@ -282,6 +282,99 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     scatter(steps, count, SUBSTEP_FIELD(surface_grip_avg), surface_grip_avg);
 }
 
+/* kerb_engine_max_torque() and kerb_engine_torque() at rpm. */
+KERB_LANES_INLINE vd engine_torque(const kerb_engine_def *e, vd rpm, vd throttle) {
+    const vd zero = kerb_vsplat(0.0), one = kerb_vsplat(1.0);
+    const int n = e->torque_point_count;
+    const double *x = e->torque_curve_rpm, *y = e->torque_curve_nm;
+    vd full = zero;
+    if (n > 0) {
+        /* The curve's segment, as kerb_engine_max_torque()'s scan finds it
+         * (its points rise strictly). */
+        vm above = zero < zero;
+        int64_t segment[KERB_LANES];
+        vd count = one;
+        for (int j = 1; j < n - 1; ++j) count += kerb_vsel(rpm > x[j], one, zero);
+        for (int l = 0; l < KERB_LANES; ++l) segment[l] = (int64_t)count[l];
+#define X0_LANE(l) x[segment[l] - 1]
+#define X1_LANE(l) x[segment[l]]
+#define Y0_LANE(l) y[segment[l] - 1]
+#define Y1_LANE(l) y[segment[l]]
+        const vd x0 = {KERB_EACH_LANE(X0_LANE)}, x1 = {KERB_EACH_LANE(X1_LANE)};
+        const vd y0 = {KERB_EACH_LANE(Y0_LANE)}, y1 = {KERB_EACH_LANE(Y1_LANE)};
+#undef X0_LANE
+#undef X1_LANE
+#undef Y0_LANE
+#undef Y1_LANE
+        const vd t = (rpm - x0) / (x1 - x0);
+        above = rpm >= x[n - 1];
+        full = kerb_vsel(rpm <= x[0], kerb_vsplat(y[0]), kerb_vsel(above, kerb_vsplat(y[n - 1]), y0 + t * (y1 - y0)));
+    }
+    throttle = clamp(throttle, zero, one);
+    const vd cut = clamp((e->limiter_rpm - rpm) / e->limiter_band_rpm, zero, one);
+    const vd drive = throttle * cut * full;
+    const double span = e->limiter_rpm - e->idle_rpm;
+    const vd braking_share = clamp((rpm - e->idle_rpm) / span, zero, kerb_vsplat(1.5));
+    const vd braking = (1.0 - throttle) * e->engine_braking_nm * braking_share;
+    return drive - braking;
+}
+
+/* The engine's coupling to the wheels (kerb_car_couple_engine() after the
+ * gearbox's update), into eng[0..count-1]. */
+KERB_LANES_TARGETS
+static void couple_engine(const kerb_car_model *m, kerb_car *const car[KERB_LANES], const kerb_car_input in[KERB_LANES],
+                          int count, double h, kerb_engine_coupling eng[KERB_LANES]) {
+    const kerb_engine_def *e = &m->def.engine;
+    const kerb_gearbox_def *g = &m->def.gearbox;
+    const void *const *cars = (const void *const *)car;
+    const vd zero = kerb_vsplat(0.0), one = kerb_vsplat(1.0);
+    double ratio_of[KERB_LANES];
+    int64_t engaged_of[KERB_LANES];
+    for (int l = 0; l < KERB_LANES; ++l) {
+        /* kerb_gearbox_ratio() times the final drive. */
+        const int gear = car[l]->gear;
+        const double box = gear == KERB_GEAR_REVERSE ? -g->reverse_ratio
+                                                     : (gear >= 1 && gear <= g->gear_count ? g->gear_ratios[gear - 1] : 0.0);
+        ratio_of[l] = box * g->final_drive_ratio;
+        engaged_of[l] = car[l]->shift_timer <= 0.0 && gear != KERB_GEAR_NEUTRAL ? -1 : 0;
+    }
+#define RATIO_LANE(l) ratio_of[l]
+#define ENGAGED_LANE(l) engaged_of[l]
+#define THROTTLE_LANE(l) in[l].throttle
+    const vd ratio = {KERB_EACH_LANE(RATIO_LANE)};
+    const vm engaged = {KERB_EACH_LANE(ENGAGED_LANE)};
+    const vd throttle = clamp((vd){KERB_EACH_LANE(THROTTLE_LANE)}, zero, one);
+#undef RATIO_LANE
+#undef ENGAGED_LANE
+#undef THROTTLE_LANE
+    const vd engine_rpm = gather(cars, CAR_FIELD(engine_rpm));
+    const vd driven_spin =
+        m->axle_drive_share[0] * 0.5 * (gather(cars, WHEEL_STATE(0, spin)) + gather(cars, WHEEL_STATE(1, spin))) +
+        m->axle_drive_share[1] * 0.5 * (gather(cars, WHEEL_STATE(2, spin)) + gather(cars, WHEEL_STATE(3, spin)));
+    /* kerb_driveline_engine(): free (neutral or mid-shift), clutch locked,
+     * or clutch slipping; one torque evaluation each. */
+    const vm free = ~engaged | (ratio == zero);
+    const vd wheel_rpm = driven_spin * ratio * KERB_RPM_PER_RAD_S;
+    const vd slip_rpm = e->idle_rpm + throttle * (e->launch_rpm - e->idle_rpm);
+    const vm locked = ~free & (wheel_rpm >= slip_rpm);
+    const vd at_rpm = kerb_vsel(free, engine_rpm, kerb_vsel(locked, wheel_rpm, slip_rpm));
+    const vd curve = engine_torque(e, at_rpm, throttle);
+    const vd torque = kerb_vsel(free | locked, curve, kerb_vmax(zero, curve));
+    const vd free_rpm = clamp(engine_rpm + h * torque / e->inertia * KERB_RPM_PER_RAD_S, kerb_vsplat(e->idle_rpm),
+                              kerb_vsplat(e->limiter_rpm));
+    const vd rpm = kerb_vsel(free, free_rpm, at_rpm);
+    const vd axle = kerb_vsel(free, zero, torque * ratio * g->efficiency);
+    const vd slip = kerb_vsel(locked, zero, one);
+    const vd reflected = kerb_vsel(locked, e->inertia * ratio * ratio, zero);
+    for (int l = 0; l < count; ++l) {
+        eng[l].rpm = rpm[l];
+        eng[l].engine_torque = torque[l];
+        eng[l].axle_torque = axle[l];
+        eng[l].clutch_slip = slip[l];
+        eng[l].reflected_inertia = reflected[l];
+    }
+}
+
 void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb_car_input *const raw[],
                                                const kerb_surface_contact *const surf[], int count, double h,
                                                int telemetry, kerb_substep *const st[]) {
@@ -292,8 +385,8 @@ void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb
     for (int l = 0; l < KERB_LANES; ++l) in[l] = kerb_input_clamped(raw[l]);
     begin_state b;
     begin_motion(m, car, in, surf, count, h, &b);
-    /* The Ackermann split the lanes left, then gearbox and engine, car by
-     * car. */
+    /* The Ackermann split the lanes left and the gearbox, car by car; then
+     * the engine in lanes. */
     kerb_engine_coupling eng[KERB_LANES];
     for (int l = 0; l < count; ++l) {
         kerb_car *cl = car[l];
@@ -303,8 +396,9 @@ void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb
             b.steer[0][l] = left;
             b.steer[1][l] = right;
         }
-        kerb_car_couple_engine(cl, &in[l], b.lx[l], h, &eng[l]);
+        kerb_car_update_gearbox(cl, &in[l], b.lx[l], h);
     }
+    couple_engine(m, car, in, count, h, eng);
     begin_grip(m, car, surf, &b);
     for (int l = 0; l < KERB_LANES; ++l) {
         if (l < count) {

@@ -197,7 +197,8 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
 /* Pieces of the sub-step that both kerb_substep_begin()/_end() and the
  * lanes (car_lanes.c) run, car by car:
  * - the input with every control clamped to its range;
- * - the gearbox's update and the engine's coupling to the wheels;
+ * - the gearbox's update (alone, or with the engine's coupling to the
+ *   wheels);
  * - traction control's cut of the engine's torque (from each tyre's peak
  *   force left after cornering, and the driven ones' sum), and the engine's
  *   new state stored in the car;
@@ -205,6 +206,7 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
  *   friction) and the limited-slip differential's first trial;
  * - the wheels' and the differential's new states stored in the car. */
 kerb_car_input kerb_input_clamped(const kerb_car_input *raw);
+void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h);
 void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
                             kerb_engine_coupling *eng);
 void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],

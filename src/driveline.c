@@ -391,30 +391,26 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
-    /* A row the state leaves inert (an axle turning apart or held, the
-     * engine with fewer than two free driven spins to couple) is all zeros with a weight of +-1: it
-     * adds exact zeros to the other rows' sums, and its own unknown is 0. */
+    /* A row the state leaves out (an axle turning apart or held, the engine
+     * with fewer than two free driven spins to couple) is skipped here. The
+     * lanes keep it, inert: all zeros with a weight of +-1, which adds
+     * exact zeros to the other rows' sums and whose own unknown is 0. The
+     * two can differ only in the sign of a zero, which the forces below
+     * shed. */
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
         if (!dofs.lockable[a]) continue;
+        if (!dofs.locked[a] || dofs.held[k]) continue;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
-        if (!dofs.locked[a] || dofs.held[k]) {
-            w[rank] = 1.0;
-        } else {
-            u[rank][2 * i0] = in[i0].tyre->radius;
-            u[rank][2 * i1] = in[i1].tyre->radius;
-            w[rank] = h * dofs.inv_inertia[k];
-        }
+        u[rank][2 * i0] = in[i0].tyre->radius;
+        u[rank][2 * i1] = in[i1].tyre->radius;
+        w[rank] = h * dofs.inv_inertia[k];
         ++rank;
     }
-    if (dofs.engine_row) {
+    if (dofs.engine_row && dofs.beta > 0.0) {
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
-        if (dofs.beta > 0.0) {
-            for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
-            w[rank] = -h * dofs.beta;
-        } else {
-            w[rank] = -1.0;
-        }
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
+        w[rank] = -h * dofs.beta;
         ++rank;
     }
     /* y = D^-1 s;  c = W^-1 + U^T D^-1 U;  z = c^-1 U^T y;  F = y - D^-1 U z. */
@@ -450,7 +446,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     for (int k = 0; k < N_FORCES; ++k) {
         double v = 0.0;
         for (int a = 0; a < rank; ++a) v += ud[a][k] * z[a];
-        f[k] = y[k] - v;
+        f[k] = y[k] - v + 0.0; /* a zero force is +0 */
     }
 
     /* The friction circle bounds each tyre's force (combined slip). A wheel

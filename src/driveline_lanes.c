@@ -367,7 +367,7 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     for (int k = 0; k < N_FORCES; ++k) {
         vd v = zero;
         for (int a = 0; a < rank; ++a) v += ud[a][k] * z[a];
-        f[k] = y[k] - v;
+        f[k] = y[k] - v + 0.0; /* as kerb_wheels_solve(): a zero force is +0 */
     }
 
     /* The friction circle, and the curve at the end slip for a wheel past

@@ -22,6 +22,7 @@ typedef struct chunk {
     int lanes;             /* lane width, 8 or 4, or 0 for none */
     long *lane_substeps;   /* may be NULL: counts car sub-steps set up in lanes */
     kerb_result *results;
+    kerb_substep *st;      /* the chunk's sub-steps: KERB_LANES_MAX, kept from chunk to chunk */
 } chunk;
 
 int kerb_lanes_available(void) {
@@ -203,17 +204,42 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
 #endif
 }
 
+/* saved[l] = *cars[l] for the cars that step: they step in place, and the
+ * copy puts a car back if its step fails. The lanes' copy moves whole
+ * vector registers. */
+static void save_cars(int width, kerb_car saved[KERB_LANES_MAX], kerb_car *const cars[], const int stepping[], int n) {
+#if KERB_HAVE_LANES
+    if (width) {
+        kerb_car *dst[KERB_LANES_MAX], *src[KERB_LANES_MAX];
+        int count = 0;
+        for (int l = 0; l < n; ++l)
+            if (stepping[l]) {
+                dst[count] = &saved[l];
+                src[count++] = cars[l];
+            }
+        if (width == 8) kerb_cars_copy_lanes8(dst, src, count);
+        else kerb_cars_copy_lanes4(dst, src, count);
+        return;
+    }
+#else
+    (void)width;
+#endif
+    for (int l = 0; l < n; ++l)
+        if (stepping[l]) saved[l] = *cars[l];
+}
+
 /* Up to a lane width of cars, each by dt on kerb's integrator. */
 static void step_chunk(const chunk *ch) {
     kerb_car before[KERB_LANES_MAX];
-    kerb_substep st[KERB_LANES_MAX];
-    int substeps[KERB_LANES_MAX], most = 0, last_substeps = 0;
+    kerb_substep *const st = ch->st;
+    int substeps[KERB_LANES_MAX], most = 0, last_substeps = 0, stepping[KERB_LANES_MAX] = {0};
     const kerb_car_model *last_model = NULL;
     for (int l = 0; l < ch->n; ++l) {
         kerb_car *car = ch->cars[l];
         ch->results[l] = kerb_car_step_check(car, &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, ch->dt);
         substeps[l] = 0;
-        if (ch->results[l] != KERB_OK) continue;
+        stepping[l] = ch->results[l] == KERB_OK;
+        if (!stepping[l]) continue;
         /* The split depends on the model alone (and dt): worked out once
          * for a run of cars of one model. */
         if (car->model != last_model) {
@@ -222,8 +248,8 @@ static void step_chunk(const chunk *ch) {
         }
         substeps[l] = last_substeps;
         if (substeps[l] > most) most = substeps[l];
-        before[l] = *car; /* stepped in place: the copy puts a car back if its step fails */
     }
+    save_cars(ch->lanes, before, ch->cars, stepping, ch->n);
     for (int step = 0; step < most; ++step) {
         int active[KERB_LANES_MAX], telemetry[KERB_LANES_MAX];
         double h[KERB_LANES_MAX];
@@ -244,7 +270,7 @@ static void step_chunk(const chunk *ch) {
 /* Up to a lane width of cars' forces over dt. */
 static void forces_chunk(const chunk *ch) {
     kerb_car before[KERB_LANES_MAX];
-    kerb_substep st[KERB_LANES_MAX];
+    kerb_substep *const st = ch->st;
     kerb_car_forces forces[KERB_LANES_MAX], *out[KERB_LANES_MAX];
     int active[KERB_LANES_MAX], telemetry[KERB_LANES_MAX];
     double h[KERB_LANES_MAX];
@@ -256,10 +282,10 @@ static void forces_chunk(const chunk *ch) {
         ch->results[l] = kerb_car_forces_check(car, &ch->bodies[l], &ch->inputs[l],
                                                ch->surfaces ? &ch->surfaces[l] : NULL, ch->dt, &ch->out[l]);
         active[l] = ch->results[l] == KERB_OK;
-        if (!active[l]) continue;
-        before[l] = *car;
-        car->body = ch->bodies[l];
     }
+    save_cars(ch->lanes, before, ch->cars, active, ch->n);
+    for (int l = 0; l < ch->n; ++l)
+        if (active[l]) ch->cars[l]->body = ch->bodies[l];
     substep_chunk(ch, active, h, telemetry, 0, out, st);
     for (int l = 0; l < ch->n; ++l) {
         if (!active[l]) continue;
@@ -278,6 +304,11 @@ static kerb_result run_chunks(void (*run)(const chunk *), chunk whole, int count
     kerb_result first = KERB_OK;
     kerb_result *results = whole.results;
     const int width = whole.lanes ? whole.lanes : KERB_LANES_MAX;
+    /* One set of sub-steps for the whole call: those of cars of one model
+     * keep the model's constants from chunk to chunk. */
+    kerb_substep st[KERB_LANES_MAX];
+    for (int l = 0; l < KERB_LANES_MAX; ++l) st[l].wi_model = NULL;
+    whole.st = st;
     for (int base = 0; base < count; base += whole.n) {
         kerb_result chunk_results[KERB_LANES_MAX];
         chunk ch = whole;

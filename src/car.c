@@ -488,6 +488,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         w->surface_grip = surf ? surf->grip[i] : 1.0;
         w->surface_rolling = surf ? surf->rolling[i] : 1.0;
         wn->offset = r;
+        st->wi_model = m;
         wn->cos_steer = cw;
         wn->sin_steer = sw;
     }

@@ -251,7 +251,10 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
         for (int l = 0; l < count; ++l) {
             kerb_wheel_solve_in *wn = &st[l]->wi[i];
             kerb_wheel_state *w = &car[l]->wheels[i];
-            kerb_wheel_solve_in_model(wn, m, axle);
+            if (st[l]->wi_model != m) { /* the batch's sub-steps keep the model's part */
+                kerb_wheel_solve_in_model(wn, m, axle);
+                wn->offset = r;
+            }
             wn->mu_n = b->friction_load[i][l];
             wn->telemetry = telemetry;
             wn->spin = w->spin;
@@ -264,7 +267,6 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
             wn->load = b->load[i][l];
             w->surface_grip = surf[l] ? surf[l]->grip[i] : 1.0;
             w->surface_rolling = surf[l] ? surf[l]->rolling[i] : 1.0;
-            wn->offset = r;
             wn->cos_steer = cw[l];
             wn->sin_steer = sw[l];
         }
@@ -273,6 +275,7 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
         scatter(steps, count, SUBSTEP_FIELD(wheel_s) + (size_t)i * sizeof(double), sw);
         scatter(steps, count, SUBSTEP_FIELD(load) + (size_t)i * sizeof(double), b->load[i]);
     }
+    for (int l = 0; l < count; ++l) st[l]->wi_model = m;
     scatter(steps, count, SUBSTEP_FIELD(heading_c), b->c);
     scatter(steps, count, SUBSTEP_FIELD(heading_s), b->s);
     scatter(steps, count, SUBSTEP_FIELD(v_local.x), b->lx);
@@ -523,6 +526,11 @@ void KERB_LANES_NAME(kerb_substep_end_lanes)(kerb_car *const car[], int count, k
                                                                st[l]->surface_grip_avg,
                                                            h);
     end_body(m, car, count, st, integrate, out, &e);
+}
+
+KERB_LANES_TARGETS
+void KERB_LANES_NAME(kerb_cars_copy_lanes)(kerb_car *const dst[], kerb_car *const src[], int count) {
+    for (int l = 0; l < count; ++l) *dst[l] = *src[l];
 }
 
 #undef CAR_FIELD

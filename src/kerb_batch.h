@@ -51,14 +51,18 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  *
  * kerb_substep_end_lanesW(): kerb_substep_end() for the same cars once
  * their wheels are solved; with integrate, also kerb_body_integrate() with
- * the forces. out may be NULL, else out[l] receives car l's forces. */
+ * the forces. out may be NULL, else out[l] receives car l's forces.
+ *
+ * kerb_cars_copy_lanesW(): *dst[l] = *src[l] for l < count, in whole
+ * vector registers. */
 #define KERB_DECLARE_LANES(W)                                                                                   \
     void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count);                                    \
     void kerb_substep_begin_lanes##W(kerb_car *const car[], const kerb_car_input *const raw[],              \
                                      const kerb_surface_contact *const surf[], int count, double h,         \
                                      int telemetry, kerb_substep *const st[]);                              \
     void kerb_substep_end_lanes##W(kerb_car *const car[], int count, kerb_substep *const st[], int integrate, \
-                                   kerb_car_forces *const out[]);
+                                   kerb_car_forces *const out[]);                                          \
+    void kerb_cars_copy_lanes##W(kerb_car *const dst[], kerb_car *const src[], int count);
 KERB_DECLARE_LANES(8)
 KERB_DECLARE_LANES(4)
 #undef KERB_DECLARE_LANES

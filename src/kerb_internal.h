@@ -182,6 +182,7 @@ typedef struct kerb_substep {
     double load[KERB_WHEEL_COUNT];         /* N */
     double friction_avg, surface_grip_avg; /* for the stability assist */
     kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
+    const kerb_car_model *wi_model;        /* the model whose constants wi holds (the batch keeps them) */
     kerb_wheels_params par;
     kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
     double transfer[2];

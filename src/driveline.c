@@ -52,7 +52,7 @@ typedef struct wheel_prep {
     double spin;       /* after drive torque and brakes (rad/s) */
     double hold_torque;   /* signed torque that stops its spin within the step (N*m) */
     double brake;         /* brake torque on it, or on its locked axle (N*m) */
-    double brake_inertia; /* the inertia the brake acts on (kg*m^2) */
+    double brake_inv_inertia; /* 1 / the inertia the brake acts on (1/(kg*m^2)) */
     double inv_vden;   /* 1 / |v_long|, floored (1/(m/s)) */
     double tan_alpha0; /* tangent of the slip angle now */
     double stiff_long, stiff_lat; /* secant stiffness (N per m/s of slip) */
@@ -86,11 +86,11 @@ static void tyre_prepare(const kerb_wheel_solve_in *in, wheel_prep *p) {
  * they can stop it this step, it is held; *hold_torque is the (signed) torque
  * that stopping it takes, so the tyre's torque can be weighed against what
  * is left of the brake. */
-static double brake_spin(double spin, double brake_torque, double inertia, double h, int *held,
+static double brake_spin(double spin, double brake_torque, double inv_inertia, double h, int *held,
                          double *hold_torque) {
-    const double brake_dw = h * brake_torque / inertia;
+    const double brake_dw = h * brake_torque * inv_inertia;
     *held = 0;
-    *hold_torque = spin * inertia / h;
+    *hold_torque = spin / (h * inv_inertia);
     if (brake_torque > 0.0 && fabs(spin) <= brake_dw) {
         *held = 1;
         return 0.0;
@@ -102,7 +102,7 @@ static double brake_spin(double spin, double brake_torque, double inertia, doubl
  * torque that stopping it takes plus the tyres' torque on it; past that it
  * turns with what is left over, but never faster than rolling on the road
  * (road_spin), which a brake could not make it do. */
-static double release_spin(double hold_torque, double tyre_torque, double brake, double inertia,
+static double release_spin(double hold_torque, double tyre_torque, double brake, double inv_inertia,
                            double road_spin, double h, int *held) {
     const double net = hold_torque + tyre_torque;
     if (fabs(net) <= brake) {
@@ -110,7 +110,7 @@ static double release_spin(double hold_torque, double tyre_torque, double brake,
         return 0.0;
     }
     *held = 0;
-    const double spin = h * (net - kerb_sign(net) * brake) / inertia;
+    const double spin = h * (net - kerb_sign(net) * brake) * inv_inertia;
     return net > 0.0 ? kerb_min(spin, kerb_max(road_spin, 0.0)) : kerb_max(spin, kerb_min(road_spin, 0.0));
 }
 
@@ -127,14 +127,14 @@ static double release_spin(double hold_torque, double tyre_torque, double brake,
  * are held to those bounds against rounding, so none can come out zero.
  * Only the lower triangle is read. */
 static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK], const double w[MAX_RANK]) {
-    double d[MAX_RANK];
+    double d[MAX_RANK], inv_d[MAX_RANK];
     for (int j = 0; j < r; ++j) {
         double dj = c[j][j];
         for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
         const double floor = 1.0 / w[j];
         if (w[j] > 0.0) d[j] = kerb_max(dj, floor);
         else d[j] = kerb_min(kerb_max(dj, floor), 1e-12 * floor); /* negative, away from 0 */
-        const double inv = 1.0 / d[j];
+        const double inv = inv_d[j] = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
             double v = c[i][j];
             for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k] * d[k];
@@ -143,7 +143,7 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
     }
     for (int i = 1; i < r; ++i)
         for (int k = 0; k < i; ++k) b[i] -= c[i][k] * b[k];
-    for (int i = 0; i < r; ++i) b[i] /= d[i];
+    for (int i = 0; i < r; ++i) b[i] *= inv_d[i];
     for (int i = r - 2; i >= 0; --i)
         for (int k = i + 1; k < r; ++k) b[i] -= c[k][i] * b[k];
 }
@@ -303,29 +303,29 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    1 / (M^-1)_kk, and held if its brake can stop it. Computed for
      *    every wheel here; those the joint result stands for take it below. */
     int held[KERB_WHEEL_COUNT];
-    double braked_inertia[KERB_WHEEL_COUNT];
+    double braked_inv_inertia[KERB_WHEEL_COUNT];
     for (int k = 0; k < N_DOFS; ++k)
-        braked_inertia[k] = dofs.empty[k] ? 0.0 : 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
+        braked_inv_inertia[k] = dofs.empty[k] ? 0.0 : dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k];
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
         if (dofs.locked[a]) {
             const double brake = in[i0].brake_torque + in[i1].brake_torque;
-            const double inertia = braked_inertia[dofs.of_wheel[i0]];
+            const double inv_inertia = braked_inv_inertia[dofs.of_wheel[i0]];
             double hold;
-            const double s_axle = brake_spin(spin[i0], brake, inertia, h, &held[i0], &hold);
+            const double s_axle = brake_spin(spin[i0], brake, inv_inertia, h, &held[i0], &hold);
             held[i1] = held[i0];
             spin[i0] = spin[i1] = s_axle;
             /* A held locked axle is weighed as one (see step 4). */
             for (int i = i0; i <= i1; ++i) {
                 p[i].hold_torque = hold;
                 p[i].brake = brake;
-                p[i].brake_inertia = inertia;
+                p[i].brake_inv_inertia = inv_inertia;
             }
         } else {
             for (int i = i0; i <= i1; ++i) {
                 p[i].brake = in[i].brake_torque;
-                p[i].brake_inertia = braked_inertia[dofs.of_wheel[i]];
-                spin[i] = brake_spin(spin[i], p[i].brake, p[i].brake_inertia, h, &held[i], &p[i].hold_torque);
+                p[i].brake_inv_inertia = braked_inv_inertia[dofs.of_wheel[i]];
+                spin[i] = brake_spin(spin[i], p[i].brake, p[i].brake_inv_inertia, h, &held[i], &p[i].hold_torque);
             }
         }
     }
@@ -502,7 +502,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             const double tyre = -(f[2 * i0] * in[i0].tyre->radius + f[2 * i1] * in[i1].tyre->radius);
             const double road = 0.5 * (v_long_after[i0] / in[i0].tyre->radius + v_long_after[i1] / in[i1].tyre->radius);
             int held_now;
-            const double spin_now = release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inertia, road, h, &held_now);
+            const double spin_now = release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inv_inertia, road, h, &held_now);
             out[i0].spin = out[i1].spin = spin_now;
             out[i0].held = out[i1].held = held_now;
             continue;
@@ -515,7 +515,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
                 continue;
             }
             const double R = in[i].tyre->radius;
-            out[i].spin = release_spin(p[i].hold_torque, -f[2 * i] * R, p[i].brake, p[i].brake_inertia,
+            out[i].spin = release_spin(p[i].hold_torque, -f[2 * i] * R, p[i].brake, p[i].brake_inv_inertia,
                                        v_long_after[i] / R, h, &out[i].held);
         }
     }

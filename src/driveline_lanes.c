@@ -116,14 +116,14 @@ KERB_LANES_INLINE void apply_inverse(const lane_dofs *d, const vd *q, vd *x) {
 /* solve_small() of driveline.c in lanes; positive[j]: row j's weight is. */
 KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RANK], const vd w[MAX_RANK],
                                    const int positive[MAX_RANK]) {
-    vd d[MAX_RANK];
+    vd d[MAX_RANK], inv_d[MAX_RANK];
     for (int j = 0; j < r; ++j) {
         vd dj = c[j][j];
         for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
         const vd floor = 1.0 / w[j];
         if (positive[j]) d[j] = kerb_vmax(dj, floor);
         else d[j] = kerb_vmin(kerb_vmax(dj, floor), 1e-12 * floor);
-        const vd inv = 1.0 / d[j];
+        const vd inv = inv_d[j] = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
             vd v = c[i][j];
             for (int k = 0; k < j; ++k) v -= c[i][k] * c[j][k] * d[k];
@@ -132,7 +132,7 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
     }
     for (int i = 1; i < r; ++i)
         for (int k = 0; k < i; ++k) b[i] -= c[i][k] * b[k];
-    for (int i = 0; i < r; ++i) b[i] /= d[i];
+    for (int i = 0; i < r; ++i) b[i] *= inv_d[i];
     for (int i = r - 2; i >= 0; --i)
         for (int k = i + 1; k < r; ++k) b[i] -= c[k][i] * b[k];
 }
@@ -256,26 +256,25 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     }
     /*    The others are weighed alone, a locked axle as a whole, on the
      *    inertia the spin has with the engine attached (brake_spin). */
-    vd braked_inertia[N_DOFS], hold_torque[KERB_WHEEL_COUNT], brake_of[KERB_WHEEL_COUNT],
-        brake_inertia[KERB_WHEEL_COUNT], spin_alone[KERB_WHEEL_COUNT];
+    vd braked_inv_inertia[N_DOFS], hold_torque[KERB_WHEEL_COUNT], brake_of[KERB_WHEEL_COUNT],
+        brake_inv_inertia[KERB_WHEEL_COUNT], spin_alone[KERB_WHEEL_COUNT];
     vm held_alone[KERB_WHEEL_COUNT];
     for (int k = 0; k < N_DOFS; ++k)
-        braked_inertia[k] =
-            kerb_vsel(dofs.inert[k], zero, 1.0 / (dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]));
+        braked_inv_inertia[k] = kerb_vsel(dofs.inert[k], zero, dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k]);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int a = i / 2;
         brake_of[i] = brake_torque[i];
         if (!(i & 1) && dofs.lockable[a]) /* a locked axle is braked as one */
             brake_of[i] = kerb_vsel(dofs.locked[a], brake_torque[i] + brake_torque[i + 1], brake_torque[i]);
-        brake_inertia[i] = braked_inertia[i];
-        const vd brake_dw = h * brake_of[i] / brake_inertia[i];
-        hold_torque[i] = spin[i] * brake_inertia[i] / h;
+        brake_inv_inertia[i] = braked_inv_inertia[i];
+        const vd brake_dw = h * brake_of[i] * brake_inv_inertia[i];
+        hold_torque[i] = spin[i] / (h * brake_inv_inertia[i]); /* not finite in an empty slot: unused */
         held_alone[i] = (brake_of[i] > zero) & (kerb_vabs(spin[i]) <= brake_dw);
         spin_alone[i] = kerb_vsel(held_alone[i], zero, spin[i] - kerb_vsign(spin[i]) * brake_dw);
         if ((i & 1) && dofs.lockable[a]) { /* a locked axle's second wheel: as its first */
             const vm locked = dofs.locked[a];
             brake_of[i] = kerb_vsel(locked, brake_of[i - 1], brake_of[i]);
-            brake_inertia[i] = kerb_vsel(locked, brake_inertia[i - 1], brake_inertia[i]);
+            brake_inv_inertia[i] = kerb_vsel(locked, brake_inv_inertia[i - 1], brake_inv_inertia[i]);
             hold_torque[i] = kerb_vsel(locked, hold_torque[i - 1], hold_torque[i]);
             spin_alone[i] = kerb_vsel(locked, spin_alone[i - 1], spin_alone[i]);
             held_alone[i] = (locked & held_alone[i - 1]) | (~locked & held_alone[i]);
@@ -432,7 +431,7 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
             }
             const vd net = hold_torque[i] + tyre;
             const vm stays = kerb_vabs(net) <= brake_of[i];
-            const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) / brake_inertia[i];
+            const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) * brake_inv_inertia[i];
             const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
                                           kerb_vmax(turns, kerb_vmin(road, zero)));
             spin_out[i] = kerb_vsel(was_held, kerb_vsel(stays, zero, released), spin_out[i]);

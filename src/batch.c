@@ -102,7 +102,19 @@ static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_
     unsigned solved = 0;
 #if KERB_HAVE_LANES
     int key[KERB_LANES_MAX];
-    for (int l = 0; l < n; ++l) key[l] = width && active[l] ? kerb_wheels_lanes_key(&st[l]) : -1;
+    /* The key depends on the model alone: worked out once for a run of
+     * lanes of one model. */
+    const kerb_car_model *keyed = NULL;
+    int model_key = -1;
+    for (int l = 0; l < n; ++l) {
+        key[l] = -1;
+        if (!width || !active[l]) continue;
+        if (st[l].wi_model != keyed) {
+            keyed = st[l].wi_model;
+            model_key = kerb_wheels_lanes_key(&st[l]);
+        }
+        key[l] = model_key;
+    }
     unsigned grouped = 0;
     for (int first = 0; first < n; ++first) {
         if (key[first] < 0 || (grouped >> first & 1)) continue;

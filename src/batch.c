@@ -1,6 +1,7 @@
 /* The batch step: many cars at once, a lane width (8 or 4) at a time. Each car runs
- * the same three phases as kerb_car_step_on() and kerb_car_compute_forces()
- * (kerb_substep_begin, the wheel solve, kerb_substep_end). The cars of a
+ * the same phases as kerb_car_step_on() and kerb_car_compute_forces()
+ * (kerb_substep_begin, the wheel solve, the limited-slip differential's
+ * settling with the solves again it asks for, kerb_substep_end). The cars of a
  * chunk that share a model run the set-up and the end in SIMD lanes
  * (car_lanes.c), and those whose wheel solve has the same structure share
  * it (driveline_lanes.c); the others run alone. Either way every car's

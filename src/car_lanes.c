@@ -3,10 +3,11 @@
  * lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4. The
  * arithmetic runs in lanes, operation for operation as car.c has it, so
  * each car's result is bit-identical to stepping it alone (test_batch);
- * the parts that branch on a car's own state (gearbox, engine coupling,
- * traction control, the Ackermann split when the steering moved, the
- * limited-slip differential, the stability assist) call car.c's own
- * functions car by car. */
+ * the parts that branch on a car's own state (the gearbox, traction
+ * control, the Ackermann split when the steering moved, the limited-slip
+ * differential's first trial, the stability assist) call car.c's own
+ * functions car by car. The differential's settling after the solve is
+ * batch.c's. */
 #include "kerb_batch.h"
 
 /* Built only through lanes_avx512.c and lanes_avx2.c, which set KERB_LANES. */

@@ -1,11 +1,12 @@
 /* The wheel solve of driveline.c for several cars at once, one car per SIMD
  * lane; lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4.
- * Every car of a call has the same structure (the same axles locked, the
- * same driven wheels, the engine coupled or not, the seed's simple tyre
- * curve); which spins their brakes hold may differ, since held spins keep
- * their place in the layout. It follows kerb_wheels_solve() operation for
- * operation, so each lane's result is that function's, bit for bit
- * (test_batch checks it). */
+ * Every car of a call has the same structure (the same axles able to lock,
+ * the same driven wheels, the seed's simple tyre curve); which axles are
+ * locked now, whether the clutch is closed and which spins the brakes hold
+ * may differ from lane to lane, since the layout keeps a slot for every
+ * wheel and a row for every axle that can lock and for the engine. It
+ * follows kerb_wheels_solve() operation for operation, so each lane's
+ * result is that function's, bit for bit (test_batch checks it). */
 #include "kerb_batch.h"
 
 /* Built only through lanes_avx512.c and lanes_avx2.c, which set KERB_LANES. */

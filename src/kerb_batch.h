@@ -47,10 +47,12 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * kerb_substep_begin_lanesW(): kerb_substep_begin() for car[0..count-1],
  * which must share one model, with one sub-step h; entries from count to
  * W-1 must point at valid cars, inputs and sub-steps, which are read and
- * not written. surf[l] may be NULL.
+ * not written. surf[l] may be NULL. Unlike kerb_substep_begin(), it reads
+ * st[l]->wi_model, which must be set (NULL for a new sub-step), and skips
+ * the model's constants in wi where that model's are there already.
  *
  * kerb_substep_end_lanesW(): kerb_substep_end() for the same cars once
- * their wheels are solved; with integrate, also kerb_body_integrate() with
+ * their wheels are solved and their differentials settled; with integrate, also kerb_body_integrate() with
  * the forces. out may be NULL, else out[l] receives car l's forces.
  *
  * kerb_cars_copy_lanesW(): *dst[l] = *src[l] for l < count, in whole

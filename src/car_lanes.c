@@ -335,11 +335,8 @@ static void couple_engine(const kerb_car_model *m, kerb_car *const car[KERB_LANE
     double ratio_of[KERB_LANES];
     int64_t engaged_of[KERB_LANES];
     for (int l = 0; l < KERB_LANES; ++l) {
-        /* kerb_gearbox_ratio() times the final drive. */
         const int gear = car[l]->gear;
-        const double box = gear == KERB_GEAR_REVERSE ? -g->reverse_ratio
-                                                     : (gear >= 1 && gear <= g->gear_count ? g->gear_ratios[gear - 1] : 0.0);
-        ratio_of[l] = box * g->final_drive_ratio;
+        ratio_of[l] = kerb_gear_ratio(g, gear) * g->final_drive_ratio;
         engaged_of[l] = car[l]->shift_timer <= 0.0 && gear != KERB_GEAR_NEUTRAL ? -1 : 0;
     }
 #define RATIO_LANE(l) ratio_of[l]

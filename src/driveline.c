@@ -169,8 +169,6 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
 typedef struct spin_dofs {
     int of_wheel[KERB_WHEEL_COUNT]; /* the slot each wheel turns with */
     int locked[2];                  /* per axle: its wheels turn as one now */
-    int lockable[2];                /* per axle: the layout has its shared row */
-    int engine_row;                 /* the layout has the engine's row: two or more driven wheels */
     int empty[N_DOFS];              /* the second slot of a locked axle */
     int held[N_DOFS];               /* held by its brake, out of the solve */
     double inertia[N_DOFS], inv_inertia[N_DOFS], weight[N_DOFS], g[N_DOFS];
@@ -210,17 +208,14 @@ static void dofs_apply_inverse(const spin_dofs *d, const double *q, double *x) {
 
 /* The layout and the spins' inertias, none held. */
 static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par, spin_dofs *d) {
-    int driven_wheels = 0;
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        d->lockable[a] = par->axle_lockable[a];
         d->locked[a] = par->axle_locked[a];
         for (int i = i0; i <= i1; ++i) {
             d->of_wheel[i] = i;
             d->empty[i] = d->held[i] = 0;
             d->wheels_inertia[i] = in[i].inertia;
             d->weight[i] = in[i].drive_weight;
-            driven_wheels += in[i].drive_weight > 0.0;
         }
         if (d->locked[a]) {
             d->of_wheel[i1] = i0;
@@ -230,7 +225,6 @@ static void build_dofs(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             d->weight[i1] = 0.0;
         }
     }
-    d->engine_row = driven_wheels >= 2;
     dofs_finish(d, par->engine_inertia);
 }
 
@@ -337,9 +331,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         }
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) p[i].spin = spin[i];
-    /* The spins the tyres act on: held ones drop out. The layout keeps the
-     * engine's row (and a locked axle's) whenever the car has one; where
-     * holds leave it nothing to couple it is inert (see below). */
+    /* The spins the tyres act on: held ones drop out. */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) dofs.held[dofs.of_wheel[i]] = held[i];
     if (held[0] || held[1] || held[2] || held[3]) dofs_finish(&dofs, par->engine_inertia);
 
@@ -399,7 +391,6 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      * shed. */
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
-        if (!dofs.lockable[a]) continue;
         if (!dofs.locked[a] || dofs.held[k]) continue;
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
         u[rank][2 * i0] = in[i0].tyre->radius;
@@ -407,7 +398,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         w[rank] = h * dofs.inv_inertia[k];
         ++rank;
     }
-    if (dofs.engine_row && dofs.beta > 0.0) {
+    if (dofs.beta > 0.0) { /* two or more free driven spins */
         for (int m = 0; m < N_FORCES; ++m) u[rank][m] = 0.0;
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) u[rank][2 * i] = in[i].tyre->radius * dofs.g[dofs.of_wheel[i]];
         w[rank] = -h * dofs.beta;

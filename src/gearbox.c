@@ -1,11 +1,7 @@
 /* Gearbox and final drive: ratios, rpm from wheel spin, automatic choice (seed 1.1, 2.1). */
 #include "kerb_internal.h"
 
-double kerb_gearbox_ratio(const kerb_gearbox_def *gearbox, int gear) {
-    if (gear == KERB_GEAR_REVERSE) return -gearbox->reverse_ratio;
-    if (gear >= 1 && gear <= gearbox->gear_count) return gearbox->gear_ratios[gear - 1];
-    return 0.0;
-}
+double kerb_gearbox_ratio(const kerb_gearbox_def *gearbox, int gear) { return kerb_gear_ratio(gearbox, gear); }
 
 double kerb_rpm_from_wheel_spin(double wheel_spin, double gear_ratio, double final_drive_ratio) {
     return wheel_spin * gear_ratio * final_drive_ratio * KERB_RPM_PER_RAD_S;

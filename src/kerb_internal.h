@@ -25,6 +25,14 @@ static inline double kerb_max(double a, double b) { return a > b ? a : b; }
 static inline double kerb_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 static inline int kerb_is_finite(double x) { return isfinite(x) != 0; }
 
+/* kerb_gearbox_ratio(), inline: the lanes (built for a wider instruction
+ * set) must not call out to it. */
+static inline double kerb_gear_ratio(const kerb_gearbox_def *g, int gear) {
+    if (gear == KERB_GEAR_REVERSE) return -g->reverse_ratio;
+    if (gear >= 1 && gear <= g->gear_count) return g->gear_ratios[gear - 1];
+    return 0.0;
+}
+
 static inline kerb_vec2 kerb_v2(double x, double y) {
     kerb_vec2 v;
     v.x = x;

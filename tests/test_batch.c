@@ -95,6 +95,15 @@ static int way_width(int k) {
 }
 static const char *const way_name[WAYS] = {"widest", "four", "off"};
 
+/* The fleets stepped each way, each a copy of `alone`, and their cars' addresses. */
+static void twin_fleets(kerb_car batch[WAYS][FLEET], kerb_car *batch_ptr[WAYS][FLEET], const kerb_car alone[FLEET]) {
+    for (int k = 0; k < WAYS; ++k)
+        for (int c = 0; c < FLEET; ++c) {
+            batch[k][c] = alone[c];
+            batch_ptr[k][c] = &batch[k][c];
+        }
+}
+
 /* A fleet stepped in batches, with the lanes of each width and with none,
  * and its twin stepped car by car stay bit-identical, through every step,
  * with and without surfaces; the lanes really take cars. */
@@ -109,11 +118,7 @@ static void batch_equals_car_by_car(void **state) {
         in[c] = random_input();
     }
     add_odd_cars(alone, FLEET);
-    for (int c = 0; c < FLEET; ++c)
-        for (int k = 0; k < WAYS; ++k) {
-            batch[k][c] = alone[c];
-            batch_ptr[k][c] = &batch[k][c];
-        }
+    twin_fleets(batch, batch_ptr, alone);
     int held[FLEET] = {0};
     long lane_substeps[WAYS] = {0, 0, 0}, failures = 0;
     for (int step = 0; step < 1200; ++step) {
@@ -186,12 +191,9 @@ static void batch_forces_equal_car_by_car(void **state) {
     kerb_car_forces out[WAYS][FLEET];
     for (int c = 0; c < FLEET; ++c) random_car(&alone[c], &models[DEF_OF(c)]);
     add_odd_cars(alone, FLEET);
+    twin_fleets(batch, batch_ptr, alone);
     for (int c = 0; c < FLEET; ++c) {
         bodies[c] = alone[c].body;
-        for (int k = 0; k < WAYS; ++k) {
-            batch[k][c] = alone[c];
-            batch_ptr[k][c] = &batch[k][c];
-        }
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
             surf[c].grip[i] = 0.4 + 0.6 * rng_unit();
             surf[c].rolling[i] = 1.0 + 3.0 * rng_unit();

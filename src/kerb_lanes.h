@@ -11,6 +11,7 @@
 #ifndef KERB_LANES_H
 #define KERB_LANES_H
 
+#include <immintrin.h>
 #include <stdint.h>
 
 #include "kerb_internal.h"
@@ -45,9 +46,10 @@ typedef kerb_vm vm;
 /* Helpers take and return vectors by value, so they must inline into the
  * function compiled for the wider instruction set; that no call passes a
  * vector across a function boundary is also why -Wpsabi's notes about the
- * ABI of such calls do not apply. */
+ * ABI of such calls do not apply. They are built for that instruction set
+ * too, so that they may use its intrinsics. */
 #pragma GCC diagnostic ignored "-Wpsabi"
-#define KERB_LANES_INLINE static inline __attribute__((always_inline))
+#define KERB_LANES_INLINE static inline __attribute__((always_inline)) KERB_LANES_TARGETS
 
 KERB_LANES_INLINE kerb_vd kerb_vsplat(double x) {
 #define KERB_SPLAT_LANE(l) x
@@ -63,9 +65,15 @@ KERB_LANES_INLINE kerb_vd kerb_vgather(const void *const base[KERB_LANES], size_
     return (kerb_vd){KERB_EACH_LANE(KERB_GATHER_LANE)};
 #undef KERB_GATHER_LANE
 }
-/* m ? a : b, lane by lane. */
+/* m ? a : b, lane by lane. A mask lane is all ones or all zeros, so
+ * AVX2's blend on its sign bit selects the same bits; GCC does not see
+ * that and would spend three instructions (AVX-512 folds them into one). */
 KERB_LANES_INLINE kerb_vd kerb_vsel(kerb_vm m, kerb_vd a, kerb_vd b) {
+#if KERB_LANES == 4
+    return _mm256_blendv_pd(b, a, (kerb_vd)m);
+#else
     return (kerb_vd)(((kerb_vm)a & m) | ((kerb_vm)b & ~m));
+#endif
 }
 /* As kerb_min / kerb_max: a < b ? a : b and a > b ? a : b. */
 KERB_LANES_INLINE kerb_vd kerb_vmin(kerb_vd a, kerb_vd b) { return kerb_vsel(a < b, a, b); }
@@ -86,12 +94,17 @@ KERB_LANES_INLINE kerb_vd kerb_vsign(kerb_vd x) {
     const kerb_vd zero = kerb_vsplat(0.0);
     return kerb_vsel(x > zero, kerb_vsplat(1.0), kerb_vsel(x < zero, kerb_vsplat(-1.0), zero));
 }
-/* A bit per lane whose mask is set. */
+/* A bit per lane whose mask is set (AVX2: the sign bits, in one
+ * instruction). */
 KERB_LANES_INLINE unsigned kerb_vbits(kerb_vm m) {
+#if KERB_LANES == 4
+    return (unsigned)_mm256_movemask_pd((kerb_vd)m);
+#else
     unsigned bits = 0;
     for (int l = 0; l < KERB_LANES; ++l)
         if (m[l]) bits |= 1u << l;
     return bits;
+#endif
 }
 
 /* kerb_sincos() in lanes. Lanes beyond its reduction's range (or not

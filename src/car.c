@@ -107,12 +107,15 @@ static kerb_result check_input(const kerb_car_input *in) {
     return KERB_OK;
 }
 
+/* x - x is +0 for a finite x and NaN for an infinite or NaN one, and a
+ * NaN survives any sum: many values are tested with one comparison, and
+ * no branch per value. */
+static double not_finite_sum(double x) { return x - x; }
+
 static kerb_result check_body(const kerb_body_state *b) {
-    if (!kerb_is_finite(b->position.x) || !kerb_is_finite(b->position.y) ||
-        !kerb_is_finite(b->heading) || !kerb_is_finite(b->velocity.x) ||
-        !kerb_is_finite(b->velocity.y) || !kerb_is_finite(b->yaw_rate))
-        return KERB_ERROR_INVALID_STATE;
-    return KERB_OK;
+    const double sum = not_finite_sum(b->position.x) + not_finite_sum(b->position.y) + not_finite_sum(b->heading) +
+                       not_finite_sum(b->velocity.x) + not_finite_sum(b->velocity.y) + not_finite_sum(b->yaw_rate);
+    return sum == 0.0 ? KERB_OK : KERB_ERROR_INVALID_STATE;
 }
 
 static kerb_result check_common(const kerb_car *car, const kerb_car_input *input, double dt) {
@@ -125,12 +128,12 @@ static kerb_result check_common(const kerb_car *car, const kerb_car_input *input
 
 /* The internal states a step writes, all finite. */
 static int car_state_finite(const kerb_car *c) {
+    double sum = not_finite_sum(c->engine_rpm) + not_finite_sum(c->acceleration_local.x) +
+                 not_finite_sum(c->acceleration_local.y) + not_finite_sum(c->steer_angle);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        if (!kerb_is_finite(c->wheels[i].spin) || !kerb_is_finite(c->wheels[i].force_long) ||
-            !kerb_is_finite(c->wheels[i].force_lat) || !kerb_is_finite(c->wheels[i].rotation))
-            return 0;
-    return kerb_is_finite(c->engine_rpm) && kerb_is_finite(c->acceleration_local.x) &&
-           kerb_is_finite(c->acceleration_local.y) && kerb_is_finite(c->steer_angle);
+        sum += not_finite_sum(c->wheels[i].spin) + not_finite_sum(c->wheels[i].force_long) +
+               not_finite_sum(c->wheels[i].force_lat) + not_finite_sum(c->wheels[i].rotation);
+    return sum == 0.0;
 }
 
 static kerb_result check_surfaces(const kerb_surface_contact *s) {
@@ -273,11 +276,12 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
                                        d->driveline.lsd_preload_nm + d->driveline.lsd_locking * axle_torque);
         /* Bringing two wheels that turn apart back together within the
          * step takes torque too: if that alone is past the limit, the
-         * axle stays apart this step. */
+         * axle stays apart this step. (i0 i1 / (i0 + i1) |gap| / h > limit,
+         * multiplied out.) */
         const double i0 = st->wi[2 * axle].inertia, i1 = st->wi[2 * axle + 1].inertia;
         const double gap = st->wi[2 * axle + 1].spin - st->wi[2 * axle].spin;
         const int last = car->differential_slip[axle];
-        if (i0 * i1 / (i0 + i1) * fabs(gap) / st->h > st->lsd_limit[axle]) st->slip_dir[axle] = gap > 0.0 ? 1 : -1;
+        if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) st->slip_dir[axle] = gap > 0.0 ? 1 : -1;
         else if (last != 0 && gap * last > 0.0) st->slip_dir[axle] = st->slip_kept[axle] = last;
         if (st->slip_dir[axle] != 0) {
             const double moved = st->slip_dir[axle] * st->lsd_limit[axle];

@@ -35,11 +35,11 @@ KERB_LANES_INLINE vd gather(const void *const base[KERB_LANES], size_t offset) {
 KERB_LANES_INLINE void scatter(void *const base[KERB_LANES], int count, size_t offset, vd v) {
     for (int l = 0; l < count; ++l) *(double *)(void *)((char *)base[l] + offset) = v[l];
 }
-/* A surface factor per lane, 1 where the lane has no surfaces. */
+/* A surface factor per lane (every lane has surfaces: asphalt's where
+ * the caller gave none). */
 KERB_LANES_INLINE vd surface(const kerb_surface_contact *const surf[KERB_LANES], int rolling, int wheel) {
-#define SURFACE_LANE(l) (surf[l] ? (rolling ? surf[l]->rolling[wheel] : surf[l]->grip[wheel]) : 1.0)
-    return (vd){KERB_EACH_LANE(SURFACE_LANE)};
-#undef SURFACE_LANE
+    return gather((const void *const *)surf, rolling ? offsetof(kerb_surface_contact, rolling[wheel])
+                                                     : offsetof(kerb_surface_contact, grip[wheel]));
 }
 
 /* kerb_steering_ackermann() in lanes (with kerb_tan and kerb_atan2 as
@@ -246,8 +246,10 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
             const vd grip = kerb_vsel(past, 0.6 * full, full);
             const double strength = d->assists.abs;
             const vm cut = (brake[i] > zero) & ~(brake[i] <= grip);
-            const vd factor = 1.0 - strength + strength * grip / brake[i];
-            brake_torque = kerb_vsel(cut, brake_torque * factor, brake_torque);
+            if (kerb_vbits(cut)) { /* divide only where some lane brakes past its grip */
+                const vd factor = 1.0 - strength + strength * grip / brake[i];
+                brake_torque = kerb_vsel(cut, brake_torque * factor, brake_torque);
+            }
         }
         for (int l = 0; l < count; ++l) {
             kerb_wheel_solve_in *wn = &st[l]->wi[i];
@@ -266,8 +268,8 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
             wn->v_long = v_long[l];
             wn->v_lat = v_lat[l];
             wn->load = b->load[i][l];
-            w->surface_grip = surf[l] ? surf[l]->grip[i] : 1.0;
-            w->surface_rolling = surf[l] ? surf[l]->rolling[i] : 1.0;
+            w->surface_grip = surf[l]->grip[i];
+            w->surface_rolling = surf[l]->rolling[i];
             wn->cos_steer = cw[l];
             wn->sin_steer = sw[l];
         }
@@ -377,13 +379,17 @@ static void couple_engine(const kerb_car_model *m, kerb_car *const car[KERB_LANE
 }
 
 void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb_car_input *const raw[],
-                                               const kerb_surface_contact *const surf[], int count, double h,
+                                               const kerb_surface_contact *const surf_given[], int count, double h,
                                                int telemetry, kerb_substep *const st[]) {
     const kerb_car_model *m = car[0]->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
     kerb_car_input in[KERB_LANES];
     for (int l = 0; l < KERB_LANES; ++l) in[l] = kerb_input_clamped(raw[l]);
+    /* A lane without surfaces is on asphalt (factors of 1), as car.c has it. */
+    static const kerb_surface_contact asphalt = {{1.0, 1.0, 1.0, 1.0}, {1.0, 1.0, 1.0, 1.0}};
+    const kerb_surface_contact *surf[KERB_LANES];
+    for (int l = 0; l < KERB_LANES; ++l) surf[l] = surf_given[l] ? surf_given[l] : &asphalt;
     begin_state b;
     begin_motion(m, car, in, surf, count, h, &b);
     /* The Ackermann split the lanes left and the gearbox, car by car; then

@@ -30,3 +30,31 @@ function(kerb_library target)
     install(FILES ${L_HEADERS} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kerb)
   endif()
 endfunction()
+
+# kerb_pkg_config(TARGET STEM stem [REQUIRES pkg...] [STATIC_LIBS flag...])
+#
+# Writes and installs <stem>.pc (from cmake/<stem>.pc.in) for a kerb
+# library that needs the pkg-config packages REQUIRES. A static library
+# needs them, and STATIC_LIBS (link flags such as the C++ runtime), on
+# every link line; a shared one records them itself, so they are private.
+function(kerb_pkg_config target)
+  cmake_parse_arguments(P "" "STEM" "REQUIRES;STATIC_LIBS" ${ARGN})
+  if(NOT KERB_INSTALL)
+    return()
+  endif()
+  string(REPLACE ";" ", " requires "${P_REQUIRES}")
+  get_target_property(type ${target} TYPE)
+  set(KERB_PC_REQUIRES "")
+  set(KERB_PC_REQUIRES_PRIVATE "")
+  set(KERB_PC_LIBS "")
+  if(type STREQUAL "STATIC_LIBRARY")
+    if(requires)
+      set(KERB_PC_REQUIRES ", ${requires}")
+    endif()
+    string(REPLACE ";" " " KERB_PC_LIBS "${P_STATIC_LIBS}")
+  else()
+    set(KERB_PC_REQUIRES_PRIVATE "${requires}")
+  endif()
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/${P_STEM}.pc.in ${PROJECT_BINARY_DIR}/${P_STEM}.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/${P_STEM}.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+endfunction()

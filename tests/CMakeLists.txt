@@ -17,6 +17,24 @@ function(kerb_add_test name)
                        LABELS "${T_LABELS}")
 endfunction()
 
+# kerb_add_package_test(NAME MODE mode [LABELS l...] [DEFINES VAR=value...]):
+# package/core_package.cmake in MODE, on an install of this build into a
+# scratch prefix (one such test at a time), with this build's compiler and
+# flags.
+function(kerb_add_package_test name)
+  cmake_parse_arguments(P "" "MODE" "LABELS;DEFINES" ${ARGN})
+  list(TRANSFORM P_DEFINES PREPEND -D)
+  list(APPEND P_LABELS package)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DMODE=${P_MODE} -DKERB_BUILD_DIR=${PROJECT_BINARY_DIR}
+            -DKERB_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${name}
+            -DC_COMPILER=${CMAKE_C_COMPILER}
+            "-DC_FLAGS=${CMAKE_C_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" ${P_DEFINES}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "${P_LABELS}" TIMEOUT 300
+                       RESOURCE_LOCK kerb_install)
+endfunction()
+
 # Core (one per part of the car).
 foreach(part math engine gearbox driveline tyre load resistance brakes steering car body validation track report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_${part}.c)

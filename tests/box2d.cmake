@@ -16,14 +16,8 @@ if(TARGET kerb_box2d)
 
   # A plain C program builds against kerb::box2d from an install prefix.
   if(KERB_INSTALL)
-    add_test(NAME box2d_package
-      COMMAND ${CMAKE_COMMAND} -DMODE=box2d -DKERB_BUILD_DIR=${PROJECT_BINARY_DIR}
-        -DKERB_SOURCE_DIR=${PROJECT_SOURCE_DIR}
-        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/box2d_package
-        -DC_COMPILER=${CMAKE_C_COMPILER}
-        "-DC_FLAGS=${CMAKE_C_FLAGS}" "-DLINK_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
-        -P ${CMAKE_CURRENT_SOURCE_DIR}/package/core_package.cmake)
-    set_tests_properties(box2d_package PROPERTIES LABELS "box2d;package" TIMEOUT 300
-                         RESOURCE_LOCK kerb_install)
+    kerb_add_package_test(box2d_package MODE box2d LABELS box2d)
+    # And with `pkg-config kerb-box2d`, no CMake.
+    kerb_add_package_test(box2d_package_pkg-config MODE pkg-config-box2d LABELS box2d)
   endif()
 endif()

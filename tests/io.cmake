@@ -14,6 +14,13 @@ if(TARGET kerb_io)
     add_test(NAME io_corpus_${n} COMMAND test_io_corpus ${f})
     set_tests_properties(io_corpus_${n} PROPERTIES LABELS io ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
   endforeach()
+
+  # A plain C program builds against the installed kerb_io with
+  # `pkg-config kerb-io` and reads a bundled car file.
+  if(KERB_INSTALL)
+    kerb_add_package_test(io_package_pkg-config MODE pkg-config-io LABELS io
+                          DEFINES CAR_FILE=${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini)
+  endif()
 endif()
 
 if(TARGET kerb-replay)

@@ -25,3 +25,15 @@ if(KERB_INSTALL)
   install(EXPORT kerbBox2dTargets NAMESPACE kerb::
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerb)
 endif()
+
+# pkg-config: a C program links a static adapter with the C driver, so it
+# names the C++ runtime too.
+set(kerb_cxx_runtime_flags "")
+foreach(lib ${kerb_cxx_runtime})
+  if(lib MATCHES "^-")
+    list(APPEND kerb_cxx_runtime_flags ${lib})
+  else()
+    list(APPEND kerb_cxx_runtime_flags -l${lib})
+  endif()
+endforeach()
+kerb_pkg_config(kerb_box2d STEM kerb-box2d REQUIRES box2d STATIC_LIBS ${kerb_cxx_runtime_flags})

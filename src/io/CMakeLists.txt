@@ -15,4 +15,5 @@ target_link_libraries(kerb_io PRIVATE $<BUILD_INTERFACE:PkgConfig::INIH>)
 if(NOT BUILD_SHARED_LIBS)
   target_link_libraries(kerb_io INTERFACE $<INSTALL_INTERFACE:inih>)
 endif()
+kerb_pkg_config(kerb_io STEM kerb-io REQUIRES inih)
 

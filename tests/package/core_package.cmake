@@ -2,6 +2,9 @@
 #   MODE=find_package  install the build tree, find_package(kerb CONFIG)
 #   MODE=box2d         the same for a C program linking kerb::box2d
 #   MODE=pkg-config    install the build tree, compile with `pkg-config kerb`
+#   MODE=pkg-config-io, MODE=pkg-config-box2d
+#                      the same with `pkg-config kerb-io` (a program reading
+#                      CAR_FILE) and `pkg-config kerb-box2d`
 #   MODE=subdirectory  add_subdirectory(kerb) from a game's own CMakeLists
 #   cmake -DMODE=... -DKERB_BUILD_DIR=<build> -DKERB_SOURCE_DIR=<src>
 #         -DWORK_DIR=<scratch> [-DC_COMPILER=<cc>] -P core_package.cmake
@@ -45,28 +48,41 @@ if(MODE STREQUAL "find_package" OR MODE STREQUAL "box2d")
       -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${cc_args})
   run("build" ${CMAKE_COMMAND} --build ${build})
   run("run" ${build}/${consumer})
-elseif(MODE STREQUAL "pkg-config")
+elseif(MODE MATCHES "^pkg-config")
+  set(module kerb)
+  set(consumer core_consumer)
+  set(run_args "")
+  if(MODE STREQUAL "pkg-config-io")
+    set(module kerb-io)
+    set(consumer io_consumer)
+    set(run_args ${CAR_FILE})
+  elseif(MODE STREQUAL "pkg-config-box2d")
+    set(module kerb-box2d)
+    set(consumer box2d_consumer)
+  endif()
   run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
-  file(GLOB_RECURSE pc_files ${prefix}/*/kerb.pc)
+  file(GLOB_RECURSE pc_files ${prefix}/*/${module}.pc)
   list(GET pc_files 0 pc)
   get_filename_component(pc_dir ${pc} DIRECTORY)
   set(ENV{PKG_CONFIG_PATH} ${pc_dir})
   find_program(PKG_CONFIG pkg-config REQUIRED)
   # The .pc is written for the configured prefix; relocate it to the scratch one.
-  execute_process(COMMAND ${PKG_CONFIG} --define-variable=prefix=${prefix} --cflags --libs kerb
-                  OUTPUT_VARIABLE flags RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+  # kerb-io and kerb-box2d require kerb, whose .pc is beside theirs and is
+  # relocated the same way.
+  execute_process(COMMAND ${PKG_CONFIG} --define-variable=prefix=${prefix} --cflags --libs ${module}
+                  OUTPUT_VARIABLE flags ERROR_VARIABLE pc_err RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "pkg-config kerb failed")
+    message(FATAL_ERROR "pkg-config ${module} failed: ${pc_err}")
   endif()
   separate_arguments(flags UNIX_COMMAND "${flags}")
   if(NOT DEFINED C_COMPILER OR C_COMPILER STREQUAL "")
     set(C_COMPILER cc)
   endif()
-  run("compile" ${C_COMPILER} -std=c99 ${extra_flags} ${here}/core_consumer/main.c ${flags} -o ${WORK_DIR}/pc_consumer)
+  run("compile" ${C_COMPILER} -std=c99 ${extra_flags} ${here}/${consumer}/main.c ${flags} -o ${WORK_DIR}/pc_consumer)
   # A shared kerb in a scratch prefix is not on the loader's path: point the
   # loader at the prefix's library directory, as a user of that prefix would.
   get_filename_component(lib_dir ${pc_dir} DIRECTORY)
-  run("run" ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${lib_dir} ${WORK_DIR}/pc_consumer)
+  run("run" ${CMAKE_COMMAND} -E env LD_LIBRARY_PATH=${lib_dir} ${WORK_DIR}/pc_consumer ${run_args})
 elseif(MODE STREQUAL "subdirectory")
   run("configure" ${CMAKE_COMMAND} -S ${here}/subdir_consumer -B ${build}
       -DKERB_SOURCE_DIR=${KERB_SOURCE_DIR} -DKERB_BUILD_BOX2D=OFF -DKERB_BUILD_IO=OFF ${cc_args})

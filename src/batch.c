@@ -48,15 +48,15 @@ int kerb_wheels_lanes_key(const kerb_substep *st) {
 
 #if KERB_HAVE_LANES
 /* The lane functions of one width. */
-static void solve_lanes(int width, kerb_substep *const st[], int count) {
-    if (width == 8) kerb_wheels_solve_lanes8(st, count);
-    else kerb_wheels_solve_lanes4(st, count);
+static void solve_lanes(int width, kerb_substep *const st[], int count, const kerb_lanes_inputs *in) {
+    if (width == 8) kerb_wheels_solve_lanes8(st, count, in);
+    else kerb_wheels_solve_lanes4(st, count, in);
 }
 static void begin_lanes(int width, kerb_car *const car[], const kerb_car_input *const in[],
                         const kerb_surface_contact *const surf[], int count, double h, int telemetry,
-                        kerb_substep *const st[]) {
-    if (width == 8) kerb_substep_begin_lanes8(car, in, surf, count, h, telemetry, st);
-    else kerb_substep_begin_lanes4(car, in, surf, count, h, telemetry, st);
+                        kerb_substep *const st[], kerb_lanes_inputs *rows) {
+    if (width == 8) kerb_substep_begin_lanes8(car, in, surf, count, h, telemetry, st, rows);
+    else kerb_substep_begin_lanes4(car, in, surf, count, h, telemetry, st, rows);
 }
 static void end_lanes(int width, kerb_car *const car[], int count, kerb_substep *const st[], int integrate,
                       kerb_car_forces *const out[]) {
@@ -129,7 +129,15 @@ static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_
             }
         if (solving < MIN_SHARED_SOLVE) continue;
         for (int j = solving; j < width; ++j) lanes[j] = lanes[0];
-        solve_lanes(width, lanes, solving);
+        /* The inputs stay in the lanes' rows if the solve's lanes are the
+         * rows' own, in order (the first solve of a chunk of one model);
+         * else each sub-step takes its own into wi. */
+        const kerb_lanes_inputs *rows = lanes[0]->lanes_in;
+        for (int j = 0; j < solving && rows; ++j)
+            if (lanes[j]->lanes_in != rows || lanes[j]->lane != j) rows = NULL;
+        if (!rows)
+            for (int j = 0; j < solving; ++j) kerb_substep_take_inputs(lanes[j]);
+        solve_lanes(width, lanes, solving, rows);
         for (int j = 0; j < solving; ++j) solved |= 1u << lane_of[j];
     }
 #else
@@ -137,7 +145,10 @@ static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_
 #endif
     for (int l = 0; l < KERB_LANES_MAX; ++l) {
         kerb_substep *s = &st[l];
-        if (l < n && active[l] && !(solved >> l & 1)) kerb_wheels_solve(s->wi, &s->par, s->wo, s->transfer);
+        if (l < n && active[l] && !(solved >> l & 1)) {
+            kerb_substep_take_inputs(s);
+            kerb_wheels_solve(s->wi, &s->par, s->wo, s->transfer);
+        }
     }
 }
 
@@ -158,6 +169,7 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
     const kerb_surface_contact *lane_surf[KERB_LANES_MAX];
     kerb_substep *lane_st[KERB_LANES_MAX];
     kerb_car_forces *lane_out[KERB_LANES_MAX];
+    kerb_lanes_inputs rows; /* their solve's inputs */
     int first = -1;
     if (ch->lanes && sharing >= 2) {
         for (int l = 0; l < n; ++l)
@@ -177,7 +189,7 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
             lane_out[j] = lane_out[0];
             lane_st[j] = lane_st[0];
         }
-        begin_lanes(ch->lanes, lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st);
+        begin_lanes(ch->lanes, lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st, &rows);
         if (ch->lane_substeps) *ch->lane_substeps += count;
     }
 #else

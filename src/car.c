@@ -248,14 +248,13 @@ static double traction_cut(const kerb_car *car, const kerb_engine_coupling *eng,
 /* A held limited-slip axle may not move more than its limit between its
  * wheels: past it, it slips, the limit's torque moved to the wheel that
  * grips (the direction of the transfer it would need). Returns 1 if it did. */
-static int lsd_unlock(kerb_wheels_params *par, kerb_wheel_solve_in wi[KERB_WHEEL_COUNT], int axle,
-                      double transfer, double limit, int slip_dir[2]) {
+static int lsd_unlock(kerb_substep *st, int axle, double transfer, double limit) {
     if (fabs(transfer) <= limit) return 0;
-    slip_dir[axle] = transfer > 0.0 ? 1 : -1;
-    const double moved = slip_dir[axle] * limit;
-    wi[2 * axle].drive_torque += moved;
-    wi[2 * axle + 1].drive_torque -= moved;
-    par->axle_locked[axle] = 0;
+    st->slip_dir[axle] = transfer > 0.0 ? 1 : -1;
+    const double moved = st->slip_dir[axle] * limit;
+    KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) += moved;
+    KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) -= moved;
+    st->par.axle_locked[axle] = 0;
     return 1;
 }
 
@@ -279,14 +278,14 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
          * axle stays apart this step. (i0 i1 / (i0 + i1) |gap| / h > limit,
          * multiplied out.) */
         const double i0 = st->wi[2 * axle].inertia, i1 = st->wi[2 * axle + 1].inertia;
-        const double gap = st->wi[2 * axle + 1].spin - st->wi[2 * axle].spin;
+        const double gap = KERB_SUBSTEP_INPUT(st, spin, 2 * axle + 1) - KERB_SUBSTEP_INPUT(st, spin, 2 * axle);
         const int last = car->differential_slip[axle];
         if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) st->slip_dir[axle] = gap > 0.0 ? 1 : -1;
         else if (last != 0 && gap * last > 0.0) st->slip_dir[axle] = st->slip_kept[axle] = last;
         if (st->slip_dir[axle] != 0) {
             const double moved = st->slip_dir[axle] * st->lsd_limit[axle];
-            st->wi[2 * axle].drive_torque += moved;
-            st->wi[2 * axle + 1].drive_torque -= moved;
+            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) += moved;
+            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) -= moved;
             st->par.axle_locked[axle] = 0;
         }
     }
@@ -355,6 +354,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     const kerb_body_def *bd = &d->body;
 
     const kerb_car_input in = kerb_input_clamped(raw);
+    st->lanes_in = NULL; /* its inputs go to wi */
 
     double c, s;
     kerb_sincos(car->body.heading, &s, &c);
@@ -508,8 +508,28 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     st->res_local = res_local;
 }
 
+void kerb_substep_take_inputs(kerb_substep *st) {
+    const kerb_lanes_inputs *in = st->lanes_in;
+    if (!in) return;
+    const int l = st->lane;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        kerb_wheel_solve_in *wn = &st->wi[i];
+        wn->mu_n = in->mu_n[i][l];
+        wn->spin = in->spin[i][l];
+        wn->drive_torque = in->drive_torque[i][l];
+        wn->brake_torque = in->brake_torque[i][l];
+        wn->v_long0 = in->v_long0[i][l];
+        wn->v_lat0 = in->v_lat0[i][l];
+        wn->v_long = in->v_long[i][l];
+        wn->v_lat = in->v_lat[i][l];
+        wn->load = in->load[i][l];
+        wn->cos_steer = in->cos_steer[i][l];
+        wn->sin_steer = in->sin_steer[i][l];
+    }
+    st->lanes_in = NULL;
+}
+
 int kerb_substep_differential_retry(kerb_substep *st, int again) {
-    kerb_wheel_solve_in *const wi = st->wi;
     const kerb_wheel_solve_out *const wo = st->wo;
     kerb_wheels_params *const par = &st->par;
     const double *const transfer = st->transfer, *const lsd_limit = st->lsd_limit;
@@ -522,14 +542,14 @@ int kerb_substep_differential_retry(kerb_substep *st, int again) {
             const double gap = wo[2 * axle + 1].spin - wo[2 * axle].spin;
             if (gap * slip_dir[axle] >= 0.0) continue;
             const double moved = slip_dir[axle] * lsd_limit[axle];
-            wi[2 * axle].drive_torque -= moved;
-            wi[2 * axle + 1].drive_torque += moved;
+            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) -= moved;
+            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) += moved;
             par->axle_locked[axle] = 1;
             slip_dir[axle] = 0;
             resolve = 1;
             continue;
         }
-        if (par->axle_locked[axle] && lsd_unlock(par, wi, axle, transfer[axle], lsd_limit[axle], slip_dir))
+        if (par->axle_locked[axle] && lsd_unlock(st, axle, transfer[axle], lsd_limit[axle]))
             resolve = 1;
     }
     return resolve;
@@ -557,8 +577,8 @@ void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st) {
         w->locked = o->held;
         w->load = st->load[i];
         w->steer_angle = st->steer[i];
-        w->drive_torque = st->wi[i].drive_torque;
-        w->brake_torque = st->wi[i].brake_torque;
+        w->drive_torque = KERB_SUBSTEP_INPUT(st, drive_torque, i);
+        w->brake_torque = KERB_SUBSTEP_INPUT(st, brake_torque, i);
         w->rotation += st->h * w->spin;
         if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
             /* Back into [0, 2 pi): a turn or two per step at most. */

@@ -32,6 +32,8 @@
 KERB_LANES_INLINE vd clamp(vd x, vd lo, vd hi) { return kerb_vsel(x < lo, lo, kerb_vsel(x > hi, hi, x)); }
 
 KERB_LANES_INLINE vd gather(const void *const base[KERB_LANES], size_t offset) { return kerb_vgather(base, offset); }
+/* A row of kerb_lanes_inputs, whole. */
+KERB_LANES_INLINE void store_row(double row[KERB_LANES_MAX], vd v) { __builtin_memcpy(row, &v, sizeof v); }
 KERB_LANES_INLINE void scatter(void *const base[KERB_LANES], int count, size_t offset, vd v) {
     for (int l = 0; l < count; ++l) *(double *)(void *)((char *)base[l] + offset) = v[l];
 }
@@ -198,7 +200,7 @@ static void begin_grip(const kerb_car_model *m, kerb_car *const car[KERB_LANES],
 KERB_LANES_TARGETS
 static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES],
                          const kerb_surface_contact *const surf[KERB_LANES], int count, int telemetry,
-                         const begin_state *b, kerb_substep *const st[KERB_LANES]) {
+                         const begin_state *b, kerb_substep *const st[KERB_LANES], kerb_lanes_inputs *rows) {
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
     const void *const *cars = (const void *const *)car;
@@ -251,6 +253,18 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
                 brake_torque = kerb_vsel(cut, brake_torque * factor, brake_torque);
             }
         }
+        /* The solve's inputs stay in lanes (kerb_lanes_inputs). */
+        store_row(rows->mu_n[i], b->friction_load[i]);
+        store_row(rows->spin[i], gather(cars, WHEEL_STATE(i, spin)));
+        store_row(rows->drive_torque[i], drive_torque);
+        store_row(rows->brake_torque[i], brake_torque);
+        store_row(rows->v_long0[i], v_long0);
+        store_row(rows->v_lat0[i], v_lat0);
+        store_row(rows->v_long[i], v_long);
+        store_row(rows->v_lat[i], v_lat);
+        store_row(rows->load[i], b->load[i]);
+        store_row(rows->cos_steer[i], cw);
+        store_row(rows->sin_steer[i], sw);
         for (int l = 0; l < count; ++l) {
             kerb_wheel_solve_in *wn = &st[l]->wi[i];
             kerb_wheel_state *w = &car[l]->wheels[i];
@@ -258,27 +272,20 @@ static void begin_wheels(const kerb_car_model *m, kerb_car *const car[KERB_LANES
                 kerb_wheel_solve_in_model(wn, m, axle);
                 wn->offset = r;
             }
-            wn->mu_n = b->friction_load[i][l];
             wn->telemetry = telemetry;
-            wn->spin = w->spin;
-            wn->drive_torque = drive_torque[l];
-            wn->brake_torque = brake_torque[l];
-            wn->v_long0 = v_long0[l];
-            wn->v_lat0 = v_lat0[l];
-            wn->v_long = v_long[l];
-            wn->v_lat = v_lat[l];
-            wn->load = b->load[i][l];
             w->surface_grip = surf[l]->grip[i];
             w->surface_rolling = surf[l]->rolling[i];
-            wn->cos_steer = cw[l];
-            wn->sin_steer = sw[l];
         }
         scatter(steps, count, SUBSTEP_FIELD(steer) + (size_t)i * sizeof(double), steer);
         scatter(steps, count, SUBSTEP_FIELD(wheel_c) + (size_t)i * sizeof(double), cw);
         scatter(steps, count, SUBSTEP_FIELD(wheel_s) + (size_t)i * sizeof(double), sw);
         scatter(steps, count, SUBSTEP_FIELD(load) + (size_t)i * sizeof(double), b->load[i]);
     }
-    for (int l = 0; l < count; ++l) st[l]->wi_model = m;
+    for (int l = 0; l < count; ++l) {
+        st[l]->wi_model = m;
+        st[l]->lanes_in = rows;
+        st[l]->lane = l;
+    }
     scatter(steps, count, SUBSTEP_FIELD(heading_c), b->c);
     scatter(steps, count, SUBSTEP_FIELD(heading_s), b->s);
     scatter(steps, count, SUBSTEP_FIELD(v_local.x), b->lx);
@@ -380,7 +387,7 @@ static void couple_engine(const kerb_car_model *m, kerb_car *const car[KERB_LANE
 
 void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb_car_input *const raw[],
                                                const kerb_surface_contact *const surf_given[], int count, double h,
-                                               int telemetry, kerb_substep *const st[]) {
+                                               int telemetry, kerb_substep *const st[], kerb_lanes_inputs *rows) {
     const kerb_car_model *m = car[0]->model;
     const kerb_car_def *d = &m->def;
     const kerb_body_def *bd = &d->body;
@@ -415,7 +422,7 @@ void KERB_LANES_NAME(kerb_substep_begin_lanes)(kerb_car *const car[], const kerb
         b.axle_torque[l] = eng[l < count ? l : 0].axle_torque;
         b.reflected[l] = eng[l < count ? l : 0].reflected_inertia;
     }
-    begin_wheels(m, car, surf, count, telemetry, &b, st);
+    begin_wheels(m, car, surf, count, telemetry, &b, st, rows);
     for (int l = 0; l < count; ++l) kerb_substep_set_solve(car[l], h, telemetry, &eng[l], st[l]);
 }
 

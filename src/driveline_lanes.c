@@ -29,7 +29,19 @@ KERB_LANES_INLINE vd gather_model(kerb_substep *const st[], size_t offset, int o
     return one_model ? kerb_vsplat(*(const double *)(const void *)((const char *)st[0] + offset))
                      : gather_substeps(st, offset);
 }
+/* A per-sub-step input of the wheels': a row of `in` whole (at row_offset
+ * into it), or gathered from each sub-step's wi (at offset). */
+KERB_LANES_INLINE vd wheel_input(kerb_substep *const st[], const kerb_lanes_inputs *in, size_t row_offset,
+                                 size_t offset) {
+    if (!in) return gather_substeps(st, offset);
+    vd v;
+    __builtin_memcpy(&v, (const char *)in + row_offset, sizeof v);
+    return v;
+}
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
+#define WHEEL_INPUT(i, field)                                                                                      \
+    wheel_input(st, in, offsetof(kerb_lanes_inputs, field) + (size_t)(i) * KERB_LANES_MAX * sizeof(double), \
+                WHEEL_FIELD(i, field))
 #define WHEEL_FIELD(i, field) \
     (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
 
@@ -139,7 +151,7 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
 }
 
 KERB_LANES_TARGETS
-void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count) {
+void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int count, const kerb_lanes_inputs *in) {
     const vd zero = kerb_vsplat(0.0);
     /* A tyre is its model's: the same pointer in every lane, the same model. */
     int one_model = 1;
@@ -161,12 +173,12 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
 #undef SLIDE_LANE
         inertia[i] = gather_model(st, WHEEL_FIELD(i, inertia), one_model);
         weight[i] = gather_model(st, WHEEL_FIELD(i, drive_weight), one_model);
-        spin0[i] = gather_substeps(st, WHEEL_FIELD(i, spin));
+        spin0[i] = WHEEL_INPUT(i, spin);
         inv_peak_ratio[i] = gather_model(st, WHEEL_FIELD(i, inv_peak_ratio), one_model);
         inv_tan_peak_angle[i] = gather_model(st, WHEEL_FIELD(i, inv_tan_peak_angle), one_model);
-        mu_n[i] = gather_substeps(st, WHEEL_FIELD(i, mu_n));
-        const vd v_long0 = gather_substeps(st, WHEEL_FIELD(i, v_long0)), v_lat0 = gather_substeps(st, WHEEL_FIELD(i, v_lat0));
-        const vd load = gather_substeps(st, WHEEL_FIELD(i, load));
+        mu_n[i] = WHEEL_INPUT(i, mu_n);
+        const vd v_long0 = WHEEL_INPUT(i, v_long0), v_lat0 = WHEEL_INPUT(i, v_lat0);
+        const vd load = WHEEL_INPUT(i, load);
         inv_vden[i] = 1.0 / kerb_vmax(kerb_vabs(v_long0), kerb_vsplat(KERB_SLIP_SPEED_FLOOR));
         const vd kappa0 = (spin0[i] * radius[i] - v_long0) * inv_vden[i];
         tan_alpha0[i] = v_lat0 * inv_vden[i];
@@ -211,9 +223,9 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     vd torque[N_DOFS] = {zero, zero, zero, zero}, dof_spin[N_DOFS] = {zero, zero, zero, zero};
     vd accel[N_DOFS], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        add_to_wheel_slot(&dofs, torque, i, gather_substeps(st, WHEEL_FIELD(i, drive_torque)));
+        add_to_wheel_slot(&dofs, torque, i, WHEEL_INPUT(i, drive_torque));
         add_to_wheel_slot(&dofs, dof_spin, i, spin0[i] * inertia[i] / of_wheel(&dofs, dofs.wheels_inertia, i));
-        brake_torque[i] = gather_substeps(st, WHEEL_FIELD(i, brake_torque));
+        brake_torque[i] = WHEEL_INPUT(i, brake_torque);
     }
     apply_inverse(&dofs, torque, accel);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
@@ -304,10 +316,10 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     int rank = 3;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const int kl = 2 * i, kt = 2 * i + 1;
-        const vd c = gather_substeps(st, WHEEL_FIELD(i, cos_steer)), sn = gather_substeps(st, WHEEL_FIELD(i, sin_steer));
+        const vd c = WHEEL_INPUT(i, cos_steer), sn = WHEEL_INPUT(i, sin_steer);
         const vd rx = gather_model(st, WHEEL_FIELD(i, offset.x), one_model);
         const vd ry = gather_model(st, WHEEL_FIELD(i, offset.y), one_model);
-        v_long[i] = gather_substeps(st, WHEEL_FIELD(i, v_long));
+        v_long[i] = WHEEL_INPUT(i, v_long);
         u[0][kl] = c;
         u[1][kl] = sn;
         u[0][kt] = -sn;
@@ -315,7 +327,7 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         u[2][kl] = rx * sn - ry * c;
         u[2][kt] = rx * c + ry * sn;
         slip[kl] = spin[i] * radius[i] - v_long[i];
-        slip[kt] = -gather_substeps(st, WHEEL_FIELD(i, v_lat));
+        slip[kt] = -WHEEL_INPUT(i, v_lat);
         const vd free_spin_c = h * radius[i] * radius[i] * dofs.inv_inertia[i];
         const vd spin_c = dofs.lockable[i / 2] ? kerb_vsel(dofs.locked[i / 2], zero, free_spin_c) : free_spin_c;
         const vd k_long = kerb_vmax(stiff_long[i], kerb_vsplat(1e-9));
@@ -471,6 +483,7 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
 
 #undef SUBSTEP_FIELD
 #undef WHEEL_FIELD
+#undef WHEEL_INPUT
 #undef N_FORCES
 #undef MAX_RANK
 

@@ -15,8 +15,6 @@
 #define KERB_HAVE_LANES 0
 #endif
 
-#define KERB_LANES_MAX 8 /* the widest lanes: a chunk of the batch step */
-
 /* kerb_cars_step() and kerb_cars_compute_forces() with lanes of `width`
  * doubles (8 or 4, at most kerb_lanes_available()), or 0 for none;
  * *lane_substeps (may be NULL) counts the car sub-steps set up in lanes. */
@@ -44,12 +42,17 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * thrown away. Each sub-step's wo and transfer receive what
  * kerb_wheels_solve() gives it, held wheels included.
  *
+ * The per-sub-step inputs come from `in` (lane l for st[l], every lane
+ * valid) if it is not NULL, else from each st[l]->wi.
+ *
  * kerb_substep_begin_lanesW(): kerb_substep_begin() for car[0..count-1],
  * which must share one model, with one sub-step h; entries from count to
  * W-1 must point at valid cars, inputs and sub-steps, which are read and
  * not written. surf[l] may be NULL. Unlike kerb_substep_begin(), it reads
  * st[l]->wi_model, which must be set (NULL for a new sub-step), and skips
- * the model's constants in wi where that model's are there already.
+ * the model's constants in wi where that model's are there already; and
+ * it keeps the solve's per-sub-step inputs in `in`, lane l for car l (its
+ * lanes from count on hold copies of lane 0's), with st[l]->lanes_in set.
  *
  * kerb_substep_end_lanesW(): kerb_substep_end() for the same cars once
  * their wheels are solved and their differentials settled; with integrate, also kerb_body_integrate() with
@@ -58,10 +61,10 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  * kerb_cars_copy_lanesW(): *dst[l] = *src[l] for l < count, in whole
  * vector registers. */
 #define KERB_DECLARE_LANES(W)                                                                                   \
-    void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count);                                    \
+    void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count, const kerb_lanes_inputs *in);      \
     void kerb_substep_begin_lanes##W(kerb_car *const car[], const kerb_car_input *const raw[],              \
                                      const kerb_surface_contact *const surf[], int count, double h,         \
-                                     int telemetry, kerb_substep *const st[]);                              \
+                                     int telemetry, kerb_substep *const st[], kerb_lanes_inputs *in);       \
     void kerb_substep_end_lanes##W(kerb_car *const car[], int count, kerb_substep *const st[], int integrate, \
                                    kerb_car_forces *const out[]);                                          \
     void kerb_cars_copy_lanes##W(kerb_car *const dst[], kerb_car *const src[], int count);

@@ -170,6 +170,25 @@ typedef struct kerb_wheels_params {
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
                        kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]);
 
+/* The widest lanes of the batch step (batch.c): a chunk of cars. */
+#define KERB_LANES_MAX 8
+
+/* The wheel solve's inputs that change every sub-step, for the cars of a
+ * chunk that set up in SIMD lanes (car_lanes.c): a row of lanes per field,
+ * so that the set-up stores and the lane solve loads whole vectors. A
+ * sub-step whose lanes_in points here keeps these fields here instead of
+ * in its wi, until kerb_substep_take_inputs() moves them there. */
+typedef struct kerb_lanes_inputs {
+    double mu_n[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double spin[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double drive_torque[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double brake_torque[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double v_long0[KERB_WHEEL_COUNT][KERB_LANES_MAX], v_lat0[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double v_long[KERB_WHEEL_COUNT][KERB_LANES_MAX], v_lat[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double load[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+    double cos_steer[KERB_WHEEL_COUNT][KERB_LANES_MAX], sin_steer[KERB_WHEEL_COUNT][KERB_LANES_MAX];
+} kerb_lanes_inputs;
+
 /* One sub-step of a car, in three phases so that many cars can share the
  * middle one (batch.c): kerb_substep_begin() runs the model up to the wheel
  * solve (steering, resistance, loads, gearbox, engine, assists, brakes) and
@@ -191,6 +210,8 @@ typedef struct kerb_substep {
     double friction_avg, surface_grip_avg; /* for the stability assist */
     kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
     const kerb_car_model *wi_model;        /* the model whose constants wi holds (the batch keeps them) */
+    kerb_lanes_inputs *lanes_in;           /* NULL, or where wi's per-sub-step fields are, in lane `lane` */
+    int lane;
     kerb_wheels_params par;
     kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
     double transfer[2];
@@ -201,6 +222,13 @@ typedef struct kerb_substep {
 
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
                         int telemetry, kerb_substep *st);
+/* A per-sub-step field of a wheel's solve input, wherever it is (wi, or
+ * the lanes' rows), as an lvalue. */
+#define KERB_SUBSTEP_INPUT(st, field, wheel) \
+    (*((st)->lanes_in ? &(st)->lanes_in->field[wheel][(st)->lane] : &(st)->wi[wheel].field))
+/* Moves the fields kept in the lanes' rows into st->wi (nothing if they
+ * are there already), for code that reads wi whole. */
+void kerb_substep_take_inputs(kerb_substep *st);
 void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
 
 /* Pieces of the sub-step that both kerb_substep_begin()/_end() and the

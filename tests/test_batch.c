@@ -311,8 +311,8 @@ static void lanes_solve_equals_wheels_solve(void **state) {
                 }
                 assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
                 for (int j = count; j < width; ++j) lanes[j] = lanes[0];
-                if (width == 8) kerb_wheels_solve_lanes8(lanes, count);
-                else kerb_wheels_solve_lanes4(lanes, count);
+                if (width == 8) kerb_wheels_solve_lanes8(lanes, count, NULL);
+                else kerb_wheels_solve_lanes4(lanes, count, NULL);
                 for (int j = 0; j < count; ++j) {
                     kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
                     ++compared;

@@ -29,8 +29,22 @@ typedef struct chunk {
 int kerb_lanes_available(void) {
 #if KERB_HAVE_LANES
     __builtin_cpu_init();
+#if defined(__clang__)
+    /* Clang asks for features, not levels: x86-64-v3 is AVX2 with FMA and
+     * BMI1/2 (and F16C, LZCNT and MOVBE, which every such CPU has and clang
+     * cannot ask for; the lane code uses none of them); v4 adds AVX-512 F,
+     * BW, CD, DQ and VL. */
+    const int v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
+                   __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+    const int v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                   __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                   __builtin_cpu_supports("avx512vl");
+    if (v4) return 8;
+    if (v3) return 4;
+#else
     if (__builtin_cpu_supports("x86-64-v4")) return 8;
     if (__builtin_cpu_supports("x86-64-v3")) return 4;
+#endif
 #endif
     return 0;
 }

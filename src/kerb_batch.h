@@ -6,10 +6,11 @@
 
 #include "kerb_internal.h"
 
-/* Lane functions exist for GCC 12 or later on x86-64 (GCC 12 is the first
- * to ask the CPU for x86-64-v4). Elsewhere the batch step takes each car
- * alone. */
-#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12 && defined(__x86_64__)
+/* Lane functions exist for GCC 12 or later (the first to ask the CPU for
+ * x86-64-v4) and Clang 14 or later, on x86-64. Elsewhere the batch step
+ * takes each car alone. */
+#if ((defined(__GNUC__) && !defined(__clang__) && __GNUC__ >= 12) || (defined(__clang__) && __clang_major__ >= 14)) && \
+    defined(__x86_64__)
 #define KERB_HAVE_LANES 1
 #else
 #define KERB_HAVE_LANES 0

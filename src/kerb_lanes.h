@@ -2,7 +2,7 @@
  * lane functions (car_lanes.c, driveline_lanes.c). The including file sets
  * KERB_LANES to 8 (one AVX-512 register) or 4 (one AVX2 register). Private.
  *
- * The vector types are GCC vector extensions. Every lane
+ * The vector types are GCC vector extensions (Clang has them too). Every lane
  * computes exactly what the scalar code computes, operation for operation
  * (IEEE 754 add, multiply, divide and square root are exact-rounded in
  * either form, and kerb is built without contraction), so a car stepped in
@@ -23,7 +23,7 @@
  * than stepping the cars alone. So the lane functions are built twice, for
  * x86-64-v4 and for x86-64-v3, and batch.c picks the one the CPU runs. */
 #if !KERB_HAVE_LANES
-#error "lane functions need GCC 12 or later on x86-64"
+#error "lane functions need GCC 12 or Clang 14 or later on x86-64"
 #endif
 #if KERB_LANES == 8
 #define KERB_LANES_TARGETS __attribute__((target("arch=x86-64-v4")))

@@ -538,7 +538,7 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
  *  kerb_car_step_on() for each in order, with bit-identical results, but
  *  faster for many cars: cars that share a model run eight at a time in
  *  SIMD lanes on CPUs with AVX-512, four at a time with AVX2 (kerb built by
- *  GCC 12 or later for x86-64; the CPU is asked at each call), their
+ *  GCC 12 or Clang 14 or later for x86-64; the CPU is asked at each call), their
  *  four-wheel solve included unless they use the Pacejka tyre. Elsewhere
  *  the cars are stepped one by one. Cars of one model placed next to each other in
  *  cars[] share lanes best; cars may use different models, in any order,

@@ -4,7 +4,8 @@
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
-#   determinism_builds             the core at -O0, at -O2 and as built: same checksum
+#   determinism_builds             the core at -O0, at -O2, as built and by the other
+#                                  compiler (GCC or Clang): same checksum
 #   determinism_convergence        the lap at 60/120/240 Hz against 1000 Hz
 #   test_property, test_misuse     random states and inputs; API misuse
 #   valgrind_replay (valgrind)     kerb-replay under memcheck
@@ -100,9 +101,31 @@ endif()
 kerb_core_program(test_determinism_checksum_o0 SOURCES test_determinism_checksum.c OPTIONS -O0)
 kerb_core_program(test_determinism_checksum_o2 SOURCES test_determinism_checksum.c OPTIONS -O2)
 kerb_bench_program(test_determinism_checksum SOURCES test_determinism_checksum.c LIBS kerb::kerb)
+set(_checksum_programs
+  $<TARGET_FILE:test_determinism_checksum_o0> $<TARGET_FILE:test_determinism_checksum_o2>
+  $<TARGET_FILE:test_determinism_checksum>)
+# And the core built by the other compiler, GCC or Clang, where there is
+# one: the two give the same bits (without contraction, and without errno
+# from sqrt, as kerb_build_flags has it).
+if(CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  find_program(KERB_OTHER_CC NAMES clang-14 clang)
+elseif(CMAKE_C_COMPILER_ID STREQUAL "Clang")
+  find_program(KERB_OTHER_CC NAMES gcc)
+endif()
+if(KERB_OTHER_CC)
+  set(_other ${CMAKE_CURRENT_BINARY_DIR}/test_determinism_checksum_by_other_compiler)
+  add_custom_command(OUTPUT ${_other}
+    COMMAND ${KERB_OTHER_CC} -std=c99 -O2 -ffp-contract=off -fno-math-errno -DKERB_BUILDING
+            -I${PROJECT_SOURCE_DIR}/include -I${_kerb_core_dir}
+            ${CMAKE_CURRENT_SOURCE_DIR}/test_determinism_checksum.c ${KERB_CORE_SOURCES} -lm -o ${_other}
+    DEPENDS test_determinism_checksum.c ${KERB_CORE_SOURCES}
+    COMMENT "Building the determinism checksum with ${KERB_OTHER_CC}" VERBATIM)
+  add_custom_target(determinism_checksum_other_compiler ALL DEPENDS ${_other})
+  list(APPEND _checksum_programs ${_other})
+endif()
 add_test(NAME determinism_builds
   COMMAND ${CMAKE_COMMAND}
-    "-DPROGRAMS=$<TARGET_FILE:test_determinism_checksum_o0>;$<TARGET_FILE:test_determinism_checksum_o2>;$<TARGET_FILE:test_determinism_checksum>"
+    "-DPROGRAMS=${_checksum_programs}"
     -DINPUTS=${KERB_LAP_INPUTS}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_compare.cmake)
 set_tests_properties(determinism_builds PROPERTIES LABELS determinism)

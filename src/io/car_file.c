@@ -187,26 +187,6 @@ static double *field_double(car_parse *p, const car_field *f) {
 /* Splits a list value at commas, calling item() for each element. Empty
  * elements are allowed only at either end (a trailing comma before an
  * indented continuation line). */
-static int parse_list(kerb_io_ini *ini, const char *qkey, const char *value,
-                      int (*item)(kerb_io_ini *, const char *, const char *, void *), void *ctx) {
-    const char *s = value;
-    for (;;) {
-        const char *comma = strchr(s, ',');
-        const size_t n = comma ? (size_t)(comma - s) : strlen(s);
-        char buf[128];
-        kerb_io_trim_copy(buf, sizeof buf, s, n);
-        if (buf[0]) {
-            if (!item(ini, qkey, buf, ctx)) return 0;
-        } else if (s != value && comma) {
-            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "empty element in list");
-            return 0;
-        }
-        if (!comma) break;
-        s = comma + 1;
-    }
-    return 1;
-}
-
 static int curve_item(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx) {
     kerb_engine_def *e = ctx;
     const char *colon = strchr(text, ':');
@@ -315,8 +295,8 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
         if (p->last_field >= 0 &&
             (fields[p->last_field].kind == F_CURVE || fields[p->last_field].kind == F_GEARS)) {
             const car_field *f = &fields[p->last_field];
-            if (f->kind == F_CURVE) return parse_list(ini, qkey, value, curve_item, &p->def.engine);
-            return parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
+            if (f->kind == F_CURVE) return kerb_io_parse_list(ini, qkey, value, curve_item, &p->def.engine);
+            return kerb_io_parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
         }
         kerb_io_fail(ini->error, ini->file, ini->line, qkey,
                      "indented line: only a list (torque_curve, gear_ratios) continues on "
@@ -379,11 +359,11 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
         p->def.engine.torque_point_count = 0;
         memset(p->def.engine.torque_curve_rpm, 0, sizeof p->def.engine.torque_curve_rpm);
         memset(p->def.engine.torque_curve_nm, 0, sizeof p->def.engine.torque_curve_nm);
-        return parse_list(ini, qkey, value, curve_item, &p->def.engine);
+        return kerb_io_parse_list(ini, qkey, value, curve_item, &p->def.engine);
     case F_GEARS:
         p->def.gearbox.gear_count = 0;
         memset(p->def.gearbox.gear_ratios, 0, sizeof p->def.gearbox.gear_ratios);
-        return parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
+        return kerb_io_parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
     case F_LAYOUT: {
         static const word w[] = {{"rear", KERB_DRIVE_REAR}, {"front", KERB_DRIVE_FRONT},
                                  {"all", KERB_DRIVE_ALL}};

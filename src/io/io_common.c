@@ -152,6 +152,26 @@ void kerb_io_trim_copy(char *buf, size_t size, const char *s, size_t n) {
     buf[n] = '\0';
 }
 
+int kerb_io_parse_list(kerb_io_ini *ini, const char *qkey, const char *value,
+                       int (*item)(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx), void *ctx) {
+    const char *s = value;
+    for (;;) {
+        const char *comma = strchr(s, ',');
+        const size_t n = comma ? (size_t)(comma - s) : strlen(s);
+        char buf[128];
+        kerb_io_trim_copy(buf, sizeof buf, s, n);
+        if (buf[0]) {
+            if (!item(ini, qkey, buf, ctx)) return 0;
+        } else if (s != value && comma) {
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "empty element in list");
+            return 0;
+        }
+        if (!comma) break;
+        s = comma + 1;
+    }
+    return 1;
+}
+
 /* ---- inih with line numbers ---------------------------------------------- */
 
 /* Records an error unless one is already recorded. */

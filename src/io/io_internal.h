@@ -67,4 +67,12 @@ void kerb_io_ini_init(kerb_io_ini *ini, const char *text, size_t length, const c
 /* Runs inih over ini->text. Returns KERB_IO_OK or the error recorded. */
 kerb_io_result kerb_io_ini_run(kerb_io_ini *ini);
 
+/* Splits a comma-separated value of key qkey and calls item on each element
+ * (trimmed; at most 127 characters) with ctx. An empty element is an
+ * error unless it is the first or the last (a leading or trailing comma).
+ * Returns 0 as soon as item does (which records its error), or on an
+ * empty element. */
+int kerb_io_parse_list(kerb_io_ini *ini, const char *qkey, const char *value,
+                       int (*item)(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx), void *ctx);
+
 #endif

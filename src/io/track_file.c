@@ -114,71 +114,71 @@ static int on_section(kerb_io_ini *ini, const char *name) {
     return 1;
 }
 
-/* Parses "a b c, a b c, ..." into tuples of `arity` numbers. */
-static int parse_tuples(kerb_io_ini *ini, track_parse *p, const char *qkey, const char *value,
-                        int arity) {
-    kerb_track *t = &p->track;
-    const char *s = value;
-    for (;;) {
-        const char *comma = strchr(s, ',');
-        const size_t n = comma ? (size_t)(comma - s) : strlen(s);
-        char buf[128];
-        kerb_io_trim_copy(buf, sizeof buf, s, n);
-        if (buf[0]) {
-            double v[3];
-            int got = 0;
-            char *cursor = buf;
-            while (*cursor) {
-                while (*cursor == ' ' || *cursor == '\t') ++cursor;
-                if (!*cursor) break;
-                char *end = cursor;
-                while (*end && *end != ' ' && *end != '\t') ++end;
-                const char saved = *end;
-                *end = '\0';
-                if (got >= arity || !kerb_io_parse_double(cursor, &v[got])) {
-                    *end = saved;
-                    got = -1;
-                    break;
-                }
-                ++got;
-                *end = saved;
-                cursor = end;
-            }
-            if (got != arity) {
-                kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                             arity == 2 ? "'%s' is not a point 'x y' (two numbers, metres)"
-                                        : "'%s' is not a slot 'x y heading' (three numbers)",
-                             buf);
-                return 0;
-            }
-            if (arity == 2) {
-                if (t->point_count >= KERB_TRACK_MAX_POINTS) {
-                    kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                                 "more than %d points in the whole track", KERB_TRACK_MAX_POINTS);
-                    return 0;
-                }
-                t->points[t->point_count].x = v[0];
-                t->points[t->point_count].y = v[1];
-                t->point_count++;
-            } else {
-                if (t->grid_count >= KERB_TRACK_MAX_GRID) {
-                    kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d slots",
-                                 KERB_TRACK_MAX_GRID);
-                    return 0;
-                }
-                kerb_track_slot *slot = &t->grid[t->grid_count++];
-                slot->position.x = v[0];
-                slot->position.y = v[1];
-                slot->heading = p->slot_degrees ? v[2] * KERB_IO_PI / 180.0 : v[2];
-            }
-        } else if (s != value && comma) {
-            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "empty element in list");
+/* One tuple of a "a b c, a b c, ..." list: `arity` numbers, a point (2) or
+ * a grid slot (3). */
+typedef struct tuple_list {
+    track_parse *p;
+    int arity;
+} tuple_list;
+
+static int tuple_item(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx) {
+    const tuple_list *list = ctx;
+    const int arity = list->arity;
+    kerb_track *t = &list->p->track;
+    char buf[128];
+    snprintf(buf, sizeof buf, "%s", text);
+    double v[3];
+    int got = 0;
+    char *cursor = buf;
+    while (*cursor) {
+        while (*cursor == ' ' || *cursor == '\t') ++cursor;
+        if (!*cursor) break;
+        char *end = cursor;
+        while (*end && *end != ' ' && *end != '\t') ++end;
+        const char saved = *end;
+        *end = '\0';
+        if (got >= arity || !kerb_io_parse_double(cursor, &v[got])) {
+            *end = saved;
+            got = -1;
+            break;
+        }
+        ++got;
+        *end = saved;
+        cursor = end;
+    }
+    if (got != arity) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                     arity == 2 ? "'%s' is not a point 'x y' (two numbers, metres)"
+                                : "'%s' is not a slot 'x y heading' (three numbers)",
+                     buf);
+        return 0;
+    }
+    if (arity == 2) {
+        if (t->point_count >= KERB_TRACK_MAX_POINTS) {
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d points in the whole track",
+                         KERB_TRACK_MAX_POINTS);
             return 0;
         }
-        if (!comma) break;
-        s = comma + 1;
+        t->points[t->point_count].x = v[0];
+        t->points[t->point_count].y = v[1];
+        t->point_count++;
+        return 1;
     }
+    if (t->grid_count >= KERB_TRACK_MAX_GRID) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d slots", KERB_TRACK_MAX_GRID);
+        return 0;
+    }
+    kerb_track_slot *slot = &t->grid[t->grid_count++];
+    slot->position.x = v[0];
+    slot->position.y = v[1];
+    slot->heading = list->p->slot_degrees ? v[2] * KERB_IO_PI / 180.0 : v[2];
     return 1;
+}
+
+/* Parses "a b c, a b c, ..." into tuples of `arity` numbers. */
+static int parse_tuples(kerb_io_ini *ini, track_parse *p, const char *qkey, const char *value, int arity) {
+    tuple_list list = {p, arity};
+    return kerb_io_parse_list(ini, qkey, value, tuple_item, &list);
 }
 
 static int once(kerb_io_ini *ini, int *line_slot, const char *qkey) {

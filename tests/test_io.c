@@ -172,42 +172,41 @@ static void expect_car_error(const char *text, const char *key, int line) {
     assert_int_equal(err.line, line);
 }
 
+/* An edit of the bundled car file that makes it wrong, and the error it
+ * must give: the key, and the line holding `at` (NULL: no line, the key is
+ * missing). */
+typedef struct car_file_edit {
+    const char *from, *to;
+    const char *key, *at;
+} car_file_edit;
+
 static void test_car_errors_name_line_and_key(void **state) {
     (void)state;
-    char *s = edited("launch_rpm = 3000", "launch_rpm = 99999");
-    expect_car_error(s, "engine.launch_rpm", line_of(s, "launch_rpm"));
-    free(s);
-    s = edited("awd_front_share = 0.4\n", "");
-    expect_car_error(s, "driveline.awd_front_share", line_of(s, "[driveline]"));
-    free(s);
-    s = edited("layout = all", "layout = rear");
+    static const car_file_edit edits[] = {
+        {"launch_rpm = 3000", "launch_rpm = 99999", "engine.launch_rpm", "launch_rpm"},
+        {"awd_front_share = 0.4\n", "", "driveline.awd_front_share", "[driveline]"},
+        {"model = simple\nfriction = 1\npeak", "model = pacejka\nfriction = 1\npeak",
+         "front_tyre.pacejka_longitudinal_b", "[front_tyre]"},
+        {"peak_slip_angle = 0.07", "peak_slip_angle = 0.07\npeak_slip_angle_deg = 5", "rear_tyre.peak_slip_angle_deg",
+         "peak_slip_angle_deg = 5"},
+        {"gear_ratios = 3, 2, 1.4, 1", "gear_ratios = 3, 2, , 1", "gearbox.gear_ratios", "gear_ratios"},
+        /* Validation of a list element points at the list's key line. */
+        {"5000:150", "5000:-150", "engine.torque_curve", "torque_curve"},
+        {"5000:150", "5000 150", "engine.torque_curve", "5000 150"},
+        {"mass = 1000", "mass = nan", "body.mass", "mass = nan"},
+        {"mass = 1000", "mass = 1e999", "body.mass", "mass = 1e999"},
+        {"max_substep = 0.005\n", "", "simulation.max_substep", NULL},
+    };
+    for (size_t k = 0; k < sizeof edits / sizeof edits[0]; ++k) {
+        const car_file_edit *e = &edits[k];
+        char *s = edited(e->from, e->to);
+        expect_car_error(s, e->key, e->at ? line_of(s, e->at) : 0);
+        free(s);
+    }
+    /* awd_front_share only matters for all-wheel drive. */
+    char *s = edited("layout = all", "layout = rear");
     kerb_car_def def;
     assert_int_equal(kerb_io_car_parse(s, strlen(s), NULL, &def, NULL, NULL), KERB_IO_OK);
-    free(s); /* awd_front_share only matters for all-wheel drive */
-    s = edited("model = simple\nfriction = 1\npeak", "model = pacejka\nfriction = 1\npeak");
-    expect_car_error(s, "front_tyre.pacejka_longitudinal_b", line_of(s, "[front_tyre]"));
-    free(s);
-    s = edited("peak_slip_angle = 0.07", "peak_slip_angle = 0.07\npeak_slip_angle_deg = 5");
-    expect_car_error(s, "rear_tyre.peak_slip_angle_deg", line_of(s, "peak_slip_angle_deg = 5"));
-    free(s);
-    s = edited("gear_ratios = 3, 2, 1.4, 1", "gear_ratios = 3, 2, , 1");
-    expect_car_error(s, "gearbox.gear_ratios", line_of(s, "gear_ratios"));
-    free(s);
-    /* Validation of a list element points at the list's key line. */
-    s = edited("5000:150", "5000:-150");
-    expect_car_error(s, "engine.torque_curve", line_of(s, "torque_curve"));
-    free(s);
-    s = edited("5000:150", "5000 150");
-    expect_car_error(s, "engine.torque_curve", line_of(s, "5000 150"));
-    free(s);
-    s = edited("mass = 1000", "mass = nan");
-    expect_car_error(s, "body.mass", line_of(s, "mass = nan"));
-    free(s);
-    s = edited("mass = 1000", "mass = 1e999");
-    expect_car_error(s, "body.mass", line_of(s, "mass = 1e999"));
-    free(s);
-    s = edited("max_substep = 0.005\n", "");
-    expect_car_error(s, "simulation.max_substep", 0);
     free(s);
 }
 

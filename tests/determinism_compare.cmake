@@ -1,19 +1,13 @@
 # Runs each program of PROGRAMS on the same input script and requires every
 # one to print the same final "checksum 0x..." line.
 #   cmake "-DPROGRAMS=a;b;c" -DINPUTS=script.csv -P determinism_compare.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/script_common.cmake)
+kerb_script_require(determinism_compare PROGRAMS INPUTS)
 set(reference "")
 foreach(program IN LISTS PROGRAMS)
-  execute_process(COMMAND ${program} ${INPUTS}
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   get_filename_component(name ${program} NAME)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${name} failed (${rc}):\n${out}${err}")
-  endif()
-  string(REGEX MATCH "\nchecksum 0x[0-9a-f]+" sum "\n${out}")
-  string(STRIP "${sum}" sum)
-  if(NOT sum)
-    message(FATAL_ERROR "${name}: no checksum in the output:\n${out}")
-  endif()
+  kerb_script_run("${name}" out ${program} ${INPUTS})
+  kerb_script_checksum("${out}" sum) # the last line's: all variants together
   message(STATUS "${name}:\n${out}")
   if(NOT reference)
     set(reference "${sum}")

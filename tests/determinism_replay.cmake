@@ -3,21 +3,16 @@
 # to print the same checksum.
 #   cmake -DREPLAY=... -DCAR=... -DINPUTS=... -DTRACK=... -DINTEGRATOR=...
 #         -DWORK_DIR=... -P determinism_replay.cmake
+include(${CMAKE_CURRENT_LIST_DIR}/script_common.cmake)
+kerb_script_require(determinism_replay REPLAY CAR INPUTS TRACK INTEGRATOR WORK_DIR)
 file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 set(checksums "")
 foreach(run a b)
-  execute_process(
-    COMMAND ${REPLAY} --car ${CAR} --inputs ${INPUTS} --track ${TRACK}
-            --integrator ${INTEGRATOR} --out ${WORK_DIR}/trajectory_${run}.csv
-    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "kerb-replay run ${run} failed (${rc}):\n${out}${err}")
-  endif()
-  string(REGEX MATCH "checksum 0x[0-9a-f]+" sum "${out}")
-  if(NOT sum)
-    message(FATAL_ERROR "run ${run}: no checksum in the output:\n${out}")
-  endif()
+  kerb_script_run("kerb-replay run ${run}" out
+    ${REPLAY} --car ${CAR} --inputs ${INPUTS} --track ${TRACK}
+    --integrator ${INTEGRATOR} --out ${WORK_DIR}/trajectory_${run}.csv)
+  kerb_script_checksum("${out}" sum)
   list(APPEND checksums "${sum}")
   file(SIZE ${WORK_DIR}/trajectory_${run}.csv size)
   message(STATUS "run ${run}: ${sum}, trajectory ${size} bytes")

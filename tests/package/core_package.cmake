@@ -8,11 +8,8 @@
 #   MODE=subdirectory  add_subdirectory(kerb) from a game's own CMakeLists
 #   cmake -DMODE=... -DKERB_BUILD_DIR=<build> -DKERB_SOURCE_DIR=<src>
 #         -DWORK_DIR=<scratch> [-DC_COMPILER=<cc>] -P core_package.cmake
-foreach(var MODE KERB_BUILD_DIR KERB_SOURCE_DIR WORK_DIR)
-  if(NOT DEFINED ${var})
-    message(FATAL_ERROR "${var} is not set")
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/../script_common.cmake)
+kerb_script_require(core_package MODE KERB_BUILD_DIR KERB_SOURCE_DIR WORK_DIR)
 set(here ${CMAKE_CURRENT_LIST_DIR})
 set(prefix ${WORK_DIR}/prefix)
 set(build ${WORK_DIR}/build)
@@ -20,10 +17,7 @@ file(REMOVE_RECURSE ${WORK_DIR})
 file(MAKE_DIRECTORY ${WORK_DIR})
 
 function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
-  endif()
+  kerb_script_run("${what}" out ${ARGN})
   message(STATUS "${what}: ok ${out}")
 endfunction()
 

@@ -542,7 +542,7 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
  *  four-wheel solve included unless they use the Pacejka tyre. Elsewhere
  *  the cars are stepped one by one. Cars of one model placed next to each other in
  *  cars[] share lanes best; cars may use different models, in any order,
- *  and a car listed twice steps twice. Allocates nothing; uses about 48 KB
+ *  and a car listed twice steps twice. Allocates nothing; uses about 50 KB
  *  of stack (about 80 KB built without optimisation).
  *
  *  results may be NULL; else results[i] receives car i's own result.

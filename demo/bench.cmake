@@ -1,7 +1,8 @@
 # kerb-bench: the benchmark (standalone integrator, and inside Box2D when the
 # adapter is built). Its ctests are in tests/bench.cmake.
-add_executable(kerb-bench ${CMAKE_CURRENT_LIST_DIR}/kerb_bench.c)
-target_link_libraries(kerb-bench PRIVATE kerb::kerb kerb_build_flags)
+add_executable(kerb-bench ${CMAKE_CURRENT_LIST_DIR}/kerb_bench.c ${CMAKE_CURRENT_LIST_DIR}/bench_fleet.c
+  ${CMAKE_CURRENT_LIST_DIR}/bench_compare.c)
+target_link_libraries(kerb-bench PRIVATE kerb::kerb kerb_build_flags ${CMAKE_DL_LIBS})
 target_compile_definitions(kerb-bench PRIVATE
   KERB_BENCH_TRACK="${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini")
 if(TARGET kerb_io)

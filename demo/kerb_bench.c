@@ -2,6 +2,7 @@
  * kerb-bench: how fast kerb steps cars, alone and inside Box2D.
  *
  *   kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]
+ *   kerb-bench --compare LIB_A LIB_B [--frames N] [--quick]
  *
  * Standalone: N cars (1; 1,000; 100,000) share one kerb_car_model and each
  * drives its own phase-shifted throttle / brake / steer / handbrake pattern
@@ -31,6 +32,9 @@
  * small counts (for the test suite): it checks that every figure is finite
  * and positive and that every car is still finite, and exits 1 otherwise.
  * Timings are never checked.
+ *
+ * --compare times two builds of kerb against each other in one process
+ * (bench_compare.c).
  */
 #define _POSIX_C_SOURCE 199309L
 
@@ -49,8 +53,7 @@
 #include "kerb/kerb_box2d.h"
 #endif
 
-#define BENCH_HZ 60
-#define BENCH_PI 3.14159265358979323846
+#include "bench_fleet.h"
 
 typedef enum output_format { OUT_TABLE, OUT_CSV, OUT_JSON } output_format;
 
@@ -72,49 +75,6 @@ typedef struct bench_result {
     double force_share; /* force_ns / box2d_ns */
     long errors;        /* steps that returned an error */
 } bench_result;
-
-static double now_seconds(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-/* A cheap deterministic hash to [0, 1): gives each car its own phases. */
-static double unit_hash(unsigned long i, unsigned salt) {
-    unsigned long long x = (unsigned long long)i * 0x9e3779b97f4a7c15ULL + salt * 0xbf58476d1ce4e5b9ULL;
-    x ^= x >> 31;
-    x *= 0x94d049bb133111ebULL;
-    x ^= x >> 29;
-    return (double)(x >> 11) * (1.0 / 9007199254740992.0);
-}
-
-/* Per-car driving pattern: throttle, brake and steer waves with the car's own
- * phases and periods, an occasional handbrake pull, automatic gearbox. */
-typedef struct car_pattern {
-    double phase[3];
-    double period[3];
-} car_pattern;
-
-static car_pattern pattern_for(unsigned long i) {
-    car_pattern p;
-    for (unsigned k = 0; k < 3; ++k) {
-        p.phase[k] = 2.0 * BENCH_PI * unit_hash(i, k + 1u);
-        p.period[k] = 2.0 + 6.0 * unit_hash(i, k + 11u);
-    }
-    return p;
-}
-
-static kerb_car_input input_at(const car_pattern *p, double t) {
-    kerb_car_input in = kerb_default_input();
-    const double w0 = sin(2.0 * BENCH_PI * t / p->period[0] + p->phase[0]);
-    const double w1 = sin(2.0 * BENCH_PI * t / p->period[1] + p->phase[1]);
-    const double w2 = sin(2.0 * BENCH_PI * t / p->period[2] + p->phase[2]);
-    in.throttle = w0 > -0.2 ? 0.6 + 0.4 * w0 : 0.0;
-    in.brake = w1 > 0.7 ? (w1 - 0.7) / 0.3 : 0.0;
-    in.steer = 0.9 * w2;
-    in.handbrake = w1 < -0.97 ? 1.0 : 0.0;
-    return in;
-}
 
 static int finite_car(const kerb_car *car) {
     const kerb_body_state *b = &car->body;
@@ -148,13 +108,13 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
         return 0;
     }
     for (long i = 0; i < n; ++i) {
-        const kerb_vec2 pos = {(double)(i % 1000) * 10.0, (double)(i / 1000) * 10.0};
+        kerb_vec2 pos;
+        double heading, speed;
+        bench_start((unsigned long)i, &pos, &heading, &speed);
         ptrs[i] = &cars[i];
-        kerb_car_init(&cars[i], &model, pos, 2.0 * BENCH_PI * unit_hash((unsigned long)i, 7u) - BENCH_PI);
-        /* Start at a spread of speeds so that the timed steps see cars
-         * cruising, braking and turning, not only launching. */
-        kerb_car_set_rolling(&cars[i], 60.0 * unit_hash((unsigned long)i, 9u));
-        pats[i] = pattern_for((unsigned long)i);
+        kerb_car_init(&cars[i], &model, pos, heading);
+        kerb_car_set_rolling(&cars[i], speed);
+        pats[i] = bench_pattern_for((unsigned long)i);
     }
     const double dt = 1.0 / BENCH_HZ;
     double timed = 0.0;
@@ -164,15 +124,15 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
     const long warmup = n >= 10000 ? 1 : 2;
     for (long k = 0;; ++k) {
         const double t = (double)k * dt;
-        for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
-        const double t0 = now_seconds();
+        for (long i = 0; i < n; ++i) inputs[i] = bench_input_at(&pats[i], t);
+        const double t0 = bench_now_seconds();
         if (batch) {
             if (kerb_cars_step(ptrs, inputs, NULL, (int)n, dt, NULL) != KERB_OK) ++errors;
         } else {
             for (long i = 0; i < n; ++i)
                 if (kerb_car_step(&cars[i], &inputs[i], dt) != KERB_OK) ++errors;
         }
-        const double t1 = now_seconds();
+        const double t1 = bench_now_seconds();
         if (k < warmup) continue;
         timed += t1 - t0;
         ++steps;
@@ -295,8 +255,8 @@ static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const k
     if (!world || kerb_b2_world_set_track(world, track) != KERB_OK) goto done;
     for (long i = 0; i < n; ++i) {
         kerb_car_init(&cars[i], &model, slots[i].position, slots[i].heading);
-        kerb_car_set_rolling(&cars[i], 5.0 + 25.0 * unit_hash((unsigned long)i, 9u));
-        pats[i] = pattern_for((unsigned long)i);
+        kerb_car_set_rolling(&cars[i], 5.0 + 25.0 * bench_unit_hash((unsigned long)i, 9u));
+        pats[i] = bench_pattern_for((unsigned long)i);
         if (!kerb_b2_car_add(world, &cars[i])) goto done;
     }
     const double dt = 1.0 / BENCH_HZ;
@@ -304,23 +264,23 @@ static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const k
     long steps = 0, errors = 0;
     for (long k = 0;; ++k) {
         const double t = (double)k * dt;
-        for (long i = 0; i < n; ++i) inputs[i] = input_at(&pats[i], t);
+        for (long i = 0; i < n; ++i) inputs[i] = bench_input_at(&pats[i], t);
         memcpy(copies, cars, (size_t)n * sizeof *cars);
-        const double t0 = now_seconds();
+        const double t0 = bench_now_seconds();
         if (kerb_b2_world_step(world, inputs, dt, KERB_B2_WORLD_SUBSTEPS) != KERB_OK) ++errors;
-        const double t1 = now_seconds();
+        const double t1 = bench_now_seconds();
         const int sub = kerb_b2_world_last_substeps(world);
         const double h = dt / sub;
         /* The same kerb work again, on copies of the cars as they were:
          * the adapter's surface lookups, then its one batch call. */
         double ts = 0.0, tf = 0.0;
         for (int j = 0; j < sub; ++j) {
-            const double a0 = now_seconds();
+            const double a0 = bench_now_seconds();
             for (long i = 0; i < n; ++i) kerb_track_surface_contact(track, &copies[i], &contacts[i], NULL);
-            const double a1 = now_seconds();
+            const double a1 = bench_now_seconds();
             for (long i = 0; i < n; ++i) bodies[i] = copies[i].body;
             kerb_cars_compute_forces(copy_ptrs, bodies, inputs, contacts, (int)n, h, forces, NULL);
-            const double a2 = now_seconds();
+            const double a2 = bench_now_seconds();
             ts += a1 - a0;
             tf += a2 - a1;
         }
@@ -414,14 +374,31 @@ static const char *const usage_text =
     "                slows a run down\n"
     "  --csv         CSV output (header and one line per run)\n"
     "  --json        one JSON object per run and line\n"
-    "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n";
+    "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n"
+    "  --compare LIB_A LIB_B\n"
+    "                two shared-library builds of kerb (one version), loaded\n"
+    "                side by side and stepped in turns with 1,000 cars: the\n"
+    "                ratio of their times, and whether their results agree\n"
+    "  --frames N    frames for --compare (default 600; 20 with --quick)\n";
 
 int main(int argc, char **argv) {
     output_format fmt = OUT_TABLE;
     int quick = 0, repeat = 0;
+    long frames = 0;
     const char *track_path = KERB_BENCH_TRACK;
+    const char *compare[2] = {NULL, NULL};
     for (int i = 1; i < argc; ++i) {
         if (strcmp(argv[i], "--quick") == 0) quick = 1;
+        else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) {
+            compare[0] = argv[++i];
+            compare[1] = argv[++i];
+        } else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
+            frames = atol(argv[++i]);
+            if (frames < 1 || frames > 1000000) {
+                fprintf(stderr, "kerb-bench: --frames takes 1 to 1000000\n%s", usage_text);
+                return 2;
+            }
+        }
         else if (strcmp(argv[i], "--csv") == 0) fmt = OUT_CSV;
         else if (strcmp(argv[i], "--json") == 0) fmt = OUT_JSON;
         else if (strcmp(argv[i], "--track") == 0 && i + 1 < argc) track_path = argv[++i];
@@ -440,6 +417,7 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
+    if (compare[0]) return bench_compare(compare[0], compare[1], quick ? 100 : 1000, frames ? frames : quick ? 20 : 600);
     (void)track_path;
     if (repeat == 0) repeat = quick ? 1 : 3;
 

@@ -67,6 +67,25 @@ if(TARGET kerb-bench)
   add_test(NAME bench_quick_json COMMAND kerb-bench --quick --json)
   set_tests_properties(bench_quick_json PROPERTIES LABELS bench
     PASS_REGULAR_EXPRESSION "\"ns_per_car_step\":[0-9]")
+  # --compare on two builds of the core as loadable modules, at -O0 and at
+  # -O2: it runs both, and they agree bit for bit through the batch calls.
+  if(CMAKE_DL_LIBS OR CMAKE_SYSTEM_NAME STREQUAL "Linux")
+    foreach(level 0 2)
+      add_library(kerb_bench_module_o${level} MODULE ${KERB_CORE_SOURCES})
+      target_include_directories(kerb_bench_module_o${level} PRIVATE ${PROJECT_SOURCE_DIR}/include ${_kerb_core_dir})
+      target_compile_definitions(kerb_bench_module_o${level} PRIVATE KERB_BUILDING)
+      target_compile_options(kerb_bench_module_o${level} PRIVATE -O${level})
+      target_link_libraries(kerb_bench_module_o${level} PRIVATE kerb_build_flags)
+      if(KERB_TESTS_LIBM)
+        target_link_libraries(kerb_bench_module_o${level} PRIVATE ${KERB_TESTS_LIBM})
+      endif()
+      set_target_properties(kerb_bench_module_o${level} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                            C_EXTENSIONS OFF)
+    endforeach()
+    add_test(NAME bench_compare
+      COMMAND kerb-bench --compare $<TARGET_FILE:kerb_bench_module_o0> $<TARGET_FILE:kerb_bench_module_o2> --quick)
+    set_tests_properties(bench_compare PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "same bits: yes")
+  endif()
 endif()
 
 # ---- no allocation while stepping --------------------------------------------

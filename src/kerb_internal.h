@@ -2,6 +2,17 @@
 #ifndef KERB_INTERNAL_H
 #define KERB_INTERNAL_H
 
+/* kerb is built without contraction so that every build gives the same
+ * bits. Given FMA (-mfma, -march=native), GCC 12's vectorizers still fuse
+ * pairs such as a*b - c*d, a*c + b*d into one fmaddsub, whatever
+ * -ffp-contract says: that changed the replay's checksum, and made the
+ * batch step differ from the single-car step. Without FMA they have nothing
+ * to fuse with, so only builds that enable it go without them (and the
+ * lanes, built for x86-64-v3 and v4: lanes_avx512.c, lanes_avx2.c). */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__FMA__)
+#pragma GCC optimize("no-tree-slp-vectorize", "no-tree-loop-vectorize")
+#endif
+
 #include <math.h>
 
 #include "kerb/kerb.h"

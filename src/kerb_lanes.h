@@ -11,7 +11,6 @@
 #ifndef KERB_LANES_H
 #define KERB_LANES_H
 
-#include <immintrin.h>
 #include <stdint.h>
 
 #include "kerb_internal.h"
@@ -47,7 +46,7 @@ typedef kerb_vm vm;
  * function compiled for the wider instruction set; that no call passes a
  * vector across a function boundary is also why -Wpsabi's notes about the
  * ABI of such calls do not apply. They are built for that instruction set
- * too, so that they may use its intrinsics. */
+ * too, so that they may use its builtins. */
 #pragma GCC diagnostic ignored "-Wpsabi"
 #define KERB_LANES_INLINE static inline __attribute__((always_inline)) KERB_LANES_TARGETS
 
@@ -70,7 +69,10 @@ KERB_LANES_INLINE kerb_vd kerb_vgather(const void *const base[KERB_LANES], size_
  * that and would spend three instructions (AVX-512 folds them into one). */
 KERB_LANES_INLINE kerb_vd kerb_vsel(kerb_vm m, kerb_vd a, kerb_vd b) {
 #if KERB_LANES == 4
-    return _mm256_blendv_pd(b, a, (kerb_vd)m);
+    /* The compiler's builtin, not <immintrin.h>'s wrapper: built with a
+     * wider -march (AVX-512), that wrapper cannot inline into these
+     * x86-64-v3 functions. */
+    return __builtin_ia32_blendvpd256(b, a, (kerb_vd)m);
 #else
     return (kerb_vd)(((kerb_vm)a & m) | ((kerb_vm)b & ~m));
 #endif
@@ -98,7 +100,7 @@ KERB_LANES_INLINE kerb_vd kerb_vsign(kerb_vd x) {
  * instruction). */
 KERB_LANES_INLINE unsigned kerb_vbits(kerb_vm m) {
 #if KERB_LANES == 4
-    return (unsigned)_mm256_movemask_pd((kerb_vd)m);
+    return (unsigned)__builtin_ia32_movmskpd256((kerb_vd)m);
 #else
     unsigned bits = 0;
     for (int l = 0; l < KERB_LANES; ++l)

@@ -4,8 +4,8 @@
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
-#   determinism_builds             the core at -O0, at -O2, as built and by the other
-#                                  compiler (GCC or Clang): same checksum
+#   determinism_builds             the core at -O0, at -O2, with FMA, as built and by
+#                                  the other compiler (GCC or Clang): same checksum
 #   determinism_convergence        the lap at 60/120/240 Hz against 1000 Hz
 #   test_property, test_misuse     random states and inputs; API misuse
 #   valgrind_replay (valgrind)     kerb-replay under memcheck
@@ -123,6 +123,19 @@ kerb_bench_program(test_determinism_checksum SOURCES test_determinism_checksum.c
 set(_checksum_programs
   $<TARGET_FILE:test_determinism_checksum_o0> $<TARGET_FILE:test_determinism_checksum_o2>
   $<TARGET_FILE:test_determinism_checksum>)
+# With FMA enabled too (-mfma, as -march=native would on most CPUs), where
+# the compiler takes it and this CPU runs it.
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  include(CheckCSourceRuns)
+  set(CMAKE_REQUIRED_FLAGS -mfma)
+  check_c_source_runs("int main(void) { __builtin_cpu_init(); return !__builtin_cpu_supports(\"fma\"); }"
+                      KERB_TESTS_RUN_FMA)
+  unset(CMAKE_REQUIRED_FLAGS)
+  if(KERB_TESTS_RUN_FMA)
+    kerb_core_program(test_determinism_checksum_fma SOURCES test_determinism_checksum.c OPTIONS -O2 -mfma)
+    list(APPEND _checksum_programs $<TARGET_FILE:test_determinism_checksum_fma>)
+  endif()
+endif()
 # And the core built by the other compiler, GCC or Clang, where there is
 # one: the two give the same bits (without contraction, and without errno
 # from sqrt, as kerb_build_flags has it).

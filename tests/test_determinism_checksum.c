@@ -2,8 +2,9 @@
  * Determinism across builds: replays an input script (the bundled lap) on
  * kerb's standalone integrator for several car variants and prints one
  * checksum of all final states. The test suite compiles this file with the
- * core sources at -O0 and at -O2, once against the kerb library as built,
- * and with the other compiler (GCC or Clang) where there is one;
+ * core sources at -O0, at -O2 and with FMA enabled, once against the kerb
+ * library as built, and with the other compiler (GCC or Clang) where there
+ * is one;
  * tests/determinism_compare.cmake requires the same checksum from each.
  *
  *   test_determinism_checksum SCRIPT.csv [REPEATS]

@@ -7,9 +7,11 @@
  * pairs such as a*b - c*d, a*c + b*d into one fmaddsub, whatever
  * -ffp-contract says: that changed the replay's checksum, and made the
  * batch step differ from the single-car step. Without FMA they have nothing
- * to fuse with, so only builds that enable it go without them (and the
- * lanes, built for x86-64-v3 and v4: lanes_avx512.c, lanes_avx2.c). */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__FMA__)
+ * to fuse with, so only builds that enable it go without them. The lane
+ * files keep them: they are built for FMA in every build (x86-64-v3 and
+ * v4), test_batch holds them to the scalar code's bits there, and their
+ * loops over lanes rely on the vectorizers. */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__FMA__) && !defined(KERB_LANES_FILE)
 #pragma GCC optimize("no-tree-slp-vectorize", "no-tree-loop-vectorize")
 #endif
 

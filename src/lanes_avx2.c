@@ -1,4 +1,5 @@
 /* The lane functions at 4 doubles a vector, for AVX2 (x86-64-v3). */
+#define KERB_LANES_FILE /* kerb_internal.h: keeps the vectorizers */
 #include "kerb_batch.h"
 
 #if KERB_HAVE_LANES

@@ -368,6 +368,7 @@ static int sane(const bench_result *r) {
 
 static const char *const usage_text =
     "usage: kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]\n"
+    "       kerb-bench --compare LIB_A LIB_B [--frames N] [--quick]\n"
     "  --quick       sub-second run with small counts; checks the figures are sane\n"
     "  --repeat N    run each configuration N times and report the fastest\n"
     "                (default 3, 1 with --quick): a shared machine only ever\n"
@@ -388,11 +389,22 @@ int main(int argc, char **argv) {
     const char *track_path = KERB_BENCH_TRACK;
     const char *compare[2] = {NULL, NULL};
     for (int i = 1; i < argc; ++i) {
+        /* An option that takes values, without them. */
+        const int wants = strcmp(argv[i], "--compare") == 0 ? 2
+                          : strcmp(argv[i], "--frames") == 0 || strcmp(argv[i], "--track") == 0 ||
+                                    strcmp(argv[i], "--repeat") == 0
+                              ? 1
+                              : 0;
+        if (i + wants >= argc) {
+            fprintf(stderr, "kerb-bench: %s takes %s\n%s", argv[i], wants == 2 ? "two libraries" : "a value",
+                    usage_text);
+            return 2;
+        }
         if (strcmp(argv[i], "--quick") == 0) quick = 1;
-        else if (strcmp(argv[i], "--compare") == 0 && i + 2 < argc) {
+        else if (strcmp(argv[i], "--compare") == 0) {
             compare[0] = argv[++i];
             compare[1] = argv[++i];
-        } else if (strcmp(argv[i], "--frames") == 0 && i + 1 < argc) {
+        } else if (strcmp(argv[i], "--frames") == 0) {
             frames = atol(argv[++i]);
             if (frames < 1 || frames > 1000000) {
                 fprintf(stderr, "kerb-bench: --frames takes 1 to 1000000\n%s", usage_text);
@@ -401,8 +413,8 @@ int main(int argc, char **argv) {
         }
         else if (strcmp(argv[i], "--csv") == 0) fmt = OUT_CSV;
         else if (strcmp(argv[i], "--json") == 0) fmt = OUT_JSON;
-        else if (strcmp(argv[i], "--track") == 0 && i + 1 < argc) track_path = argv[++i];
-        else if (strcmp(argv[i], "--repeat") == 0 && i + 1 < argc) {
+        else if (strcmp(argv[i], "--track") == 0) track_path = argv[++i];
+        else if (strcmp(argv[i], "--repeat") == 0) {
             repeat = atoi(argv[++i]);
             if (repeat < 1 || repeat > 100) {
                 fprintf(stderr, "kerb-bench: --repeat takes 1 to 100\n%s", usage_text);

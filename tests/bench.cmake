@@ -31,10 +31,15 @@ endforeach()
 
 find_library(KERB_TESTS_LIBM m)
 
-# A plain test program (no cmocka) with kerb's warnings and C99.
+# A plain test program (no cmocka) with kerb's warnings and C99; with
+# MODULE, a loadable module instead.
 function(kerb_bench_program name)
-  cmake_parse_arguments(P "" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
-  add_executable(${name} ${P_SOURCES})
+  cmake_parse_arguments(P "MODULE" "" "SOURCES;LIBS;OPTIONS" ${ARGN})
+  if(P_MODULE)
+    add_library(${name} MODULE ${P_SOURCES})
+  else()
+    add_executable(${name} ${P_SOURCES})
+  endif()
   target_link_libraries(${name} PRIVATE ${P_LIBS} kerb_build_flags)
   if(KERB_TESTS_LIBM)
     target_link_libraries(${name} PRIVATE ${KERB_TESTS_LIBM})
@@ -43,10 +48,15 @@ function(kerb_bench_program name)
   set_target_properties(${name} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 endfunction()
 
-# A program built from the core's sources directly (not linking libkerb).
+# A program (or with MODULE a loadable module) built from the core's
+# sources directly (not linking libkerb).
 function(kerb_core_program name)
-  cmake_parse_arguments(P "" "" "SOURCES;OPTIONS;LINK_OPTIONS" ${ARGN})
-  kerb_bench_program(${name} SOURCES ${P_SOURCES} ${KERB_CORE_SOURCES} OPTIONS ${P_OPTIONS})
+  cmake_parse_arguments(P "MODULE" "" "SOURCES;OPTIONS;LINK_OPTIONS" ${ARGN})
+  set(module "")
+  if(P_MODULE)
+    set(module MODULE)
+  endif()
+  kerb_bench_program(${name} ${module} SOURCES ${P_SOURCES} ${KERB_CORE_SOURCES} OPTIONS ${P_OPTIONS})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${_kerb_core_dir})
   target_compile_definitions(${name} PRIVATE KERB_BUILDING)
   target_link_options(${name} PRIVATE ${P_LINK_OPTIONS})
@@ -69,18 +79,9 @@ if(TARGET kerb-bench)
     PASS_REGULAR_EXPRESSION "\"ns_per_car_step\":[0-9]")
   # --compare on two builds of the core as loadable modules, at -O0 and at
   # -O2: it runs both, and they agree bit for bit through the batch calls.
-  if(CMAKE_DL_LIBS OR CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  if(UNIX)
     foreach(level 0 2)
-      add_library(kerb_bench_module_o${level} MODULE ${KERB_CORE_SOURCES})
-      target_include_directories(kerb_bench_module_o${level} PRIVATE ${PROJECT_SOURCE_DIR}/include ${_kerb_core_dir})
-      target_compile_definitions(kerb_bench_module_o${level} PRIVATE KERB_BUILDING)
-      target_compile_options(kerb_bench_module_o${level} PRIVATE -O${level})
-      target_link_libraries(kerb_bench_module_o${level} PRIVATE kerb_build_flags)
-      if(KERB_TESTS_LIBM)
-        target_link_libraries(kerb_bench_module_o${level} PRIVATE ${KERB_TESTS_LIBM})
-      endif()
-      set_target_properties(kerb_bench_module_o${level} PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
-                            C_EXTENSIONS OFF)
+      kerb_core_program(kerb_bench_module_o${level} MODULE OPTIONS -O${level})
     endforeach()
     add_test(NAME bench_compare
       COMMAND kerb-bench --compare $<TARGET_FILE:kerb_bench_module_o0> $<TARGET_FILE:kerb_bench_module_o2> --quick)

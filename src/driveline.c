@@ -298,6 +298,9 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    every wheel here; those the joint result stands for take it below. */
     int held[KERB_WHEEL_COUNT];
     double braked_inv_inertia[KERB_WHEEL_COUNT];
+    /* The way each locked axle turns as the brakes bite: they act against it.
+     * One its brakes held turns the way it is released, if it is (step 4). */
+    double brake_sign[2] = {kerb_sign(spin[0]), kerb_sign(spin[2])};
     for (int k = 0; k < N_DOFS; ++k)
         braked_inv_inertia[k] = dofs.empty[k] ? 0.0 : dofs.inv_inertia[k] - dofs.beta * dofs.g[k] * dofs.g[k];
     for (int a = 0; a < 2; ++a) {
@@ -496,6 +499,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             const double spin_now = release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inv_inertia, road, h, &held_now);
             out[i0].spin = out[i1].spin = spin_now;
             out[i0].held = out[i1].held = held_now;
+            brake_sign[a] = kerb_sign(p[i0].hold_torque + tyre);
             continue;
         }
         for (int i = i0; i <= i1; ++i) {
@@ -512,9 +516,18 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        /* The torque a locked differential moves to the left wheel. */
-        transfer[a] = dofs.locked[a] && !dofs.held[i0]
-                          ? 0.5 * (in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1])
+        /* The torque a locked differential moves to the left wheel: half the
+         * difference of the torques on its two wheels (their inertias are
+         * equal), tyre, drive and brake, which keeps them turning as one.
+         * Leaving the brakes out (ABS or the handbrake brakes one wheel more
+         * than the other) made a held axle slip when it should hold, and
+         * then end slipping the wrong way. An axle its brakes hold moves
+         * nothing; one they held and then let go moves what it takes to turn
+         * on as one, so it may slip too, each brake on its own wheel. */
+        transfer[a] = dofs.locked[a] && !out[i0].held
+                          ? 0.5 * ((in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1]) +
+                                   (in[i1].drive_torque - in[i0].drive_torque) +
+                                   brake_sign[a] * (in[i0].brake_torque - in[i1].brake_torque))
                           : 0.0;
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {

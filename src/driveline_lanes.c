@@ -221,9 +221,10 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     finish(&dofs, engine_inertia);
 
     vd torque[N_DOFS] = {zero, zero, zero, zero}, dof_spin[N_DOFS] = {zero, zero, zero, zero};
-    vd accel[N_DOFS], spin[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
+    vd accel[N_DOFS], spin[KERB_WHEEL_COUNT], drive_torque[KERB_WHEEL_COUNT], brake_torque[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        add_to_wheel_slot(&dofs, torque, i, WHEEL_INPUT(i, drive_torque));
+        drive_torque[i] = WHEEL_INPUT(i, drive_torque);
+        add_to_wheel_slot(&dofs, torque, i, drive_torque[i]);
         add_to_wheel_slot(&dofs, dof_spin, i, spin0[i] * inertia[i] / of_wheel(&dofs, dofs.wheels_inertia, i));
         brake_torque[i] = WHEEL_INPUT(i, brake_torque);
     }
@@ -232,6 +233,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         const vd own = dof_spin[i] + h * accel[i];
         spin[i] = (i & 1) && dofs.lockable[i / 2] ? kerb_vsel(dofs.locked[i / 2], spin[i - 1], own) : own;
     }
+
+    vd brake_sign[2] = {kerb_vsign(spin[0]), kerb_vsign(spin[2])}; /* as the brakes bite, or let go */
 
     /* 2. Every brake sliding, together through the coupled inertia
      *    (brakes_slide_together): it stands for every spin it does not stop
@@ -444,6 +447,7 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
             }
             const vd net = hold_torque[i] + tyre;
             const vm stays = kerb_vabs(net) <= brake_of[i];
+            if (i == i0 && dofs.lockable[a]) brake_sign[a] = kerb_vsel(was_held & dofs.locked[a], kerb_vsign(net), brake_sign[a]);
             const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) * brake_inv_inertia[i];
             const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
                                           kerb_vmax(turns, kerb_vmin(road, zero)));
@@ -460,10 +464,16 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         slip_ratio[i] = (spin_out[i] * radius[i] - v_long_after[i]) * inv_vden[i];
         slip_angle[i] = kerb_vatan(tan_alpha0[i]); /* kept where a lane wants telemetry */
     }
-    for (int a = 0; a < 2; ++a)
-        transfer[a] = dofs.lockable[a] ? kerb_vsel(dofs.locked[a] & ~held[2 * a], 
-                                                   0.5 * (radius[2 * a] * f[4 * a] - radius[2 * a + 1] * f[4 * a + 2]), zero)
-                                       : zero;
+    for (int a = 0; a < 2; ++a) { /* tyre, drive and brake, as kerb_wheels_solve() */
+        const int i0 = 2 * a, i1 = 2 * a + 1;
+        transfer[a] = dofs.lockable[a]
+                          ? kerb_vsel(dofs.locked[a] & ~held_out[i0],
+                                      0.5 * ((radius[i0] * f[2 * i0] - radius[i1] * f[2 * i1]) +
+                                             (drive_torque[i1] - drive_torque[i0]) +
+                                             brake_sign[a] * (brake_torque[i0] - brake_torque[i1])),
+                                      zero)
+                          : zero;
+    }
 
     for (int l = 0; l < count; ++l) {
         kerb_substep *s = st[l];

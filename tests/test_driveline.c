@@ -248,9 +248,11 @@ static void spinning_wheel_slides_at_60_hz(void **state) {
  * every step of a minute of throttle and steering, with stops in between,
  * at 60 and 120 Hz, through every way the clutch's state is found (tried
  * held, tried slipping from the last step, held again when a slipping trial
- * crossed). Steps on the brake pedal are not checked: a braked axle that
- * its brakes stop within the step is weighed as one piece, brakes and
- * differential together. */
+ * crossed). The torque it moves is half the difference of the torques on
+ * its wheels, tyre, drive and brake: the stops brake hard while steering,
+ * so that ABS brakes the two rear wheels apart. Steps where a brake holds
+ * a wheel still are not checked: a braked axle that its brakes stop within
+ * the step is weighed as one piece, brakes and differential together. */
 static void limited_slip_never_exceeds_its_limit(void **state) {
     (void)state;
     const int rates[2] = {60, 120};
@@ -262,29 +264,33 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
         const kerb_driveline_def *dl = &m.def.driveline;
         const double radius = m.def.rear_tyre.radius;
         kerb_car c = kt_car(&m);
-        long held = 0, slipping = 0;
+        long held = 0, slipping = 0, braked_apart = 0;
         double worst = 0.0;
         for (int k = 0; k < 60 * hz; ++k) {
             const double t = (double)k / hz;
             const int braking = fmod(t, 10.0) > 8.5;
-            const kerb_car_input in = kt_input(braking ? 0.0 : 0.5 + 0.5 * sin(0.7 * t), braking ? 0.6 : 0.0,
-                                               0.6 * sin(0.3 * t));
+            const kerb_car_input in = kt_input(braking ? 0.0 : 0.5 + 0.5 * sin(0.7 * t), braking ? 1.0 : 0.0,
+                                               braking ? 0.5 : 0.6 * sin(0.3 * t));
             assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
             const kerb_wheel_state *rl = &c.wheels[KERB_WHEEL_REAR_LEFT], *rr = &c.wheels[KERB_WHEEL_REAR_RIGHT];
             if (c.differential_slip[1] != 0) {
                 ++slipping;
                 continue;
             }
-            if (braking || rl->locked || rr->locked || rl->spin != rr->spin) continue;
+            if (rl->locked || rr->locked || rl->spin != rr->spin) continue;
             ++held;
+            braked_apart += fabs(rl->brake_torque - rr->brake_torque) > 10.0;
             const double axle_torque = fabs(rl->drive_torque + rr->drive_torque);
             const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
-            const double moved = 0.5 * radius * fabs(rl->force_long - rr->force_long);
+            const double brake_sign = rl->spin > 0.0 ? 1.0 : (rl->spin < 0.0 ? -1.0 : 0.0);
+            const double moved = 0.5 * fabs(radius * (rl->force_long - rr->force_long) +
+                                            (rr->drive_torque - rl->drive_torque) +
+                                            brake_sign * (rl->brake_torque - rr->brake_torque));
             worst = fmax(worst, moved / limit);
         }
-        print_message("%d Hz: rear axle held in %ld steps, slipping in %ld; most moved while held: %.3f of the "
-                      "limit\n", hz, held, slipping, worst);
-        assert_true(held > 100 && slipping > 100);
+        print_message("%d Hz: rear axle held in %ld steps (%ld braked unevenly), slipping in %ld; most moved while "
+                      "held: %.3f of the limit\n", hz, held, braked_apart, slipping, worst);
+        assert_true(held > 100 && slipping > 100 && braked_apart > 10);
         assert_true(worst <= 1.0 + 1e-9);
     }
 }

@@ -222,7 +222,7 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
     for (int round = 0; round < 2; ++round) {
         int any = 0;
         for (int l = 0; l < n; ++l) {
-            again[l] = (round == 0 ? active[l] : again[l]) && kerb_substep_differential_retry(&st[l], round);
+            again[l] = (round == 0 ? active[l] : again[l]) && kerb_substep_differential_retry(&st[l]);
             any |= again[l];
         }
         if (!any) break;

@@ -245,27 +245,36 @@ static double traction_cut(const kerb_car *car, const kerb_engine_coupling *eng,
     return cut;
 }
 
-/* A held limited-slip axle may not move more than its limit between its
- * wheels: past it, it slips, the limit's torque moved to the wheel that
- * grips (the direction of the transfer it would need). Returns 1 if it did. */
-static int lsd_unlock(kerb_substep *st, int axle, double transfer, double limit) {
-    if (fabs(transfer) <= limit) return 0;
-    st->slip_dir[axle] = transfer > 0.0 ? 1 : -1;
-    const double moved = st->slip_dir[axle] * limit;
-    KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) += moved;
-    KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) -= moved;
-    st->par.axle_locked[axle] = 0;
-    return 1;
+/* A limited-slip axle's clutch is held (0) or slips one way (+1: the right
+ * wheel turns faster, and the limit's torque goes to the left one; -1 the
+ * other way). Each solve tries one state per axle; the bit of each state
+ * tried is kept in st->clutch_tried. */
+static unsigned clutch_bit(int state) { return 1u << (state + 1); }
+
+/* Sets an axle's clutch state for the next solve: the limit torque moved
+ * between its wheels, or the axle turning as one. */
+static void clutch_set(kerb_substep *st, int axle, int state) {
+    const double moved = (double)(state - st->slip_dir[axle]) * st->lsd_limit[axle];
+    if (moved != 0.0) {
+        KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) += moved;
+        KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) -= moved;
+    }
+    st->slip_dir[axle] = state;
+    st->par.axle_locked[axle] = state == 0;
+    st->clutch_tried[axle] |= clutch_bit(state);
 }
 
-/* A limited-slip axle's limit, and its first trial (held, or slipping as
- * the last step ended): sets st->lsd, lsd_limit, slip_dir, slip_kept and
- * adjusts st->wi and st->par. Needs st->wi, st->par and st->h. */
+/* A limited-slip axle's limit, and its first trial: held, unless bringing
+ * its wheels together takes more than the limit, or it slipped the way they
+ * still part when the last step ended. Sets st->lsd, lsd_limit, slip_dir,
+ * clutch_tried and adjusts st->wi and st->par. Needs st->wi, st->par and
+ * st->h. */
 static void differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     st->lsd_limit[0] = st->lsd_limit[1] = 0.0;
-    st->slip_dir[0] = st->slip_dir[1] = st->slip_kept[0] = st->slip_kept[1] = 0;
+    st->slip_dir[0] = st->slip_dir[1] = 0;
+    st->clutch_tried[0] = st->clutch_tried[1] = 0;
     st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
     if (!st->lsd) return;
     for (int axle = 0; axle < 2; ++axle) {
@@ -280,14 +289,10 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
         const double i0 = st->wi[2 * axle].inertia, i1 = st->wi[2 * axle + 1].inertia;
         const double gap = KERB_SUBSTEP_INPUT(st, spin, 2 * axle + 1) - KERB_SUBSTEP_INPUT(st, spin, 2 * axle);
         const int last = car->differential_slip[axle];
-        if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) st->slip_dir[axle] = gap > 0.0 ? 1 : -1;
-        else if (last != 0 && gap * last > 0.0) st->slip_dir[axle] = st->slip_kept[axle] = last;
-        if (st->slip_dir[axle] != 0) {
-            const double moved = st->slip_dir[axle] * st->lsd_limit[axle];
-            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) += moved;
-            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) -= moved;
-            st->par.axle_locked[axle] = 0;
-        }
+        int state = 0;
+        if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) state = gap > 0.0 ? 1 : -1;
+        else if (last != 0 && gap * last > 0.0) state = last;
+        clutch_set(st, axle, state);
     }
 }
 
@@ -529,39 +534,38 @@ void kerb_substep_take_inputs(kerb_substep *st) {
     st->lanes_in = NULL;
 }
 
-int kerb_substep_differential_retry(kerb_substep *st, int again) {
-    const kerb_wheel_solve_out *const wo = st->wo;
-    kerb_wheels_params *const par = &st->par;
-    const double *const transfer = st->transfer, *const lsd_limit = st->lsd_limit;
-    int *const slip_dir = st->slip_dir, *const slip_kept = st->slip_kept;
+int kerb_substep_differential_retry(kerb_substep *st) {
     int resolve = 0;
     for (int axle = 0; st->lsd && axle < 2; ++axle) {
-        if (!again && slip_kept[axle]) {
-            /* Tried slipping: if the wheels' spins crossed, the clutch held
-             * them within the step. */
-            const double gap = wo[2 * axle + 1].spin - wo[2 * axle].spin;
-            if (gap * slip_dir[axle] >= 0.0) continue;
-            const double moved = slip_dir[axle] * lsd_limit[axle];
-            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle) -= moved;
-            KERB_SUBSTEP_INPUT(st, drive_torque, 2 * axle + 1) += moved;
-            par->axle_locked[axle] = 1;
-            slip_dir[axle] = 0;
-            resolve = 1;
-            continue;
+        if (!st->clutch_tried[axle]) continue; /* not a limited-slip axle that can lock */
+        /* The state the solve points to. A held axle that needs more than
+         * its limit slips the way it needs, whatever was tried: the limit
+         * is never passed. A slipping one whose wheels crossed within the
+         * step was held by the clutch, unless holding was tried already
+         * (then neither fits, the tyres or brakes being past a threshold,
+         * and it stays slipping: a step's crossing rather than a torque
+         * past the limit). */
+        const int state = st->slip_dir[axle];
+        int next = state;
+        if (state == 0) {
+            const double transfer = st->transfer[axle];
+            if (fabs(transfer) > st->lsd_limit[axle]) next = transfer > 0.0 ? 1 : -1;
+        } else if ((st->wo[2 * axle + 1].spin - st->wo[2 * axle].spin) * state < 0.0 &&
+                   !(st->clutch_tried[axle] & clutch_bit(0))) {
+            next = 0;
         }
-        if (par->axle_locked[axle] && lsd_unlock(st, axle, transfer[axle], lsd_limit[axle]))
-            resolve = 1;
+        if (next == state) continue;
+        clutch_set(st, axle, next);
+        resolve = 1;
     }
     return resolve;
 }
 
 void kerb_substep_settle_differential(kerb_substep *st) {
-    /* The held axles, one held again after its slipping trial among them,
-     * must respect the limit in the second solve too: past it, they slip
-     * (a third solve at most). */
-    if (!kerb_substep_differential_retry(st, 0)) return;
-    kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
-    if (kerb_substep_differential_retry(st, 1)) kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
+    /* Each solve's result is checked, and the state it points to solved:
+     * three solves at most. */
+    for (int solve = 1; solve < 3 && kerb_substep_differential_retry(st); ++solve)
+        kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
 }
 
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st) {

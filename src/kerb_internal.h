@@ -230,7 +230,8 @@ typedef struct kerb_substep {
     double transfer[2];
     int lsd;                               /* the differential is limited-slip */
     double lsd_limit[2];                   /* its torque limit per axle (N*m) */
-    int slip_dir[2], slip_kept[2];         /* each axle slipping (+-1), and kept so from the last step */
+    int slip_dir[2];                       /* each axle's clutch: held (0) or slipping (+-1) */
+    unsigned clutch_tried[2];              /* the clutch states tried, a bit each (car.c) */
 } kerb_substep;
 
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
@@ -263,12 +264,12 @@ void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const doub
                             double driven_peak);
 void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const kerb_engine_coupling *eng,
                             kerb_substep *st);
-/* After a solve, the limited-slip differential's check: returns 1 if an
- * axle slips (or, tried slipping, holds after all) and st is set up to
- * solve again. again: the check after a second solve, in which only a held
- * axle can start slipping. kerb_substep_settle_differential() runs the
- * checks and the solves (two at most) car by car. */
-int kerb_substep_differential_retry(kerb_substep *st, int again);
+/* After a solve, the limited-slip differentials' check: returns 1 if an
+ * axle's clutch state did not fit the result and st is set up to solve
+ * again with the state the result points to, one not tried yet.
+ * kerb_substep_settle_differential() runs the checks and the solves (three
+ * in all, at most) car by car. */
+int kerb_substep_differential_retry(kerb_substep *st);
 void kerb_substep_settle_differential(kerb_substep *st);
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);
 

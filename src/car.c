@@ -275,6 +275,7 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
     st->lsd_limit[0] = st->lsd_limit[1] = 0.0;
     st->slip_dir[0] = st->slip_dir[1] = 0;
     st->clutch_tried[0] = st->clutch_tried[1] = 0;
+    st->clutch_solves_left = 0;
     st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
     if (!st->lsd) return;
     for (int axle = 0; axle < 2; ++axle) {
@@ -293,6 +294,9 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
         if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) state = gap > 0.0 ? 1 : -1;
         else if (last != 0 && gap * last > 0.0) state = last;
         clutch_set(st, axle, state);
+        /* Each axle changes state twice at most (+-1 to 0 to +-1, or 0 to
+         * +-1), so each brings two solves more at most. */
+        st->clutch_solves_left += 2;
     }
 }
 
@@ -536,7 +540,7 @@ void kerb_substep_take_inputs(kerb_substep *st) {
 
 int kerb_substep_differential_retry(kerb_substep *st) {
     int resolve = 0;
-    for (int axle = 0; st->lsd && axle < 2; ++axle) {
+    for (int axle = 0; st->lsd && st->clutch_solves_left > 0 && axle < 2; ++axle) {
         if (!st->clutch_tried[axle]) continue; /* not a limited-slip axle that can lock */
         /* The state the solve points to. A held axle that needs more than
          * its limit slips the way it needs, whatever was tried: the limit
@@ -558,14 +562,14 @@ int kerb_substep_differential_retry(kerb_substep *st) {
         clutch_set(st, axle, next);
         resolve = 1;
     }
+    st->clutch_solves_left -= resolve;
     return resolve;
 }
 
 void kerb_substep_settle_differential(kerb_substep *st) {
     /* Each solve's result is checked, and the state it points to solved:
-     * three solves at most. */
-    for (int solve = 1; solve < 3 && kerb_substep_differential_retry(st); ++solve)
-        kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
+     * one solve more than the first per change of state, two per axle. */
+    while (kerb_substep_differential_retry(st)) kerb_wheels_solve(st->wi, &st->par, st->wo, st->transfer);
 }
 
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st) {

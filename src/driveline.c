@@ -516,18 +516,21 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        /* The torque a locked differential moves to the left wheel: half the
-         * difference of the torques on its two wheels (their inertias are
-         * equal), tyre, drive and brake, which keeps them turning as one.
-         * Leaving the brakes out (ABS or the handbrake brakes one wheel more
-         * than the other) made a held axle slip when it should hold, and
-         * then end slipping the wrong way. An axle its brakes hold moves
-         * nothing; one they held and then let go moves what it takes to turn
-         * on as one, so it may slip too, each brake on its own wheel. */
+        /* The torque a locked differential moves to the left wheel over the
+         * step: half the difference of the torques on its two wheels (their
+         * inertias are equal), tyre, drive and brake, and what bringing
+         * together two wheels that turned apart takes, I/2 * gap / h. That
+         * keeps them turning as one. Leaving the brakes out (ABS or the
+         * handbrake brakes one wheel more than the other) made a held axle
+         * slip when it should hold, and then end slipping the wrong way. An
+         * axle its brakes hold moves nothing; one they held and then let go
+         * moves what it takes to turn on as one, so it may slip too, each
+         * brake on its own wheel. */
         transfer[a] = dofs.locked[a] && !out[i0].held
                           ? 0.5 * ((in[i0].tyre->radius * f[2 * i0] - in[i1].tyre->radius * f[2 * i1]) +
                                    (in[i1].drive_torque - in[i0].drive_torque) +
-                                   brake_sign[a] * (in[i0].brake_torque - in[i1].brake_torque))
+                                   brake_sign[a] * (in[i0].brake_torque - in[i1].brake_torque) +
+                                   in[i0].inertia * (in[i1].spin - in[i0].spin) / h)
                           : 0.0;
     }
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {

@@ -464,13 +464,14 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         slip_ratio[i] = (spin_out[i] * radius[i] - v_long_after[i]) * inv_vden[i];
         slip_angle[i] = kerb_vatan(tan_alpha0[i]); /* kept where a lane wants telemetry */
     }
-    for (int a = 0; a < 2; ++a) { /* tyre, drive and brake, as kerb_wheels_solve() */
+    for (int a = 0; a < 2; ++a) { /* tyre, drive, brake and the gap, as kerb_wheels_solve() */
         const int i0 = 2 * a, i1 = 2 * a + 1;
         transfer[a] = dofs.lockable[a]
                           ? kerb_vsel(dofs.locked[a] & ~held_out[i0],
                                       0.5 * ((radius[i0] * f[2 * i0] - radius[i1] * f[2 * i1]) +
                                              (drive_torque[i1] - drive_torque[i0]) +
-                                             brake_sign[a] * (brake_torque[i0] - brake_torque[i1])),
+                                             brake_sign[a] * (brake_torque[i0] - brake_torque[i1]) +
+                                             inertia[i0] * (spin0[i1] - spin0[i0]) / h),
                                       zero)
                           : zero;
     }

@@ -232,6 +232,7 @@ typedef struct kerb_substep {
     double lsd_limit[2];                   /* its torque limit per axle (N*m) */
     int slip_dir[2];                       /* each axle's clutch: held (0) or slipping (+-1) */
     unsigned clutch_tried[2];              /* the clutch states tried, a bit each (car.c) */
+    int clutch_solves_left;                /* solves the clutch checks may still ask for */
 } kerb_substep;
 
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
@@ -266,9 +267,10 @@ void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const 
                             kerb_substep *st);
 /* After a solve, the limited-slip differentials' check: returns 1 if an
  * axle's clutch state did not fit the result and st is set up to solve
- * again with the state the result points to, one not tried yet.
- * kerb_substep_settle_differential() runs the checks and the solves (three
- * in all, at most) car by car. */
+ * again with the state the result points to (a held axle past its limit
+ * slips, even the way it slipped before; a slipping one whose wheels
+ * crossed is held, unless it was). kerb_substep_settle_differential() runs
+ * the checks and the solves car by car: two more at most per axle. */
 int kerb_substep_differential_retry(kerb_substep *st);
 void kerb_substep_settle_differential(kerb_substep *st);
 void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);

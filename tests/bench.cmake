@@ -1,6 +1,7 @@
 # Speed, determinism and robustness checks. Included by tests/CMakeLists.txt.
 #
 #   test_batch                     kerb_cars_step() bit-identical to car-by-car steps
+#   test_driveline_solve           a locked axle's transfer holds its wheels together
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
@@ -68,6 +69,11 @@ endfunction()
 kerb_add_test(test_batch SOURCES test_batch.c ${KERB_CORE_SOURCES} LIBS m)
 target_include_directories(test_batch PRIVATE ${_kerb_core_dir})
 target_compile_definitions(test_batch PRIVATE KERB_BUILDING)
+# The wheel solve's locked axle, also internal (the driveline's, kept here
+# beside the other test that compiles the core in).
+kerb_add_test(test_driveline_solve SOURCES test_driveline_solve.c ${KERB_CORE_SOURCES} LIBS m)
+target_include_directories(test_driveline_solve PRIVATE ${_kerb_core_dir})
+target_compile_definitions(test_driveline_solve PRIVATE KERB_BUILDING)
 
 # ---- benchmark ---------------------------------------------------------------
 if(TARGET kerb-bench)

@@ -249,10 +249,29 @@ static void spinning_wheel_slides_at_60_hz(void **state) {
  * at 60 and 120 Hz, through every way the clutch's state is found (tried
  * held, tried slipping from the last step, held again when a slipping trial
  * crossed). The torque it moves is half the difference of the torques on
- * its wheels, tyre, drive and brake: the stops brake hard while steering,
+ * its wheels, tyre, drive and brake, plus what bringing together wheels
+ * that turned apart takes (I/2 * gap / h): the stops brake hard while steering,
  * so that ABS brakes the two rear wheels apart. Steps where a brake holds
  * a wheel still are not checked: a braked axle that its brakes stop within
  * the step is weighed as one piece, brakes and differential together. */
+/* After a step of h from wheel spins gap_before apart (right minus left):
+ * the torque a held limited-slip axle moved, as a share of its limit; -1 if
+ * the axle slipped or a brake held one of its wheels. */
+static double held_axle_share_of_limit(const kerb_car *c, int axle, double gap_before, double h) {
+    const kerb_car_def *d = &c->model->def;
+    const kerb_driveline_def *dl = &d->driveline;
+    const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+    const kerb_wheel_state *l = &c->wheels[2 * axle], *r = &c->wheels[2 * axle + 1];
+    if (c->differential_slip[axle] != 0 || l->locked || r->locked || l->spin != r->spin) return -1.0;
+    const double axle_torque = fabs(l->drive_torque + r->drive_torque);
+    const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
+    const double brake_sign = l->spin > 0.0 ? 1.0 : (l->spin < 0.0 ? -1.0 : 0.0);
+    const double moved = 0.5 * fabs(tyre->radius * (l->force_long - r->force_long) + (r->drive_torque - l->drive_torque) +
+                                    brake_sign * (l->brake_torque - r->brake_torque) +
+                                    tyre->wheel_inertia * gap_before / h);
+    return moved / limit;
+}
+
 static void limited_slip_never_exceeds_its_limit(void **state) {
     (void)state;
     const int rates[2] = {60, 120};
@@ -261,8 +280,6 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
         kerb_car_def def = kerb_corvette_c5_def();
         def.max_substep = 1.0 / hz;
         const kerb_car_model m = kt_model(def);
-        const kerb_driveline_def *dl = &m.def.driveline;
-        const double radius = m.def.rear_tyre.radius;
         kerb_car c = kt_car(&m);
         long held = 0, slipping = 0, crossed = 0, braked_apart = 0;
         double worst = 0.0;
@@ -271,23 +288,19 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
             const int braking = fmod(t, 10.0) > 8.5;
             const kerb_car_input in = kt_input(braking ? 0.0 : 0.5 + 0.5 * sin(0.7 * t), braking ? 1.0 : 0.0,
                                                braking ? 0.5 : 0.6 * sin(0.3 * t));
-            assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
             const kerb_wheel_state *rl = &c.wheels[KERB_WHEEL_REAR_LEFT], *rr = &c.wheels[KERB_WHEEL_REAR_RIGHT];
+            const double gap_before = rr->spin - rl->spin;
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
             if (c.differential_slip[1] != 0) {
                 ++slipping;
                 crossed += (rr->spin - rl->spin) * c.differential_slip[1] < 0.0;
                 continue;
             }
-            if (rl->locked || rr->locked || rl->spin != rr->spin) continue;
+            const double share = held_axle_share_of_limit(&c, 1, gap_before, 1.0 / hz);
+            if (share < 0.0) continue;
             ++held;
             braked_apart += fabs(rl->brake_torque - rr->brake_torque) > 10.0;
-            const double axle_torque = fabs(rl->drive_torque + rr->drive_torque);
-            const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
-            const double brake_sign = rl->spin > 0.0 ? 1.0 : (rl->spin < 0.0 ? -1.0 : 0.0);
-            const double moved = 0.5 * fabs(radius * (rl->force_long - rr->force_long) +
-                                            (rr->drive_torque - rl->drive_torque) +
-                                            brake_sign * (rl->brake_torque - rr->brake_torque));
-            worst = fmax(worst, moved / limit);
+            worst = fmax(worst, share);
         }
         print_message("%d Hz: rear axle held in %ld steps (%ld braked unevenly), slipping in %ld (%ld of them "
                       "ending crossed); most moved while held: %.3f of the limit\n",
@@ -299,6 +312,56 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
         assert_true(crossed * 100 <= slipping);
         assert_true(worst <= 1.0 + 1e-9);
     }
+}
+
+/* With a limited-slip differential on both axles, the clutch of one axle
+ * changing state changes what the other one must move: each change is
+ * solved and checked again, two more solves per axle at most, so neither
+ * ends held past its limit. All-wheel-drive C5s from 30 to 120 Hz, random
+ * throttle, brake, steering and handbrake held for random spells. (Three
+ * solves in all, as for one axle, left one ended held at up to 9 times its
+ * limit about once in 10,000 steps.) */
+static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
+static double unit_random(void) { /* xorshift64: fixed seed, so a failure reproduces */
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static void limited_slip_on_both_axles_keeps_both_limits(void **state) {
+    (void)state;
+    const int rates[3] = {30, 60, 120};
+    long held = 0;
+    double worst = 0.0;
+    for (int r = 0; r < 3; ++r) {
+        kerb_car_def def = kerb_corvette_c5_def();
+        def.driveline.layout = KERB_DRIVE_ALL;
+        def.max_substep = 1.0 / rates[r];
+        const kerb_car_model m = kt_model(def);
+        kerb_car c = kt_car(&m);
+        kerb_car_input in = kt_input(0.0, 0.0, 0.0);
+        for (int k = 0; k < 40000; ++k) {
+            if (k % 40 == 0) {
+                const double throttle = unit_random(), braking = unit_random(), brake = unit_random();
+                in = kt_input(throttle, braking < 0.3 ? brake : 0.0, 2.0 * unit_random() - 1.0);
+                in.handbrake = unit_random() < 0.1 ? 1.0 : 0.0;
+            }
+            if (k % 2000 == 0) kerb_car_set_rolling(&c, 40.0 * unit_random());
+            double gap_before[2];
+            for (int a = 0; a < 2; ++a) gap_before[a] = c.wheels[2 * a + 1].spin - c.wheels[2 * a].spin;
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / rates[r]), KERB_OK);
+            for (int a = 0; a < 2; ++a) {
+                const double share = held_axle_share_of_limit(&c, a, gap_before[a], 1.0 / rates[r]);
+                if (share < 0.0) continue;
+                ++held;
+                worst = fmax(worst, share);
+            }
+        }
+    }
+    print_message("axles held in %ld of 240,000 axle-steps; most moved while held: %.3f of the limit\n", held, worst);
+    assert_true(held > 50000);
+    assert_true(worst <= 1.0 + 1e-9);
 }
 
 /* A slipping limited-slip axle's state says which wheel turns faster, and
@@ -480,6 +543,7 @@ int main(void) {
         cmocka_unit_test(limited_slip_memory_changes_nothing),
         cmocka_unit_test(spinning_wheel_slides_at_60_hz),
         cmocka_unit_test(limited_slip_never_exceeds_its_limit),
+        cmocka_unit_test(limited_slip_on_both_axles_keeps_both_limits),
         cmocka_unit_test(limited_slip_state_agrees_with_its_wheels),
         cmocka_unit_test(braking_in_gear_conserves_driveline_momentum),
         cmocka_unit_test(engine_inertia_never_helps_a_wheel_lock),

@@ -179,10 +179,11 @@ typedef struct kerb_driveline_def {
     kerb_drive_layout layout;             /**< which axles the engine drives */
     kerb_differential_type differential;  /**< on each driven axle */
     /** Limited slip: the axle turns as one while the torque the differential
-     *  moves between its wheels (half the difference of their drive torques)
-     *  stays within this; past it the wheels turn apart, the slower one
-     *  getting this much more than half the drive torque and the faster one
-     *  this much less (N*m, >= 0). */
+     *  moves between its wheels (what keeps them turning together: half the
+     *  difference of the tyre, drive and brake torques on them) stays within
+     *  this; past it the wheels turn apart, the slower one getting this much
+     *  more than half the drive torque and the faster one this much less
+     *  (N*m, >= 0). */
     double lsd_max_torque_nm;
     /** Limited slip, as a clutch-type differential: it holds
      *  lsd_preload_nm + lsd_locking * (the axle's drive torque), never more

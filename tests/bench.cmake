@@ -3,6 +3,8 @@
 #   test_batch                     kerb_cars_step() bit-identical to car-by-car steps
 #   test_driveline_solve           a locked axle's transfer holds its wheels together
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
+#   bench_parts_quick              bench_parts (the batch step against its wheel solve
+#                                  alone) runs
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
 #   determinism_builds             the core at -O0, at -O2, with FMA, as built and by
@@ -124,6 +126,12 @@ endif()
 
 # The same source built three ways: core at -O0, core at -O2, and linked to
 # kerb as configured. -ffp-contract=off comes from kerb_build_flags.
+# Where the batch step's time goes: its wheel solve alone, which is internal.
+kerb_core_program(bench_parts SOURCES bench_parts.c ${PROJECT_SOURCE_DIR}/demo/bench_fleet.c)
+target_include_directories(bench_parts PRIVATE ${PROJECT_SOURCE_DIR}/demo)
+add_test(NAME bench_parts_quick COMMAND bench_parts --quick)
+set_tests_properties(bench_parts_quick PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "result ok")
+
 kerb_core_program(test_determinism_checksum_o0 SOURCES test_determinism_checksum.c OPTIONS -O0)
 kerb_core_program(test_determinism_checksum_o2 SOURCES test_determinism_checksum.c OPTIONS -O2)
 kerb_bench_program(test_determinism_checksum SOURCES test_determinism_checksum.c LIBS kerb::kerb)

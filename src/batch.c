@@ -186,10 +186,8 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
     kerb_lanes_inputs rows; /* their solve's inputs */
     int first = -1;
     if (ch->lanes && sharing >= 2) {
-        /* A pressed clutch pedal is worked out car by car (the lanes know
-         * only kerb's own clutch): those cars set up alone. */
         for (int l = 0; l < n; ++l)
-            if (active[l] && ch->cars[l]->model == model && !(ch->inputs[l].clutch > 0.0)) {
+            if (active[l] && ch->cars[l]->model == model) {
                 if (first < 0) first = l;
                 in_lanes[l] = 1;
                 lane_car[count] = ch->cars[l];
@@ -198,15 +196,14 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
                 lane_out[count] = out ? out[l] : NULL;
                 lane_st[count++] = &st[l];
             }
-        for (int j = count; j < ch->lanes && count > 0; ++j) {
+        for (int j = count; j < ch->lanes; ++j) {
             lane_car[j] = lane_car[0];
             lane_in[j] = lane_in[0];
             lane_surf[j] = lane_surf[0];
             lane_out[j] = lane_out[0];
             lane_st[j] = lane_st[0];
         }
-        if (count > 0)
-            begin_lanes(ch->lanes, lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st, &rows);
+        begin_lanes(ch->lanes, lane_car, lane_in, lane_surf, count, h[first], telemetry[first], lane_st, &rows);
         if (ch->lane_substeps) *ch->lane_substeps += count;
     }
 #else

@@ -18,7 +18,6 @@ kerb_car_input kerb_default_input(void) {
     in.steer = 0.0;
     in.handbrake = 0.0;
     in.gear = KERB_GEAR_AUTOMATIC;
-    in.clutch = 0.0;
     return in;
 }
 
@@ -103,7 +102,7 @@ kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
 
 static kerb_result check_input(const kerb_car_input *in) {
     if (!kerb_is_finite(in->throttle) || !kerb_is_finite(in->brake) || !kerb_is_finite(in->steer) ||
-        !kerb_is_finite(in->handbrake) || !kerb_is_finite(in->clutch))
+        !kerb_is_finite(in->handbrake))
         return KERB_ERROR_INVALID_INPUT;
     return KERB_OK;
 }
@@ -307,7 +306,6 @@ kerb_car_input kerb_input_clamped(const kerb_car_input *raw) {
     in.brake = kerb_clamp(in.brake, 0.0, 1.0);
     in.steer = kerb_clamp(in.steer, -1.0, 1.0);
     in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
-    in.clutch = kerb_clamp(in.clutch, 0.0, 1.0);
     return in;
 }
 
@@ -319,7 +317,7 @@ void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_fo
     const double driven_spin =
         m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
         m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
-    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in->throttle, in->clutch, car->engine_rpm, h, eng);
+    kerb_driveline_engine(m, car->gear, engaged, driven_spin, in->throttle, car->engine_rpm, h, eng);
 }
 
 void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],

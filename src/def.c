@@ -130,8 +130,6 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     CHECK(FINITE(g->downshift_rpm) && g->downshift_rpm >= 0.0 && g->downshift_rpm < g->upshift_rpm,
           "gearbox.downshift_rpm", "must be >= 0 and below gearbox.upshift_rpm");
     NON_NEGATIVE(g->auto_hysteresis_rpm, "gearbox.auto_hysteresis_rpm");
-    CHECK(FINITE(g->clutch_capacity) && g->clutch_capacity >= 1.0, "gearbox.clutch_capacity",
-          "must be >= 1 (times the engine's peak torque)");
 
     const kerb_driveline_def *dl = &def->driveline;
     CHECK(dl->layout == KERB_DRIVE_REAR || dl->layout == KERB_DRIVE_FRONT || dl->layout == KERB_DRIVE_ALL,
@@ -197,10 +195,6 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
                            def->body.cg_to_rear_axle, &m.static_axle_load_front,
                            &m.static_axle_load_rear);
     m.wheelbase = def->body.cg_to_front_axle + def->body.cg_to_rear_axle;
-    double peak_torque = 0.0;
-    for (int i = 0; i < def->engine.torque_point_count; ++i)
-        peak_torque = kerb_max(peak_torque, def->engine.torque_curve_nm[i]);
-    m.clutch_max_torque_nm = def->gearbox.clutch_capacity * peak_torque;
     const kerb_tyre_def *tyres[2] = {&def->front_tyre, &def->rear_tyre};
     for (int a = 0; a < 2; ++a) kerb_tyre_peaks(tyres[a], &m.peak_slip_ratio[a], &m.peak_slip_angle[a]);
     for (int a = 0; a < 2; ++a) m.tan_peak_slip_angle[a] = kerb_tan(m.peak_slip_angle[a]);

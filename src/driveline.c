@@ -2,60 +2,15 @@
  * spin against the tyre's reaction and the brakes, differential (seed 2.1-2.3). */
 #include "kerb_internal.h"
 
-/* The engine against a clutch the driver presses: it passes at most
- * `capacity` (N*m), from the faster side to the slower, and closes once the
- * two speeds meet within the step, if it can hold the engine's torque. The
- * engine's own speed runs free meanwhile (a launch with the revs up, a
- * clutch kick), but the clutch never drags it below idle: the driver would
- * not stall it. */
-static void pressed_clutch(const kerb_car_model *model, double ratio, double wheel_rpm, double throttle,
-                           double engine_rpm, double capacity, double h, kerb_engine_coupling *out) {
-    const kerb_engine_def *e = &model->def.engine;
-    const double rpm_per_nm = h / e->inertia * KERB_RPM_PER_RAD_S; /* engine speed per N*m over the step */
-    const double torque = kerb_engine_torque(e, engine_rpm, throttle);
-    /* The clutch torque (on the engine side, positive when it drives the
-     * wheels) that brings the engine to the wheels' speed by the step's
-     * end: within the capacity, the two meet. */
-    const double meeting = torque + (engine_rpm - wheel_rpm) / rpm_per_nm;
-    if (fabs(meeting) <= capacity && wheel_rpm >= e->idle_rpm) {
-        const double locked = kerb_engine_torque(e, wheel_rpm, throttle);
-        if (fabs(locked) <= capacity) {
-            out->rpm = wheel_rpm;
-            out->engine_torque = locked;
-            out->axle_torque = locked * ratio * model->def.gearbox.efficiency;
-            out->clutch_slip = 0.0;
-            out->reflected_inertia = e->inertia * ratio * ratio;
-            return;
-        }
-    }
-    /* Slipping: the capacity, from the faster side to the slower, or what
-     * meets their speeds; never more than takes the engine to idle. */
-    double clutch = kerb_clamp(meeting, -capacity, capacity);
-    clutch = kerb_min(clutch, torque + (engine_rpm - e->idle_rpm) / rpm_per_nm);
-    out->rpm = kerb_clamp(engine_rpm + rpm_per_nm * (torque - clutch), e->idle_rpm, e->limiter_rpm);
-    out->engine_torque = torque;
-    out->axle_torque = clutch * ratio * model->def.gearbox.efficiency;
-    out->clutch_slip = 1.0;
-    out->reflected_inertia = 0.0;
-}
-
 void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
-                           double throttle, double clutch_pedal, double engine_rpm, double h,
-                           kerb_engine_coupling *out) {
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
     const kerb_engine_def *e = &model->def.engine;
     const kerb_gearbox_def *g = &model->def.gearbox;
     const double ratio = kerb_gearbox_ratio(g, gear) * g->final_drive_ratio;
     throttle = kerb_clamp(throttle, 0.0, 1.0);
-    clutch_pedal = kerb_clamp(clutch_pedal, 0.0, 1.0);
 
-    if (engaged && ratio != 0.0 && clutch_pedal > 0.0 && clutch_pedal < 1.0) {
-        pressed_clutch(model, ratio, driven_spin * ratio * KERB_RPM_PER_RAD_S, throttle, engine_rpm,
-                       (1.0 - clutch_pedal) * model->clutch_max_torque_nm, h, out);
-        return;
-    }
-    if (!engaged || ratio == 0.0 || clutch_pedal >= 1.0) {
-        /* Neutral, mid-shift or the clutch pressed down: the engine revs
-         * freely against its own inertia. */
+    if (!engaged || ratio == 0.0) {
+        /* Neutral or mid-shift: the engine revs freely against its own inertia. */
         const double torque = kerb_engine_torque(e, engine_rpm, throttle);
         double rpm = engine_rpm + h * torque / e->inertia * KERB_RPM_PER_RAD_S;
         out->rpm = kerb_clamp(rpm, e->idle_rpm, e->limiter_rpm);

@@ -129,8 +129,7 @@ typedef struct kerb_engine_coupling {
 } kerb_engine_coupling;
 
 void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
-                           double throttle, double clutch_pedal, double engine_rpm, double h,
-                           kerb_engine_coupling *out);
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
 
 typedef struct kerb_wheel_solve_in {
     const kerb_tyre_def *tyre;

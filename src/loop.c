@@ -296,7 +296,7 @@ kerb_record_result kerb_input_recorder_init(kerb_input_recorder *recorder, doubl
     const int n = snprintf(line, sizeof line, "# kerb input script\n# hz = %.17g\n", hz);
     if (n < 0 || (size_t)n >= sizeof line) return KERB_RECORD_INVALID_RATE;
     emit(recorder, line, (size_t)n);
-    emit_string(recorder, "t,throttle,brake,steer,handbrake,gear,clutch\n");
+    emit_string(recorder, "t,throttle,brake,steer,handbrake,gear\n");
     return recorder->status;
 }
 
@@ -306,8 +306,7 @@ static int input_equal(const kerb_car_input *a, const kerb_car_input *b) {
     return memcmp(&a->throttle, &b->throttle, sizeof(double)) == 0 &&
            memcmp(&a->brake, &b->brake, sizeof(double)) == 0 &&
            memcmp(&a->steer, &b->steer, sizeof(double)) == 0 &&
-           memcmp(&a->handbrake, &b->handbrake, sizeof(double)) == 0 && a->gear == b->gear &&
-           memcmp(&a->clutch, &b->clutch, sizeof(double)) == 0;
+           memcmp(&a->handbrake, &b->handbrake, sizeof(double)) == 0 && a->gear == b->gear;
 }
 
 kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
@@ -315,7 +314,7 @@ kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
     if (!recorder || !input) return KERB_RECORD_NULL_ARGUMENT;
     if (recorder->status != KERB_RECORD_OK) return recorder->status;
     if (!kerb_is_finite(input->throttle) || !kerb_is_finite(input->brake) ||
-        !kerb_is_finite(input->steer) || !kerb_is_finite(input->handbrake) || !kerb_is_finite(input->clutch))
+        !kerb_is_finite(input->steer) || !kerb_is_finite(input->handbrake))
         return KERB_RECORD_INVALID_INPUT;
 
     /* The same clamps as kerb_car_step(); clamping twice changes nothing, so
@@ -325,7 +324,6 @@ kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
     in.brake = kerb_clamp(in.brake, 0.0, 1.0);
     in.steer = kerb_clamp(in.steer, -1.0, 1.0);
     in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
-    in.clutch = kerb_clamp(in.clutch, 0.0, 1.0);
     /* The car clamps a gear to -1..gear_count, and gear_count <= KERB_MAX_GEARS,
      * so clamping to -1..KERB_MAX_GEARS first selects the same gear. */
     if (in.gear != KERB_GEAR_AUTOMATIC) {
@@ -336,10 +334,14 @@ kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
     if (!(recorder->compact && recorder->rows > 0 && input_equal(&in, &recorder->last))) {
         /* t = i / hz exactly as kerb-replay computes a step's start time. */
         const double t = (double)recorder->steps / recorder->hz;
-        char line[224], gear[16] = "";
-        if (in.gear != KERB_GEAR_AUTOMATIC) snprintf(gear, sizeof gear, "%d", in.gear);
-        const int n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.17g\n", t, in.throttle,
-                               in.brake, in.steer, in.handbrake, gear, in.clutch);
+        char line[192];
+        int n;
+        if (in.gear == KERB_GEAR_AUTOMATIC)
+            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,\n", t, in.throttle,
+                         in.brake, in.steer, in.handbrake);
+        else
+            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", t,
+                         in.throttle, in.brake, in.steer, in.handbrake, in.gear);
         if (n < 0 || (size_t)n >= sizeof line) return KERB_RECORD_INVALID_INPUT;
         if (emit(recorder, line, (size_t)n) != KERB_RECORD_OK) return recorder->status;
         recorder->rows++;

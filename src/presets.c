@@ -59,7 +59,6 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.gearbox.upshift_rpm = 5950.0;
     d.gearbox.downshift_rpm = 2400.0;
     d.gearbox.auto_hysteresis_rpm = 500.0;
-    d.gearbox.clutch_capacity = 1.5; /* a road car's clutch, built for half as much again */
 
     d.driveline.layout = KERB_DRIVE_REAR;
     d.driveline.differential = KERB_DIFF_LIMITED_SLIP;

@@ -76,7 +76,6 @@ static kerb_car_input random_input(void) {
     in.steer = rng_unit() < 0.02 ? 1e-310 * (rng_unit() < 0.5 ? -1.0 : 1.0) : rng_range(-1.0, 1.0);
     in.handbrake = rng_unit() < 0.9 ? 0.0 : 1.0;
     if (rng_unit() < 0.1) in.gear = (int)rng_range(-1.0, 6.0);
-    if (rng_unit() < 0.1) in.clutch = rng_unit() < 0.5 ? 1.0 : rng_unit(); /* set up car by car */
     return in;
 }
 

@@ -399,129 +399,6 @@ static void limited_slip_state_agrees_with_its_wheels(void **state) {
     assert_true(crossed * 50 <= slipping);
 }
 
-/* The clutch pedal pressed down: the engine is free, the wheels get no
- * torque, and the car rolls exactly as it would in neutral, while the
- * engine revs up on the throttle. */
-static void pressed_clutch_frees_the_engine(void **state) {
-    (void)state;
-    const kerb_car_model m = kt_model(c5());
-    kerb_car pressed = kt_car(&m), neutral = kt_car(&m);
-    kerb_car_set_rolling(&pressed, 20.0);
-    kerb_car_set_rolling(&neutral, 20.0);
-    const int gear = pressed.gear;
-    kerb_car_input in = kt_input(1.0, 0.0, 0.0), idle = kt_input(0.0, 0.0, 0.0);
-    in.gear = gear;
-    in.clutch = 1.0;
-    idle.gear = KERB_GEAR_NEUTRAL;
-    /* Neutral's shift out of gear passes no torque either. */
-    for (int k = 0; k < 60; ++k) {
-        assert_int_equal(kerb_car_step(&pressed, &in, 1.0 / 60.0), KERB_OK);
-        assert_int_equal(kerb_car_step(&neutral, &idle, 1.0 / 60.0), KERB_OK);
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) assert_true(pressed.wheels[i].drive_torque == 0.0);
-    }
-    const double wheel_rpm = kerb_rpm_from_wheel_spin(pressed.wheels[KERB_WHEEL_REAR_LEFT].spin,
-                                                      kerb_gearbox_ratio(&m.def.gearbox, gear),
-                                                      m.def.gearbox.final_drive_ratio);
-    print_message("clutch down 1 s at full throttle in gear %d: %.1f m/s (neutral %.1f), engine %.0f rpm, wheels "
-                  "%.0f rpm\n", gear, pressed.body.velocity.x, neutral.body.velocity.x, pressed.engine_rpm, wheel_rpm);
-    assert_int_equal(pressed.gear, gear);
-    assert_near(pressed.body.velocity.x, neutral.body.velocity.x, 1e-9);
-    assert_near(pressed.body.position.x, neutral.body.position.x, 1e-9);
-    assert_true(pressed.engine_rpm > m.def.engine.limiter_rpm - m.def.engine.limiter_band_rpm);
-    assert_true(pressed.engine_rpm > wheel_rpm + 1000.0);
-}
-
-/* Half-way down, the clutch passes at most its share of its capacity: a
- * C5 in second at 20 m/s on full throttle slips, the engine running ahead
- * of the wheels, and the wheels get exactly (1 - pedal) * capacity through
- * the gears; let up again, off the throttle, it closes where the engine's
- * speed meets the wheels', and from then on the engine turns with them. */
-static void partly_pressed_clutch_slips_at_its_share_then_closes(void **state) {
-    (void)state;
-    const kerb_car_model m = kt_model(c5());
-    const kerb_gearbox_def *g = &m.def.gearbox;
-    kerb_car c = kt_car(&m);
-    kerb_car_set_rolling(&c, 20.0);
-    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
-    in.gear = 2;
-    kt_run(&c, &in, 60.0, 0.5); /* into second, the clutch closed */
-    assert_int_equal(c.gear, 2);
-    assert_true(c.clutch_slip == 0.0);
-    const double ratio = kerb_gearbox_ratio(g, 2) * g->final_drive_ratio;
-    in.clutch = 0.9;
-    for (int k = 0; k < 12; ++k) {
-        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
-        double axle = 0.0;
-        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) axle += c.wheels[i].drive_torque;
-        assert_rel(axle, 0.1 * m.clutch_max_torque_nm * ratio * g->efficiency, 1e-9);
-        assert_true(c.clutch_slip == 1.0);
-    }
-    const double spin = 0.5 * (c.wheels[KERB_WHEEL_REAR_LEFT].spin + c.wheels[KERB_WHEEL_REAR_RIGHT].spin);
-    const double wheel_rpm = kerb_rpm_from_wheel_spin(spin, kerb_gearbox_ratio(g, 2), g->final_drive_ratio);
-    print_message("clutch 90 %% down in second: engine %.0f rpm, wheels %.0f rpm; %.0f N*m at the wheels\n",
-                  c.engine_rpm, wheel_rpm, 0.1 * m.clutch_max_torque_nm * ratio * g->efficiency);
-    assert_true(c.engine_rpm > wheel_rpm + 1000.0); /* the engine ran ahead */
-    /* Off the throttle and let up: the clutch drags the engine down to the
-     * wheels' speed and closes there, within a few steps. */
-    in.throttle = 0.2;
-    in.clutch = 0.3;
-    int closed_at = -1;
-    for (int k = 0; k < 60 && closed_at < 0; ++k) {
-        const double rpm_before = c.engine_rpm;
-        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
-        if (c.clutch_slip == 0.0) closed_at = k;
-        else assert_true(c.engine_rpm < rpm_before); /* slipping, it pulls the engine down */
-    }
-    assert_true(closed_at >= 1 && closed_at < 30);
-    kt_run(&c, &in, 60.0, 0.2);
-    const double spin_after = 0.5 * (c.wheels[KERB_WHEEL_REAR_LEFT].spin + c.wheels[KERB_WHEEL_REAR_RIGHT].spin);
-    assert_true(c.clutch_slip == 0.0);
-    assert_rel(c.engine_rpm, kerb_rpm_from_wheel_spin(spin_after, kerb_gearbox_ratio(g, 2), g->final_drive_ratio),
-               0.02);
-}
-
-/* A clutch kick from rest: revs held up with the pedal down, then let out
- * nearly all the way (at 0 kerb takes the clutch over, and the engine its
- * launch speed). The car stays put while the pedal is down; let out, the
- * clutch puts its share of its capacity through the gears, far more than
- * kerb's own launch at its launch speed gives, until the engine comes down
- * to the wheels' speed and it closes; the engine never drops below idle. */
-static void clutch_kick_launch(void **state) {
-    (void)state;
-    const kerb_car_model m = kt_model(c5());
-    const kerb_gearbox_def *g = &m.def.gearbox;
-    kerb_car kick = kt_car(&m), plain = kt_car(&m);
-    kerb_car_input in = kt_input(1.0, 0.0, 0.0);
-    in.gear = 1;
-    in.clutch = 1.0;
-    kt_run(&kick, &in, 60.0, 1.0);
-    assert_true(fabs(kick.body.velocity.x) < 1e-9);
-    assert_true(kick.engine_rpm > 5000.0);
-    in.clutch = 0.05;
-    assert_int_equal(kerb_car_step(&kick, &in, 1.0 / 60.0), KERB_OK);
-    kerb_car_input own = in;
-    own.clutch = 0.0;
-    assert_int_equal(kerb_car_step(&plain, &own, 1.0 / 60.0), KERB_OK);
-    double kick_axle = 0.0, plain_axle = 0.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
-        kick_axle += kick.wheels[i].drive_torque;
-        plain_axle += plain.wheels[i].drive_torque;
-    }
-    const double ratio = kerb_gearbox_ratio(g, 1) * g->final_drive_ratio;
-    print_message("clutch kick: %.0f N*m at the wheels (kerb's own launch %.0f), engine %.0f rpm\n", kick_axle,
-                  plain_axle, kick.engine_rpm);
-    assert_rel(kick_axle, 0.95 * m.clutch_max_torque_nm * ratio * g->efficiency, 1e-9);
-    assert_true(kick_axle > 1.2 * plain_axle);
-    int closed = 0;
-    for (int k = 0; k < 120; ++k) {
-        assert_int_equal(kerb_car_step(&kick, &in, 1.0 / 60.0), KERB_OK);
-        assert_true(kick.engine_rpm >= m.def.engine.idle_rpm);
-        closed |= kick.clutch_slip == 0.0;
-    }
-    assert_true(closed);
-    assert_true(kick.body.velocity.x > 5.0);
-}
-
 /* Braking in gear, the driven wheels and the engine turn together: over a
  * stop on a light brake, the front drive's angular momentum (both wheels
  * plus the engine's inertia seen at the wheels) changes by exactly the
@@ -668,9 +545,6 @@ int main(void) {
         cmocka_unit_test(limited_slip_never_exceeds_its_limit),
         cmocka_unit_test(limited_slip_on_both_axles_keeps_both_limits),
         cmocka_unit_test(limited_slip_state_agrees_with_its_wheels),
-        cmocka_unit_test(pressed_clutch_frees_the_engine),
-        cmocka_unit_test(partly_pressed_clutch_slips_at_its_share_then_closes),
-        cmocka_unit_test(clutch_kick_launch),
         cmocka_unit_test(braking_in_gear_conserves_driveline_momentum),
         cmocka_unit_test(engine_inertia_never_helps_a_wheel_lock),
         cmocka_unit_test(traction_control_on_a_locked_axle_uses_both_tyres),

@@ -39,7 +39,6 @@ static void assert_def_equal(const kerb_car_def *a, const kerb_car_def *b) {
     SAME(gearbox.reverse_ratio); SAME(gearbox.final_drive_ratio); SAME(gearbox.efficiency);
     SAME(gearbox.shift_time); SAME(gearbox.upshift_rpm); SAME(gearbox.downshift_rpm);
     SAME(gearbox.auto_hysteresis_rpm);
-    SAME(gearbox.clutch_capacity);
     SAME(driveline.layout); SAME(driveline.differential); SAME(driveline.lsd_max_torque_nm);
     SAME(driveline.lsd_preload_nm); SAME(driveline.lsd_locking);
     SAME(driveline.awd_front_share);
@@ -227,7 +226,7 @@ static void test_published_section_is_separate(void **state) {
 /* ---- input scripts -------------------------------------------------------- */
 
 static kerb_input_script parse_script(const char *text) {
-    kerb_input_script s = {NULL, 0, 0, 0, 0};
+    kerb_input_script s = {NULL, 0, 0, 0};
     kerb_io_error err;
     char msg[600];
     const kerb_io_result r = kerb_input_script_parse(text, strlen(text), "mem.csv", &s, &err);
@@ -257,21 +256,11 @@ static void test_script_rows_hold_until_the_next(void **state) {
     kerb_input_script_free(&s);
     assert_null(s.rows);
 
-    /* No gear column: automatic; no clutch column: released. */
+    /* No gear column: automatic. */
     s = parse_script("t,throttle,brake,steer\n0,1,0,-1\n");
     kerb_input_script_sample(&s, 0.0, &in);
     assert_int_equal(in.gear, KERB_GEAR_AUTOMATIC);
-    assert_true(in.clutch == 0.0);
-    assert_false(s.has_gear || s.has_clutch);
-    kerb_input_script_free(&s);
-
-    /* The clutch pedal, 0..1. */
-    s = parse_script("t,throttle,brake,steer,clutch\n0,1,0,0,1\n0.5,1,0,0,0.25\n");
-    assert_true(s.has_clutch);
-    kerb_input_script_sample(&s, 0.0, &in);
-    assert_true(in.clutch == 1.0);
-    kerb_input_script_sample(&s, 0.6, &in);
-    assert_true(in.clutch == 0.25);
+    assert_false(s.has_gear);
     kerb_input_script_free(&s);
 }
 
@@ -301,7 +290,7 @@ static void test_long_script_samples_like_a_linear_search(void **state) {
 }
 
 static void expect_script_error(const char *text, const char *key, int line) {
-    kerb_input_script s = {NULL, 0, 0, 0, 0};
+    kerb_input_script s = {NULL, 0, 0, 0};
     kerb_io_error err;
     assert_int_equal(kerb_input_script_parse(text, strlen(text), "bad.csv", &s, &err),
                      KERB_IO_ERROR_PARSE);
@@ -314,7 +303,6 @@ static void test_script_errors_name_line_and_column(void **state) {
     (void)state;
     expect_script_error("t,throttle,brake,steer\n0,0,0,0\n1,0,0,-1.5\n", "steer", 3);
     expect_script_error("t,throttle,brake,steer,handbrake\n0,0,0,0,2\n", "handbrake", 2);
-    expect_script_error("t,throttle,brake,steer,clutch\n0,0,0,0,1.5\n", "clutch", 2);
     expect_script_error("t,throttle,brake,steer\n0,0,0,0\n0,0,0,0\n", "t", 3);
     expect_script_error("t,throttle,brake,steer,gear\n0,0,0,0,-2\n", "gear", 2);
     expect_script_error("t,throttle,brake,steer,gear\n0,0,0,0,1.5\n", "gear", 2);

@@ -34,7 +34,7 @@ static void test_file_gives_expected_error(void **state) {
         assert_memory_equal(&def, &before, sizeof def);
         assert_memory_equal(&pub, &pub_before, sizeof pub);
     } else if (strncmp(base, "script_", 7) == 0) {
-        kerb_input_script script = {NULL, 0, 0, 0, 0};
+        kerb_input_script script = {NULL, 0, 0, 0};
         res = kerb_input_script_load(corpus_file, &script, &err);
         assert_null(script.rows);
         assert_int_equal(script.row_count, 0);

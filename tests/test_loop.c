@@ -371,7 +371,7 @@ static void test_car_pose(void **state) {
 /* ---- Recording ---------------------------------------------------------- */
 
 /* A tiny reader for the input-script format, enough to check the recorder:
- * comments, the header, rows of five numbers, a gear cell and the clutch. */
+ * comments, the header, rows of five numbers and a gear cell. */
 typedef struct script_row {
     double t;
     kerb_car_input in;
@@ -391,7 +391,7 @@ static size_t read_script(const char *text, script_row *rows, size_t max_rows) {
         p += len + (end ? 1 : 0);
         if (line[0] == '#' || line[0] == '\0') continue;
         if (!header) {
-            assert_string_equal(line, "t,throttle,brake,steer,handbrake,gear,clutch");
+            assert_string_equal(line, "t,throttle,brake,steer,handbrake,gear");
             header = 1;
             continue;
         }
@@ -410,10 +410,7 @@ static size_t read_script(const char *text, script_row *rows, size_t max_rows) {
         r->in.brake = v[2];
         r->in.steer = v[3];
         r->in.handbrake = v[4];
-        r->in.gear = *q == ',' ? KERB_GEAR_AUTOMATIC : (int)strtol(q, NULL, 10);
-        q = strchr(q, ',');
-        assert_non_null(q);
-        r->in.clutch = strtod(q + 1, NULL);
+        r->in.gear = *q == '\0' ? KERB_GEAR_AUTOMATIC : (int)strtol(q, NULL, 10);
     }
     assert_true(header);
     return count;
@@ -429,7 +426,6 @@ static kerb_car_input driver(double t) {
     in.handbrake = (t > 10.0 && t < 10.4) ? 1.0 : 0.0;
     if (t > 11.0 && t < 12.0) in.gear = 2;
     if (t > 12.5 && t < 13.0) in.throttle = 1.4; /* clamped, recorded as 1 */
-    if (t > 3.0 && t < 3.6) in.clutch = t < 3.2 ? 1.0 : 0.3 + 0.1 * sin(t * 5.1); /* a clutch kick */
     return in;
 }
 
@@ -569,10 +565,10 @@ static void test_record_format(void **state) {
     assert_string_equal(buf,
                         "# kerb input script\n"
                         "# hz = 60\n"
-                        "t,throttle,brake,steer,handbrake,gear,clutch\n"
-                        "0,0.10000000000000001,0,0,0,,0\n"
-                        "0.033333333333333333,0.10000000000000001,0,-1,0,-1,0\n"
-                        "0.066666666666666666,0.10000000000000001,0,-1,0,10,0\n");
+                        "t,throttle,brake,steer,handbrake,gear\n"
+                        "0,0.10000000000000001,0,0,0,\n"
+                        "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n"
+                        "0.066666666666666666,0.10000000000000001,0,-1,0,10\n");
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
     assert_non_null(strstr(buf, "# steps = 5, duration = 0.083333333333333329\n"));
     assert_int_equal(rec.length, strlen(buf));

@@ -75,9 +75,9 @@ static void test_step_bad_input(void **unused) {
     const kerb_car before = car;
     const double bad[] = {NAN, INFINITY, -INFINITY};
     for (size_t i = 0; i < 3; ++i) {
-        for (int field = 0; field < 5; ++field) {
+        for (int field = 0; field < 4; ++field) {
             kerb_car_input in = kerb_default_input();
-            double *f[5] = {&in.throttle, &in.brake, &in.steer, &in.handbrake, &in.clutch};
+            double *f[4] = {&in.throttle, &in.brake, &in.steer, &in.handbrake};
             *f[field] = bad[i];
             assert_int_equal(kerb_car_step(&car, &in, 1.0 / 60.0), KERB_ERROR_INVALID_INPUT);
             kerb_car_forces out;
@@ -95,11 +95,9 @@ static void test_step_bad_input(void **unused) {
     wild.brake = -5.0;
     wild.steer = -1e300;
     wild.handbrake = 7.0;
-    wild.clutch = -3.0;
     wild.gear = -1000;
     assert_int_equal(kerb_car_step(&car, &wild, 1.0 / 60.0), KERB_OK);
     wild.gear = 1000;
-    wild.clutch = 1e300;
     assert_int_equal(kerb_car_step(&car, &wild, 1.0 / 60.0), KERB_OK);
 }
 

@@ -7,7 +7,7 @@
  * 90 m/s, any heading, yaw rate up to 6 rad/s, wheel spins up to 400 rad/s,
  * engine speed, gear, steering, load-transfer state), then a run of steps
  * with random inputs held for random spells: throttle, brake, steer and
- * handbrake and clutch including out-of-range values, gear requests from INT_MIN to
+ * handbrake including out-of-range values, gear requests from INT_MIN to
  * INT_MAX and the automatic box, mostly at 60 Hz with some other time steps.
  * After every step the whole state must be finite, speed <= 150 m/s and
  * |yaw rate| <= 30 rad/s; each step must succeed (inputs outside their
@@ -249,7 +249,6 @@ static void test_random_states_and_inputs(void **unused) {
                 in.brake = rng_int(3) == 0 ? random_control(0.0, 1.0) : 0.0;
                 in.steer = random_control(-1.0, 1.0);
                 in.handbrake = rng_int(6) == 0 ? random_control(0.0, 1.0) : 0.0;
-                in.clutch = rng_int(8) == 0 ? random_control(0.0, 1.0) : 0.0;
                 in.gear = random_gear(defs[which].gearbox.gear_count);
             }
             const kerb_result r = kerb_car_step(&car, &in, dt);
@@ -258,9 +257,9 @@ static void test_random_states_and_inputs(void **unused) {
                          kerb_result_string(r));
             if (!state_ok(&car, why, sizeof why))
                 fail_msg("%s, episode %ld step %ld (dt %g): %s (throttle %g brake %g steer %g "
-                         "handbrake %g gear %d clutch %g)",
+                         "handbrake %g gear %d)",
                          def_names[which], episodes, k, dt, why, in.throttle, in.brake, in.steer,
-                         in.handbrake, in.gear, in.clutch);
+                         in.handbrake, in.gear);
             const double v = kerb_car_speed(&car);
             if (v > top_speed) top_speed = v;
             if (fabs(car.body.yaw_rate) > top_yaw) top_yaw = fabs(car.body.yaw_rate);

@@ -158,11 +158,6 @@ typedef struct kerb_gearbox_def {
     double downshift_rpm;
     /** Automatic: margin that separates downshift and upshift points (rpm, >= 0). */
     double auto_hysteresis_rpm;
-    /** The most torque the clutch passes, as a multiple of the engine's
-     *  peak torque (>= 1; road cars' clutches are built for about 1.3 to
-     *  1.5). Only a pressed pedal (kerb_car_input.clutch) reduces it
-     *  enough to slip. */
-    double clutch_capacity;
 } kerb_gearbox_def;
 
 /** Which wheels the engine drives. */
@@ -382,9 +377,6 @@ typedef struct kerb_car_model {
      *  and across [a][1] the wheel, so that the peak is exactly mu * N (1 for
      *  the simple curve). */
     double tyre_peak_scale[2][2];
-    /** The clutch's capacity: gearbox.clutch_capacity times the torque
-     *  curve's highest point (N*m at the engine). */
-    double clutch_max_torque_nm;
     uint32_t magic; /**< set by kerb_car_model_init() */
 } kerb_car_model;
 
@@ -419,19 +411,9 @@ typedef struct kerb_car_input {
      *  neutral it engages first; a game with an automatic selects
      *  KERB_GEAR_REVERSE itself (kerb_car_sequential_gear() for paddles). */
     int gear;
-    /** Clutch pedal, 0..1. At 0 (released) kerb works the clutch itself: it
-     *  closes once the wheels turn the engine fast enough, and below that
-     *  slips as a driver pulling away would, so the car never stalls.
-     *  Pressed, the clutch passes at most (1 - clutch) of its capacity
-     *  (gearbox.clutch_capacity), from the faster side to the slower, and
-     *  closes where the engine's and the wheels' speeds meet; meanwhile the
-     *  engine revs freely against the clutch's drag: a launch with the revs
-     *  up, a clutch kick. At 1 it is open: the engine is free, as in
-     *  neutral. */
-    double clutch;
 } kerb_car_input;
 
-/** No throttle, no brake, straight, automatic gearbox, clutch released. */
+/** No throttle, no brake, straight, automatic gearbox. */
 KERB_API kerb_car_input kerb_default_input(void);
 
 /** Sequential shifting: the gear to request for one paddle pull, up (+1) or

@@ -42,11 +42,11 @@
  *   Input script (assets/inputs/ *.csv): comma-separated. Lines starting with
  *     # are comments, blank lines are skipped. The first other line is the
  *     header naming the columns, in any order: t, throttle, brake, steer
- *     (required), handbrake, gear, clutch (optional). t in seconds (>= 0,
- *     strictly increasing), throttle/brake/handbrake/clutch 0..1, steer
- *     -1..1 (positive left), gear -1 (reverse), 0 (neutral),
- *     1..KERB_MAX_GEARS, or an empty cell (or "auto") for the automatic
- *     gearbox. Each row holds until the next one.
+ *     (required), handbrake, gear (optional). t in seconds (>= 0, strictly
+ *     increasing), throttle/brake/handbrake 0..1, steer -1..1 (positive
+ *     left), gear -1 (reverse), 0 (neutral), 1..KERB_MAX_GEARS, or an empty
+ *     cell (or "auto") for the automatic gearbox. Each row holds until the
+ *     next one.
  *
  *   Track file (assets/tracks/ *.ini), INI syntax:
  *     [track]  name = text, default_surface = asphalt|kerb|grass|gravel|ice
@@ -155,7 +155,6 @@ typedef struct kerb_input_script {
     size_t row_count;
     int has_handbrake;    /**< the header named a handbrake column */
     int has_gear;         /**< the header named a gear column */
-    int has_clutch;       /**< the header named a clutch column */
 } kerb_input_script;
 
 /** Reads a script from memory (see the format above). On success *script

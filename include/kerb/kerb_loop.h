@@ -261,16 +261,16 @@ KERB_API const char *kerb_record_result_string(kerb_record_result result);
  *
  *     # kerb input script
  *     # hz = 60
- *     t,throttle,brake,steer,handbrake,gear,clutch
- *     0,1,0,0,0,,0
- *     0.5,1,0,0.25,0,,0
+ *     t,throttle,brake,steer,handbrake,gear
+ *     0,1,0,0,0,
+ *     0.5,1,0,0.25,0,
  *
  * One row per step i, at t = (double)i / hz, holding until the next row;
  * kerb-replay at --hz equal to the same hz applies at step i exactly the row
  * written for it. Every number is printed with %.17g so each double reads
  * back to the same bits; gear is an integer, or an empty cell for
  * KERB_GEAR_AUTOMATIC. Values are clamped to the script's ranges (throttle,
- * brake, handbrake, clutch 0..1, steer -1..1, gear -1..KERB_MAX_GEARS) the way
+ * brake, handbrake 0..1, steer -1..1, gear -1..KERB_MAX_GEARS) the way
  * kerb_car_step() clamps them, so the recorded run and its replay see the
  * same inputs (a gear above the car's gear_count is clamped by the car in
  * both runs).

@@ -5,9 +5,9 @@
 
 #include "io_internal.h"
 
-enum { COL_T, COL_THROTTLE, COL_BRAKE, COL_STEER, COL_HANDBRAKE, COL_GEAR, COL_CLUTCH, COL_COUNT };
+enum { COL_T, COL_THROTTLE, COL_BRAKE, COL_STEER, COL_HANDBRAKE, COL_GEAR, COL_COUNT };
 static const char *const column_names[COL_COUNT] = {"t", "throttle", "brake", "steer",
-                                                    "handbrake", "gear", "clutch"};
+                                                    "handbrake", "gear"};
 #define MAX_CELLS 16
 
 /* Splits one line (without its line break) at commas into trimmed cells. */
@@ -91,7 +91,7 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                 if (col < 0)
                     res = kerb_io_fail(err, file, line_no, cells[c],
                                        "unknown column '%s' (expected t, throttle, brake, steer, "
-                                       "handbrake, gear, clutch)", cells[c]);
+                                       "handbrake, gear)", cells[c]);
                 else if (have[col])
                     res = kerb_io_fail(err, file, line_no, cells[c], "column named twice");
                 else {
@@ -155,7 +155,6 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
             case COL_BRAKE: row.input.brake = v; break;
             case COL_STEER: row.input.steer = v; break;
             case COL_HANDBRAKE: row.input.handbrake = v; break;
-            case COL_CLUTCH: row.input.clutch = v; break;
             default: break;
             }
         }
@@ -189,7 +188,6 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
     script->row_count = count;
     script->has_handbrake = have[COL_HANDBRAKE];
     script->has_gear = have[COL_GEAR];
-    script->has_clutch = have[COL_CLUTCH];
     return KERB_IO_OK;
 }
 

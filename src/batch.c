@@ -219,7 +219,9 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
     /* The limited-slip differentials' checks, and the solves again they
      * call for, shared too (kerb_substep_settle_differential). */
     int again[KERB_LANES_MAX] = {0};
-    for (int round = 0;; ++round) { /* ends: each retry spends one of a car's few */
+    /* Ends: each retry spends one of a car's lsd_solves_left, two per
+     * limited-slip axle. */
+    for (int round = 0;; ++round) {
         int any = 0;
         for (int l = 0; l < n; ++l) {
             again[l] = (round == 0 ? active[l] : again[l]) && kerb_substep_differential_retry(&st[l]);

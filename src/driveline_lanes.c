@@ -447,7 +447,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
             }
             const vd net = hold_torque[i] + tyre;
             const vm stays = kerb_vabs(net) <= brake_of[i];
-            if (i == i0 && dofs.lockable[a]) brake_sign[a] = kerb_vsel(was_held & dofs.locked[a], kerb_vsign(net), brake_sign[a]);
+            if (i == i0 && dofs.lockable[a]) /* let go, the brakes act against its new way */
+                brake_sign[a] = kerb_vsel(was_held & dofs.locked[a], kerb_vsign(net), brake_sign[a]);
             const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) * brake_inv_inertia[i];
             const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
                                           kerb_vmax(turns, kerb_vmin(road, zero)));

@@ -230,9 +230,11 @@ typedef struct kerb_substep {
     double transfer[2];
     int lsd;                               /* the differential is limited-slip */
     double lsd_limit[2];                   /* its torque limit per axle (N*m) */
-    int slip_dir[2];                       /* each axle's clutch: held (0) or slipping (+-1) */
-    unsigned clutch_tried[2];              /* the clutch states tried, a bit each (car.c) */
-    int clutch_solves_left;                /* solves the clutch checks may still ask for */
+    int slip_dir[2];                       /* each limited-slip axle: held (0), slipping with the right
+                                              wheel faster (+1) or the left (-1) */
+    unsigned lsd_states_tried[2];          /* those states tried this sub-step, a bit each (car.c) */
+    int lsd_solves_left;                   /* solves its checks may still ask for: a guard, as each
+                                              axle changes state twice at most */
 } kerb_substep;
 
 void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
@@ -269,7 +271,7 @@ void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const 
  * axle's clutch state did not fit the result and st is set up to solve
  * again with the state the result points to (a held axle past its limit
  * slips, even the way it slipped before; a slipping one whose wheels
- * crossed is held, unless it was). kerb_substep_settle_differential() runs
+ * crossed is held, unless holding was tried already this sub-step). kerb_substep_settle_differential() runs
  * the checks and the solves car by car: two more at most per axle. */
 int kerb_substep_differential_retry(kerb_substep *st);
 void kerb_substep_settle_differential(kerb_substep *st);

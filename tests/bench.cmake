@@ -124,14 +124,14 @@ if(TARGET kerb-replay)
   endforeach()
 endif()
 
-# The same source built three ways: core at -O0, core at -O2, and linked to
-# kerb as configured. -ffp-contract=off comes from kerb_build_flags.
 # Where the batch step's time goes: its wheel solve alone, which is internal.
 kerb_core_program(bench_parts SOURCES bench_parts.c ${PROJECT_SOURCE_DIR}/demo/bench_fleet.c)
 target_include_directories(bench_parts PRIVATE ${PROJECT_SOURCE_DIR}/demo)
 add_test(NAME bench_parts_quick COMMAND bench_parts --quick)
 set_tests_properties(bench_parts_quick PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "result ok")
 
+# The same source built three ways: core at -O0, core at -O2, and linked to
+# kerb as configured. -ffp-contract=off comes from kerb_build_flags.
 kerb_core_program(test_determinism_checksum_o0 SOURCES test_determinism_checksum.c OPTIONS -O0)
 kerb_core_program(test_determinism_checksum_o2 SOURCES test_determinism_checksum.c OPTIONS -O2)
 kerb_bench_program(test_determinism_checksum SOURCES test_determinism_checksum.c LIBS kerb::kerb)

@@ -243,17 +243,6 @@ static void spinning_wheel_slides_at_60_hz(void **state) {
     assert_rel(coarse, fine, 0.03);
 }
 
-/* A held limited-slip axle never moves more torque between its wheels than
- * its limit (preload plus locking times the drive torque, capped): checked
- * every step of a minute of throttle and steering, with stops in between,
- * at 60 and 120 Hz, through every way the clutch's state is found (tried
- * held, tried slipping from the last step, held again when a slipping trial
- * crossed). The torque it moves is half the difference of the torques on
- * its wheels, tyre, drive and brake, plus what bringing together wheels
- * that turned apart takes (I/2 * gap / h): the stops brake hard while steering,
- * so that ABS brakes the two rear wheels apart. Steps where a brake holds
- * a wheel still are not checked: a braked axle that its brakes stop within
- * the step is weighed as one piece, brakes and differential together. */
 /* After a step of h from wheel spins gap_before apart (right minus left):
  * the torque a held limited-slip axle moved, as a share of its limit; -1 if
  * the axle slipped or a brake held one of its wheels. */
@@ -266,12 +255,24 @@ static double held_axle_share_of_limit(const kerb_car *c, int axle, double gap_b
     const double axle_torque = fabs(l->drive_torque + r->drive_torque);
     const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
     const double brake_sign = l->spin > 0.0 ? 1.0 : (l->spin < 0.0 ? -1.0 : 0.0);
-    const double moved = 0.5 * fabs(tyre->radius * (l->force_long - r->force_long) + (r->drive_torque - l->drive_torque) +
+    const double moved = 0.5 * fabs(tyre->radius * (l->force_long - r->force_long) +
+                                    (r->drive_torque - l->drive_torque) +
                                     brake_sign * (l->brake_torque - r->brake_torque) +
                                     tyre->wheel_inertia * gap_before / h);
     return moved / limit;
 }
 
+/* A held limited-slip axle never moves more torque between its wheels than
+ * its limit (preload plus locking times the drive torque, capped): checked
+ * every step of a minute of throttle and steering, with stops in between,
+ * at 60 and 120 Hz, through every way the clutch's state is found (tried
+ * held, tried slipping from the last step, held again when a slipping trial
+ * crossed). The torque it moves is half the difference of the torques on
+ * its wheels, tyre, drive and brake, plus what bringing together wheels
+ * that turned apart takes (I/2 * gap / h): the stops brake hard while steering,
+ * so that ABS brakes the two rear wheels apart. Steps where a brake holds
+ * a wheel still are not checked: a braked axle that its brakes stop within
+ * the step is weighed as one piece, brakes and differential together. */
 static void limited_slip_never_exceeds_its_limit(void **state) {
     (void)state;
     const int rates[2] = {60, 120};
@@ -314,13 +315,6 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
     }
 }
 
-/* With a limited-slip differential on both axles, the clutch of one axle
- * changing state changes what the other one must move: each change is
- * solved and checked again, two more solves per axle at most, so neither
- * ends held past its limit. All-wheel-drive C5s from 30 to 120 Hz, random
- * throttle, brake, steering and handbrake held for random spells. (Three
- * solves in all, as for one axle, left one ended held at up to 9 times its
- * limit about once in 10,000 steps.) */
 static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
 static double unit_random(void) { /* xorshift64: fixed seed, so a failure reproduces */
     rng_state ^= rng_state << 13;
@@ -329,6 +323,13 @@ static double unit_random(void) { /* xorshift64: fixed seed, so a failure reprod
     return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
 }
 
+/* With a limited-slip differential on both axles, the clutch of one axle
+ * changing state changes what the other one must move: each change is
+ * solved and checked again, two more solves per axle at most, so neither
+ * ends held past its limit. All-wheel-drive C5s from 30 to 120 Hz, random
+ * throttle, brake, steering and handbrake held for random spells. (Three
+ * solves in all, as for one axle, left one ended held at up to 8 times its
+ * limit, 11 times in 240,000 axle-steps.) */
 static void limited_slip_on_both_axles_keeps_both_limits(void **state) {
     (void)state;
     const int rates[3] = {30, 60, 120};

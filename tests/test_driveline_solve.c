@@ -87,7 +87,8 @@ static void locked_axle_transfer_is_the_torque_that_holds_it(void **state) {
     assert_true(uneven - even > 100.0);
 
     /* Wheels turning 2 rad/s apart: bringing them together takes I/2 * gap / h. */
-    const double apart = transfer_holds_wheels_together(rear_locked_substep(&m, 20.0, 0.0, 0.0, 2.0, 1), "2 rad/s apart");
+    const double apart =
+        transfer_holds_wheels_together(rear_locked_substep(&m, 20.0, 0.0, 0.0, 2.0, 1), "2 rad/s apart");
     assert_rel(apart - even, 0.5 * m.def.rear_tyre.wheel_inertia * 2.0 * 60.0, 0.05);
 
     /* Held by its brakes, rolling backwards in neutral: the tyres turn the

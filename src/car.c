@@ -247,10 +247,8 @@ static double traction_cut(const kerb_car *car, const kerb_engine_coupling *eng,
 
 /* A limited-slip axle's clutch is held (0) or slips one way (+1: the right
  * wheel turns faster, and the limit's torque goes to the left one; -1 the
- * other way). Each solve tries one state per axle; the bit of each state
- * tried is kept in st->lsd_states_tried. (The engine's clutch is another
- * matter: kerb_engine_coupling.) */
-static unsigned lsd_state_bit(int state) { return 1u << (state + 1); }
+ * other way). Each solve tries one state per axle. (The engine's clutch is
+ * another matter: kerb_engine_coupling.) */
 
 /* Sets an axle's clutch state for the next solve: the limit torque moved
  * between its wheels, or the axle turning as one. */
@@ -262,20 +260,20 @@ static void lsd_set_state(kerb_substep *st, int axle, int state) {
     }
     st->slip_dir[axle] = state;
     st->par.axle_locked[axle] = state == 0;
-    st->lsd_states_tried[axle] |= lsd_state_bit(state);
+    st->lsd_held_tried[axle] |= state == 0;
 }
 
 /* A limited-slip axle's limit, and its first trial: held, unless bringing
  * its wheels together takes more than the limit, or it slipped the way they
- * still part when the last step ended. Sets st->lsd, lsd_limit, slip_dir,
- * lsd_states_tried, lsd_solves_left and adjusts st->wi and st->par. Needs
- * st->wi, st->par and st->h. */
+ * still part when the last step ended. Sets st->lsd, lsd_limit, lsd_axle,
+ * slip_dir, lsd_held_tried, lsd_solves_left and adjusts st->wi and st->par.
+ * Needs st->wi, st->par and st->h. */
 static void differential_trial(const kerb_car *car, double axle_torque_total, kerb_substep *st) {
     const kerb_car_model *m = car->model;
     const kerb_car_def *d = &m->def;
     st->lsd_limit[0] = st->lsd_limit[1] = 0.0;
     st->slip_dir[0] = st->slip_dir[1] = 0;
-    st->lsd_states_tried[0] = st->lsd_states_tried[1] = 0;
+    st->lsd_axle[0] = st->lsd_axle[1] = st->lsd_held_tried[0] = st->lsd_held_tried[1] = 0;
     st->lsd_solves_left = 0;
     st->lsd = d->driveline.differential == KERB_DIFF_LIMITED_SLIP;
     if (!st->lsd) return;
@@ -294,6 +292,7 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
         int state = 0;
         if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) state = gap > 0.0 ? 1 : -1;
         else if (last != 0 && gap * last > 0.0) state = last;
+        st->lsd_axle[axle] = 1;
         lsd_set_state(st, axle, state);
         /* Each axle changes state twice at most (+-1 to 0 to +-1, or 0 to
          * +-1), so each brings two solves more at most. */
@@ -542,7 +541,7 @@ void kerb_substep_take_inputs(kerb_substep *st) {
 int kerb_substep_differential_retry(kerb_substep *st) {
     int resolve = 0;
     for (int axle = 0; st->lsd && st->lsd_solves_left > 0 && axle < 2; ++axle) {
-        if (!st->lsd_states_tried[axle]) continue; /* not a limited-slip axle that can lock */
+        if (!st->lsd_axle[axle]) continue;
         /* The state the solve points to. A held axle that needs more than
          * its limit slips the way it needs, whatever was tried: the limit
          * is never passed. A slipping one whose wheels crossed within the
@@ -556,7 +555,7 @@ int kerb_substep_differential_retry(kerb_substep *st) {
             const double transfer = st->transfer[axle];
             if (fabs(transfer) > st->lsd_limit[axle]) next = transfer > 0.0 ? 1 : -1;
         } else if ((st->wo[2 * axle + 1].spin - st->wo[2 * axle].spin) * state < 0.0 &&
-                   !(st->lsd_states_tried[axle] & lsd_state_bit(0))) {
+                   !st->lsd_held_tried[axle]) {
             next = 0;
         }
         if (next == state) continue;

@@ -232,7 +232,8 @@ typedef struct kerb_substep {
     double lsd_limit[2];                   /* its torque limit per axle (N*m) */
     int slip_dir[2];                       /* each limited-slip axle: held (0), slipping with the right
                                               wheel faster (+1) or the left (-1) */
-    unsigned lsd_states_tried[2];          /* those states tried this sub-step, a bit each (car.c) */
+    int lsd_axle[2];                       /* a limited-slip axle that can lock (driven) */
+    int lsd_held_tried[2];                 /* held was tried this sub-step */
     int lsd_solves_left;                   /* solves its checks may still ask for: a guard, as each
                                               axle changes state twice at most */
 } kerb_substep;

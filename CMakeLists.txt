@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 project(kerb VERSION 0.2.0 LANGUAGES C
         DESCRIPTION "Car physics for top-down racing games")

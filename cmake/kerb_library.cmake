@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb_library(TARGET EXPORT_NAME name EXPORT_SET set HEADERS h... SOURCES s...)
 #
 # What every kerb library shares: the kerb::<name> alias, the public include

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb-replay: the headless demo. Needs kerb_io; uses the Box2D adapter for
 # walls when it is built.
 if(TARGET kerb_io)

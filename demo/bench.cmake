@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb-bench: the benchmark (standalone integrator, and inside Box2D when the
 # adapter is built). Its ctests are in tests/bench.cmake.
 add_executable(kerb-bench ${CMAKE_CURRENT_LIST_DIR}/kerb_bench.c ${CMAKE_CURRENT_LIST_DIR}/bench_fleet.c

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb-bench --compare LIB_A LIB_B: two builds of kerb, side by side in one
  * process, timed in turns.
@@ -69,7 +70,7 @@ static int find(build *b, const char *name, void *fn, size_t size) {
     memcpy(fn, &p, size);
     return 1;
 }
-#define FIND(b, field, name) find(b, name, &(b)->field, sizeof (b)->field)
+#define FIND(b, field, name) find(b, name, &(b)->field, sizeof(b)->field)
 
 static int open_build(build *b, const char *path, long cars) {
     memset(b, 0, sizeof *b);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb-bench's field of cars: driving patterns and the clock. */
 #define _POSIX_C_SOURCE 199309L
 

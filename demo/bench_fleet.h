@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb-bench's field of cars: each car's own driving pattern, and the clock.
  * Shared by the benchmark's modes (kerb_bench.c, bench_compare.c). */
 #ifndef KERB_BENCH_FLEET_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb-bench: how fast kerb steps cars, alone and inside Box2D.
  *
@@ -59,14 +60,14 @@ typedef enum output_format { OUT_TABLE, OUT_CSV, OUT_JSON } output_format;
 
 /* One measured configuration. */
 typedef struct bench_result {
-    const char *mode;       /* "standalone", "batch" or "box2d" */
+    const char *mode; /* "standalone", "batch" or "box2d" */
     long cars;
     long steps;             /* 60 Hz steps timed */
     double substeps;        /* internal sub-steps per 60 Hz step (mean) */
     double max_substep;     /* the def's max_substep (s) */
     double ns_per_car_step; /* whole step, per car */
     double car_steps_per_s;
-    double ns_per_substep;  /* per car and sub-step */
+    double ns_per_substep; /* per car and sub-step */
     /* Box2D runs only (ns per 60 Hz step, all cars together). */
     double total_ns;
     double force_ns;
@@ -78,9 +79,8 @@ typedef struct bench_result {
 
 static int finite_car(const kerb_car *car) {
     const kerb_body_state *b = &car->body;
-    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) &&
-           isfinite(b->velocity.x) && isfinite(b->velocity.y) && isfinite(b->yaw_rate) &&
-           isfinite(car->engine_rpm);
+    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) && isfinite(b->velocity.x) &&
+           isfinite(b->velocity.y) && isfinite(b->yaw_rate) && isfinite(car->engine_rpm);
 }
 
 /* ---- standalone ---------------------------------------------------------- */
@@ -220,9 +220,8 @@ static int read_centreline(const char *path, kerb_vec2 *pts, int cap) {
     return n;
 }
 
-static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const kerb_vec2 *line,
-                       int line_points, long n, double budget, long min_steps, long max_steps,
-                       bench_result *res) {
+static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const kerb_vec2 *line, int line_points, long n,
+                       double budget, long min_steps, long max_steps, bench_result *res) {
     kerb_car_model model;
     kerb_error err;
     if (kerb_car_model_init(&model, def, &err) != KERB_OK) return 0;
@@ -327,13 +326,11 @@ done:
 
 /* ---- output -------------------------------------------------------------- */
 
-static void print_result(output_format fmt, const bench_result *r, size_t state_bytes,
-                         size_t model_bytes) {
+static void print_result(output_format fmt, const bench_result *r, size_t state_bytes, size_t model_bytes) {
     if (fmt == OUT_CSV) {
-        printf("%s,%ld,%ld,%.3f,%.9g,%.2f,%.0f,%.2f,%.0f,%.0f,%.0f,%.0f,%.4f,%zu,%zu,%ld\n", r->mode,
-               r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step,
-               r->car_steps_per_s, r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns,
-               r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
+        printf("%s,%ld,%ld,%.3f,%.9g,%.2f,%.0f,%.2f,%.0f,%.0f,%.0f,%.0f,%.4f,%zu,%zu,%ld\n", r->mode, r->cars, r->steps,
+               r->substeps, r->max_substep, r->ns_per_car_step, r->car_steps_per_s, r->ns_per_substep, r->total_ns,
+               r->force_ns, r->surface_ns, r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
     } else if (fmt == OUT_JSON) {
         printf("{\"mode\":\"%s\",\"cars\":%ld,\"steps\":%ld,\"substeps\":%.3f,\"max_substep\":%.9g,"
                "\"ns_per_car_step\":%.2f,\"car_steps_per_s\":%.0f,\"ns_per_substep\":%.2f,"
@@ -341,46 +338,44 @@ static void print_result(output_format fmt, const bench_result *r, size_t state_
                "\"surface_ns_per_step\":%.0f,\"box2d_ns_per_step\":%.0f,"
                "\"force_share_of_box2d\":%.4f,\"state_bytes\":%zu,\"model_bytes\":%zu,"
                "\"errors\":%ld}\n",
-               r->mode, r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step,
-               r->car_steps_per_s, r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns,
-               r->box2d_ns, r->force_share, state_bytes, model_bytes, r->errors);
+               r->mode, r->cars, r->steps, r->substeps, r->max_substep, r->ns_per_car_step, r->car_steps_per_s,
+               r->ns_per_substep, r->total_ns, r->force_ns, r->surface_ns, r->box2d_ns, r->force_share, state_bytes,
+               model_bytes, r->errors);
     } else if (strcmp(r->mode, "box2d") != 0) {
-        printf("%-10s %8ld %7ld %4.0f  1/%-4.0f %12.1f %14.0f %11.1f\n", r->mode, r->cars, r->steps,
-               r->substeps, 1.0 / r->max_substep, r->ns_per_car_step, r->car_steps_per_s,
-               r->ns_per_substep);
+        printf("%-10s %8ld %7ld %4.0f  1/%-4.0f %12.1f %14.0f %11.1f\n", r->mode, r->cars, r->steps, r->substeps,
+               1.0 / r->max_substep, r->ns_per_car_step, r->car_steps_per_s, r->ns_per_substep);
     } else {
         printf("%-10s %8ld %7ld %4.1f  1/%-4.0f %12.1f %14.0f %11.1f   total %9.3f ms  "
                "kerb forces %8.3f ms  surfaces %8.3f ms  Box2D %9.3f ms  forces/Box2D %5.1f %%\n",
-               r->mode, r->cars, r->steps, r->substeps, 1.0 / r->max_substep, r->ns_per_car_step,
-               r->car_steps_per_s, r->ns_per_substep, r->total_ns * 1e-6, r->force_ns * 1e-6,
-               r->surface_ns * 1e-6, r->box2d_ns * 1e-6, 100.0 * r->force_share);
+               r->mode, r->cars, r->steps, r->substeps, 1.0 / r->max_substep, r->ns_per_car_step, r->car_steps_per_s,
+               r->ns_per_substep, r->total_ns * 1e-6, r->force_ns * 1e-6, r->surface_ns * 1e-6, r->box2d_ns * 1e-6,
+               100.0 * r->force_share);
     }
 }
 
 static int sane(const bench_result *r) {
-    int ok = r->steps > 0 && isfinite(r->ns_per_car_step) && r->ns_per_car_step > 0.0 &&
-             isfinite(r->car_steps_per_s) && r->car_steps_per_s > 0.0 && r->errors == 0;
+    int ok = r->steps > 0 && isfinite(r->ns_per_car_step) && r->ns_per_car_step > 0.0 && isfinite(r->car_steps_per_s) &&
+             r->car_steps_per_s > 0.0 && r->errors == 0;
     if (strcmp(r->mode, "box2d") == 0)
-        ok = ok && isfinite(r->total_ns) && r->total_ns > 0.0 && isfinite(r->force_ns) &&
-             r->force_ns > 0.0 && isfinite(r->surface_ns) && r->surface_ns >= 0.0;
+        ok = ok && isfinite(r->total_ns) && r->total_ns > 0.0 && isfinite(r->force_ns) && r->force_ns > 0.0 &&
+             isfinite(r->surface_ns) && r->surface_ns >= 0.0;
     return ok;
 }
 
-static const char *const usage_text =
-    "usage: kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]\n"
-    "       kerb-bench --compare LIB_A LIB_B [--frames N] [--quick]\n"
-    "  --quick       sub-second run with small counts; checks the figures are sane\n"
-    "  --repeat N    run each configuration N times and report the fastest\n"
-    "                (default 3, 1 with --quick): a shared machine only ever\n"
-    "                slows a run down\n"
-    "  --csv         CSV output (header and one line per run)\n"
-    "  --json        one JSON object per run and line\n"
-    "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n"
-    "  --compare LIB_A LIB_B\n"
-    "                two shared-library builds of kerb (one version), loaded\n"
-    "                side by side and stepped in turns with 1,000 cars: the\n"
-    "                ratio of their times, and whether their results agree\n"
-    "  --frames N    frames for --compare (default 600; 20 with --quick)\n";
+static const char *const usage_text = "usage: kerb-bench [--quick] [--csv | --json] [--repeat N] [--track FILE]\n"
+                                      "       kerb-bench --compare LIB_A LIB_B [--frames N] [--quick]\n"
+                                      "  --quick       sub-second run with small counts; checks the figures are sane\n"
+                                      "  --repeat N    run each configuration N times and report the fastest\n"
+                                      "                (default 3, 1 with --quick): a shared machine only ever\n"
+                                      "                slows a run down\n"
+                                      "  --csv         CSV output (header and one line per run)\n"
+                                      "  --json        one JSON object per run and line\n"
+                                      "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n"
+                                      "  --compare LIB_A LIB_B\n"
+                                      "                two shared-library builds of kerb (one version), loaded\n"
+                                      "                side by side and stepped in turns with 1,000 cars: the\n"
+                                      "                ratio of their times, and whether their results agree\n"
+                                      "  --frames N    frames for --compare (default 600; 20 with --quick)\n";
 
 int main(int argc, char **argv) {
     output_format fmt = OUT_TABLE;
@@ -390,17 +385,18 @@ int main(int argc, char **argv) {
     const char *compare[2] = {NULL, NULL};
     for (int i = 1; i < argc; ++i) {
         /* An option that takes values, without them. */
-        const int wants = strcmp(argv[i], "--compare") == 0 ? 2
-                          : strcmp(argv[i], "--frames") == 0 || strcmp(argv[i], "--track") == 0 ||
-                                    strcmp(argv[i], "--repeat") == 0
-                              ? 1
-                              : 0;
+        const int wants =
+            strcmp(argv[i], "--compare") == 0 ? 2
+            : strcmp(argv[i], "--frames") == 0 || strcmp(argv[i], "--track") == 0 || strcmp(argv[i], "--repeat") == 0
+                ? 1
+                : 0;
         if (i + wants >= argc) {
             fprintf(stderr, "kerb-bench: %s takes %s\n%s", argv[i], wants == 2 ? "two libraries" : "a value",
                     usage_text);
             return 2;
         }
-        if (strcmp(argv[i], "--quick") == 0) quick = 1;
+        if (strcmp(argv[i], "--quick") == 0)
+            quick = 1;
         else if (strcmp(argv[i], "--compare") == 0) {
             compare[0] = argv[++i];
             compare[1] = argv[++i];
@@ -410,18 +406,19 @@ int main(int argc, char **argv) {
                 fprintf(stderr, "kerb-bench: --frames takes 1 to 1000000\n%s", usage_text);
                 return 2;
             }
-        }
-        else if (strcmp(argv[i], "--csv") == 0) fmt = OUT_CSV;
-        else if (strcmp(argv[i], "--json") == 0) fmt = OUT_JSON;
-        else if (strcmp(argv[i], "--track") == 0) track_path = argv[++i];
+        } else if (strcmp(argv[i], "--csv") == 0)
+            fmt = OUT_CSV;
+        else if (strcmp(argv[i], "--json") == 0)
+            fmt = OUT_JSON;
+        else if (strcmp(argv[i], "--track") == 0)
+            track_path = argv[++i];
         else if (strcmp(argv[i], "--repeat") == 0) {
             repeat = atoi(argv[++i]);
             if (repeat < 1 || repeat > 100) {
                 fprintf(stderr, "kerb-bench: --repeat takes 1 to 100\n%s", usage_text);
                 return 2;
             }
-        }
-        else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+        } else if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
             fputs(usage_text, stdout);
             return 0;
         } else {
@@ -429,7 +426,8 @@ int main(int argc, char **argv) {
             return 2;
         }
     }
-    if (compare[0]) return bench_compare(compare[0], compare[1], quick ? 100 : 1000, frames ? frames : quick ? 20 : 600);
+    if (compare[0])
+        return bench_compare(compare[0], compare[1], quick ? 100 : 1000, frames ? frames : quick ? 20 : 600);
     (void)track_path;
     if (repeat == 0) repeat = quick ? 1 : 3;
 
@@ -446,8 +444,8 @@ int main(int argc, char **argv) {
                "(sizeof(kerb_car_model), once)\n",
                state_bytes, model_bytes);
         printf("batch mode: %d car(s) per SIMD step (kerb_cars_lane_width())\n\n", kerb_cars_lane_width());
-        printf("%-10s %8s %7s %4s  %-6s %12s %14s %11s\n", "mode", "cars", "steps", "sub",
-               "max_h", "ns/car-step", "car-steps/s", "ns/substep");
+        printf("%-10s %8s %7s %4s  %-6s %12s %14s %11s\n", "mode", "cars", "steps", "sub", "max_h", "ns/car-step",
+               "car-steps/s", "ns/substep");
     } else if (fmt == OUT_CSV) {
         printf("mode,cars,steps,substeps,max_substep,ns_per_car_step,car_steps_per_s,"
                "ns_per_substep,total_ns_per_step,force_ns_per_step,surface_ns_per_step,"
@@ -473,8 +471,7 @@ int main(int argc, char **argv) {
                 for (int k = 0; k < repeat; ++k) {
                     bench_result run;
                     memset(&run, 0, sizeof run);
-                    if (!bench_standalone(&def, substeps[s], batch, n, budget, min_steps, max_steps, &run))
-                        ok = 0;
+                    if (!bench_standalone(&def, substeps[s], batch, n, budget, min_steps, max_steps, &run)) ok = 0;
                     if (!sane(&run)) ok = 0;
                     if (k == 0 || run.ns_per_car_step < r.ns_per_car_step) r = run;
                 }
@@ -514,8 +511,7 @@ int main(int argc, char **argv) {
             for (int k = 0; k < repeat; ++k) {
                 bench_result run;
                 memset(&run, 0, sizeof run);
-                if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &run))
-                    ok = 0;
+                if (!bench_box2d(&def, track, line, line_points, n, quick ? 0.05 : 0.4, 5, max_steps, &run)) ok = 0;
                 if (!sane(&run)) ok = 0;
                 if (k == 0 || run.total_ns < r.total_ns) r = run;
             }

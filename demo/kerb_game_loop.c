@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb_game_loop - a complete game loop around kerb, without a window.
  *
@@ -44,9 +45,7 @@ static uint64_t prng_next(prng *p) {
 }
 
 /* Uniform in [-1, 1). */
-static double prng_signed(prng *p) {
-    return (double)(prng_next(p) >> 11) * (2.0 / 9007199254740992.0) - 1.0;
-}
+static double prng_signed(prng *p) { return (double)(prng_next(p) >> 11) * (2.0 / 9007199254740992.0) - 1.0; }
 
 /* Length of the next frame (ns), as a real clock would report it: whole
  * nanoseconds, so the stepper's total is exact. */
@@ -57,11 +56,11 @@ static int64_t next_frame_ns(prng *p, double wall, int *hitched) {
         return INT64_C(750000000); /* a hitch: loading, a debugger, a dragged window */
     }
     if (wall < 6.0)
-        period = 1.0 / 60.0 + 0.0015 * prng_signed(p);  /* 60 Hz vsync with jitter */
+        period = 1.0 / 60.0 + 0.0015 * prng_signed(p); /* 60 Hz vsync with jitter */
     else if (wall < 12.0)
         period = 1.0 / 144.0 + 0.0004 * prng_signed(p); /* a 144 Hz screen */
     else
-        period = 1.0 / 30.0 + 0.004 * prng_signed(p);   /* a busy scene at 30 fps */
+        period = 1.0 / 30.0 + 0.004 * prng_signed(p); /* a busy scene at 30 fps */
     return (int64_t)floor(period * 1e9 + 0.5);
 }
 
@@ -98,9 +97,7 @@ static kerb_car_input driver(const kerb_car *car) {
 
 /* ---- The loop ---------------------------------------------------------- */
 
-static void usage(void) {
-    fprintf(stderr, "usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]\n");
-}
+static void usage(void) { fprintf(stderr, "usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]\n"); }
 
 int main(int argc, char **argv) {
     const char *out_path = NULL;
@@ -155,8 +152,8 @@ int main(int argc, char **argv) {
     }
 
     printf("kerb game loop: %d Hz physics, %.1f s of frames, Corvette C5\n", hz, seconds);
-    printf("%8s %8s %6s %5s %9s %9s %8s %7s %4s %6s %7s\n", "wall_s", "sim_s", "steps", "alpha",
-           "x_m", "y_m", "head_deg", "km/h", "gear", "rpm", "fl_rot");
+    printf("%8s %8s %6s %5s %9s %9s %8s %7s %4s %6s %7s\n", "wall_s", "sim_s", "steps", "alpha", "x_m", "y_m",
+           "head_deg", "km/h", "gear", "rpm", "fl_rot");
 
     prng clock = {0x243f6a8885a308d3ull};
     kerb_car prev = car;
@@ -190,9 +187,8 @@ int main(int argc, char **argv) {
             }
         }
         if (frame.dropped_steps > 0)
-            printf("  frame %lld took %.3f s: ran %d steps, dropped %lld (%.3f s)\n",
-                   (long long)frames, (double)frame_ns * 1e-9, frame.steps,
-                   (long long)frame.dropped_steps, frame.dropped_seconds);
+            printf("  frame %lld took %.3f s: ran %d steps, dropped %lld (%.3f s)\n", (long long)frames,
+                   (double)frame_ns * 1e-9, frame.steps, (long long)frame.dropped_steps, frame.dropped_seconds);
 
         /* "Draw": the pose between the state before and after the last step. */
         kerb_car_pose pose;
@@ -200,10 +196,9 @@ int main(int argc, char **argv) {
         const double wall = (double)wall_ns * 1e-9;
         if (wall >= next_print) {
             const double sim = kerb_lerp(prev.time, car.time, frame.alpha);
-            printf("%8.3f %8.3f %6d %5.3f %9.3f %9.3f %8.2f %7.2f %4d %6.0f %7.3f\n", wall, sim,
-                   frame.steps, frame.alpha, pose.position.x, pose.position.y,
-                   pose.heading * 180.0 / PI, kerb_car_speed(&car) * 3.6, car.gear,
-                   car.engine_rpm, pose.wheel_rotation[KERB_WHEEL_FRONT_LEFT]);
+            printf("%8.3f %8.3f %6d %5.3f %9.3f %9.3f %8.2f %7.2f %4d %6.0f %7.3f\n", wall, sim, frame.steps,
+                   frame.alpha, pose.position.x, pose.position.y, pose.heading * 180.0 / PI, kerb_car_speed(&car) * 3.6,
+                   car.gear, car.engine_rpm, pose.wheel_rotation[KERB_WHEEL_FRONT_LEFT]);
             next_print += 1.0;
         }
     }
@@ -218,11 +213,10 @@ int main(int argc, char **argv) {
         return 1;
     }
 
-    printf("frames %lld, wall %.9f s, simulated %.9f s, dropped %.9f s (%lld steps)\n",
-           (long long)frames, (double)wall_ns * 1e-9, kerb_stepper_time(&stepper),
-           kerb_stepper_dropped_time(&stepper), (long long)stepper.dropped_steps);
-    printf("recorded %lld steps in %lld rows to %s\n", (long long)recorder.steps,
-           (long long)recorder.rows, out_path);
+    printf("frames %lld, wall %.9f s, simulated %.9f s, dropped %.9f s (%lld steps)\n", (long long)frames,
+           (double)wall_ns * 1e-9, kerb_stepper_time(&stepper), kerb_stepper_dropped_time(&stepper),
+           (long long)stepper.dropped_steps);
+    printf("recorded %lld steps in %lld rows to %s\n", (long long)recorder.steps, (long long)recorder.rows, out_path);
     printf("steps %lld hz %d duration %.17g\n", (long long)stepper.total_steps, hz,
            kerb_input_recorder_duration(&recorder));
     printf("checksum 0x%016llx\n", (unsigned long long)kerb_car_checksum(&car));

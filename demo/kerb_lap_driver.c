@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb-lap-driver: records an input script by driving a car around a track
  * with a simple closed-loop driver (pure-pursuit steering along a centreline,
@@ -28,8 +29,8 @@
 
 #define HZ 60
 #define MAX_CL 4096
-#define LATERAL_G 0.75   /* share of the tyres' grip the speed profile uses */
-#define BRAKE_G 0.50     /* deceleration the profile plans with (g) */
+#define LATERAL_G 0.75 /* share of the tyres' grip the speed profile uses */
+#define BRAKE_G 0.50   /* deceleration the profile plans with (g) */
 #define HAIRPIN_RADIUS 30.0
 
 static double cl_x[MAX_CL], cl_y[MAX_CL], cl_s[MAX_CL], cl_v[MAX_CL], cl_r[MAX_CL];
@@ -82,8 +83,7 @@ static double radius3(int a, int b, int c) {
 
 static void speed_profile(double mu, double g) {
     cl_s[0] = 0.0;
-    for (int i = 1; i < cl_n; ++i)
-        cl_s[i] = cl_s[i - 1] + hypot(cl_x[i] - cl_x[i - 1], cl_y[i] - cl_y[i - 1]);
+    for (int i = 1; i < cl_n; ++i) cl_s[i] = cl_s[i - 1] + hypot(cl_x[i] - cl_x[i - 1], cl_y[i] - cl_y[i - 1]);
     cl_length = cl_s[cl_n - 1] + hypot(cl_x[0] - cl_x[cl_n - 1], cl_y[0] - cl_y[cl_n - 1]);
     for (int i = 0; i < cl_n; ++i) {
         cl_r[i] = radius3((i + cl_n - 4) % cl_n, i, (i + 4) % cl_n);
@@ -145,10 +145,14 @@ static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > 
 int main(int argc, char **argv) {
     const char *car_path = NULL, *track_path = NULL, *cl_path = NULL, *out_path = NULL;
     for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--car") == 0) car_path = argv[i + 1];
-        else if (strcmp(argv[i], "--track") == 0) track_path = argv[i + 1];
-        else if (strcmp(argv[i], "--centreline") == 0) cl_path = argv[i + 1];
-        else if (strcmp(argv[i], "--out") == 0) out_path = argv[i + 1];
+        if (strcmp(argv[i], "--car") == 0)
+            car_path = argv[i + 1];
+        else if (strcmp(argv[i], "--track") == 0)
+            track_path = argv[i + 1];
+        else if (strcmp(argv[i], "--centreline") == 0)
+            cl_path = argv[i + 1];
+        else if (strcmp(argv[i], "--out") == 0)
+            out_path = argv[i + 1];
     }
     if (!car_path || !track_path || !cl_path || !out_path) {
         fprintf(stderr, "usage: kerb-lap-driver --car FILE --track FILE --centreline FILE --out FILE\n");
@@ -199,11 +203,12 @@ int main(int argc, char **argv) {
         perror(out_path);
         return 1;
     }
-    fprintf(out, "# A full lap of the Kerb Ring (assets/tracks/kerb_ring.ini) in the Corvette\n"
-                 "# C5, from the pole slot, anticlockwise, with a handbrake flick into the\n"
-                 "# hairpin, then braking to a stop past the line. Recorded at %d Hz by\n"
-                 "# kerb-lap-driver (demo/kerb_lap_driver.c), one row per step, automatic\n"
-                 "# gearbox (empty gear cells). Replay it at 60 Hz to retrace the lap.\n",
+    fprintf(out,
+            "# A full lap of the Kerb Ring (assets/tracks/kerb_ring.ini) in the Corvette\n"
+            "# C5, from the pole slot, anticlockwise, with a handbrake flick into the\n"
+            "# hairpin, then braking to a stop past the line. Recorded at %d Hz by\n"
+            "# kerb-lap-driver (demo/kerb_lap_driver.c), one row per step, automatic\n"
+            "# gearbox (empty gear cells). Replay it at 60 Hz to retrace the lap.\n",
             HZ);
     fprintf(out, "t,throttle,brake,steer,handbrake,gear\n");
 
@@ -244,8 +249,10 @@ int main(int argc, char **argv) {
             target = 0.0;
         }
         const double e = target - v;
-        if (e > 0.0) throttle = clamp(0.35 * e, 0.0, 1.0);
-        else brake = clamp(-0.5 * e, 0.0, 1.0);
+        if (e > 0.0)
+            throttle = clamp(0.35 * e, 0.0, 1.0);
+        else
+            brake = clamp(-0.5 * e, 0.0, 1.0);
         /* Feed the throttle in, and back off as the driven wheels near their
          * peak slip: a lap driven on the stable side of the peak replays the
          * same at any step rate (past it, wheelspin starts or not on a hair). */
@@ -255,13 +262,15 @@ int main(int argc, char **argv) {
             if (driven && car.wheels[w].slip_ratio > spin) spin = car.wheels[w].slip_ratio;
         }
         const double spin_limit = 0.6 * model.peak_slip_ratio[model.axle_drive_share[1] > 0.0 ? 1 : 0];
-        if (spin > spin_limit) throttle = clamp(last_throttle - 4.0 * dt, 0.0, throttle);
-        else throttle = clamp(throttle, 0.0, last_throttle + 1.2 * dt);
+        if (spin > spin_limit)
+            throttle = clamp(last_throttle - 4.0 * dt, 0.0, throttle);
+        else
+            throttle = clamp(throttle, 0.0, last_throttle + 1.2 * dt);
         last_throttle = throttle;
 
         /* Handbrake flick on entry to the hairpin. */
-        if (!hairpin_done && finished_step < 0 && cl_r[look] < HAIRPIN_RADIUS &&
-            travelled > 0.5 * cl_length && v < 16.0) {
+        if (!hairpin_done && finished_step < 0 && cl_r[look] < HAIRPIN_RADIUS && travelled > 0.5 * cl_length &&
+            v < 16.0) {
             hairpin_done = 1;
             handbrake_steps = (int)(0.35 * HZ);
         }

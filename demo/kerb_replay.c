@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb-replay: drives a car from a car file with a scripted input file,
  * headless, and writes what happened: a trajectory CSV, an SVG plot and a
@@ -34,26 +35,25 @@
 #define MAX_HZ 100000
 #define MAX_STEPS 100000000L
 
-static const char *const usage_text =
-    "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
-    "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
-    "                   [--integrator standalone|box2d]\n"
-    "       kerb-replay --report --car FILE\n"
-    "       kerb-replay --help\n"
-    "\n"
-    "  --car FILE          car file (assets/cars/*.ini)\n"
-    "  --inputs FILE       input script (assets/inputs/*.csv)\n"
-    "  --track FILE        track file (assets/tracks/*.ini): surfaces under the\n"
-    "                      wheels, walls with the box2d integrator; the car starts\n"
-    "                      on the first grid slot (else at the origin, heading +x)\n"
-    "  --hz N              fixed steps per second (default 60)\n"
-    "  --duration S        simulated seconds (default: last script row + 2 s)\n"
-    "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
-    "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
-    "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
-    "                      default is box2d with a track if built with Box2D\n"
-    "  --report            measure the car's spec sheet and compare it with\n"
-    "                      the car file's [published] figures\n";
+static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
+                                      "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
+                                      "                   [--integrator standalone|box2d]\n"
+                                      "       kerb-replay --report --car FILE\n"
+                                      "       kerb-replay --help\n"
+                                      "\n"
+                                      "  --car FILE          car file (assets/cars/*.ini)\n"
+                                      "  --inputs FILE       input script (assets/inputs/*.csv)\n"
+                                      "  --track FILE        track file (assets/tracks/*.ini): surfaces under the\n"
+                                      "                      wheels, walls with the box2d integrator; the car starts\n"
+                                      "                      on the first grid slot (else at the origin, heading +x)\n"
+                                      "  --hz N              fixed steps per second (default 60)\n"
+                                      "  --duration S        simulated seconds (default: last script row + 2 s)\n"
+                                      "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
+                                      "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
+                                      "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
+                                      "                      default is box2d with a track if built with Box2D\n"
+                                      "  --report            measure the car's spec sheet and compare it with\n"
+                                      "                      the car file's [published] figures\n";
 
 typedef struct options {
     const char *car, *inputs, *track, *out, *svg, *integrator;
@@ -75,12 +75,18 @@ static int parse_options(int argc, char **argv, options *o) {
         } else if (strcmp(a, "--report") == 0) {
             o->report = 1;
             continue;
-        } else if (strcmp(a, "--car") == 0) target = &o->car;
-        else if (strcmp(a, "--inputs") == 0) target = &o->inputs;
-        else if (strcmp(a, "--track") == 0) target = &o->track;
-        else if (strcmp(a, "--out") == 0) target = &o->out;
-        else if (strcmp(a, "--svg") == 0) target = &o->svg;
-        else if (strcmp(a, "--integrator") == 0) target = &o->integrator;
+        } else if (strcmp(a, "--car") == 0)
+            target = &o->car;
+        else if (strcmp(a, "--inputs") == 0)
+            target = &o->inputs;
+        else if (strcmp(a, "--track") == 0)
+            target = &o->track;
+        else if (strcmp(a, "--out") == 0)
+            target = &o->out;
+        else if (strcmp(a, "--svg") == 0)
+            target = &o->svg;
+        else if (strcmp(a, "--integrator") == 0)
+            target = &o->integrator;
         else if (strcmp(a, "--hz") == 0 || strcmp(a, "--duration") == 0) {
             if (i + 1 >= argc) {
                 fprintf(stderr, "kerb-replay: %s needs a value\n", a);
@@ -123,10 +129,8 @@ static int parse_options(int argc, char **argv, options *o) {
         fprintf(stderr, "kerb-replay: --inputs FILE is required (see --help)\n");
         return 0;
     }
-    if (o->integrator && strcmp(o->integrator, "standalone") != 0 &&
-        strcmp(o->integrator, "box2d") != 0) {
-        fprintf(stderr, "kerb-replay: --integrator %s: expected standalone or box2d\n",
-                o->integrator);
+    if (o->integrator && strcmp(o->integrator, "standalone") != 0 && strcmp(o->integrator, "box2d") != 0) {
+        fprintf(stderr, "kerb-replay: --integrator %s: expected standalone or box2d\n", o->integrator);
         return 0;
     }
     return 1;
@@ -183,8 +187,7 @@ static int out_commit(out_file *o) {
             fprintf(stderr, "kerb-replay: write error on %s\n", o->temp_path);
             ok = 0;
         } else if (rename(o->temp_path, o->final_path) != 0) {
-            fprintf(stderr, "kerb-replay: cannot rename %s to %s: %s\n", o->temp_path,
-                    o->final_path, strerror(errno));
+            fprintf(stderr, "kerb-replay: cannot rename %s to %s: %s\n", o->temp_path, o->final_path, strerror(errno));
             ok = 0;
         }
         o->f = NULL;
@@ -203,35 +206,37 @@ static const char *const wheel_names[KERB_WHEEL_COUNT] = {"fl", "fr", "rl", "rr"
 static void csv_header(FILE *f) {
     fprintf(f, "t,x,y,heading,vx,vy,speed,yaw_rate,steer,throttle,brake,gear,rpm,handbrake");
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w)
-        fprintf(f, ",%s_load,%s_slip_ratio,%s_slip_angle,%s_fx,%s_fy,%s_surface", wheel_names[w],
-                wheel_names[w], wheel_names[w], wheel_names[w], wheel_names[w], wheel_names[w]);
+        fprintf(f, ",%s_load,%s_slip_ratio,%s_slip_angle,%s_fx,%s_fy,%s_surface", wheel_names[w], wheel_names[w],
+                wheel_names[w], wheel_names[w], wheel_names[w], wheel_names[w]);
     fputc('\n', f);
 }
 
 static void csv_row(FILE *f, double t, const kerb_car *car, const kerb_car_input *in,
                     const kerb_surface_type types[KERB_WHEEL_COUNT]) {
     const kerb_body_state *b = &car->body;
-    fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g", t,
-            b->position.x, b->position.y, b->heading, b->velocity.x, b->velocity.y,
-            kerb_car_speed(car), b->yaw_rate, in->steer, in->throttle, in->brake, car->gear,
-            car->engine_rpm, in->handbrake);
+    fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.9g,%.9g", t, b->position.x, b->position.y,
+            b->heading, b->velocity.x, b->velocity.y, kerb_car_speed(car), b->yaw_rate, in->steer, in->throttle,
+            in->brake, car->gear, car->engine_rpm, in->handbrake);
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
         const kerb_wheel_state *ws = &car->wheels[w];
-        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%s", ws->load, ws->slip_ratio, ws->slip_angle,
-                ws->force_long, ws->force_lat, kerb_surface_name(types[w]));
+        fprintf(f, ",%.9g,%.9g,%.9g,%.9g,%.9g,%s", ws->load, ws->slip_ratio, ws->slip_angle, ws->force_long,
+                ws->force_lat, kerb_surface_name(types[w]));
     }
     fputc('\n', f);
 }
 
 /* ---- --report ------------------------------------------------------------ */
 
-static void figure(const char *name, double model, double published, const char *unit,
-                   const char *fmt_unit) {
+static void figure(const char *name, double model, double published, const char *unit, const char *fmt_unit) {
     char m[32], p[32];
-    if (model < 0.0) snprintf(m, sizeof m, "not reached");
-    else snprintf(m, sizeof m, "%.2f %s", model, unit);
-    if (published < 0.0) snprintf(p, sizeof p, "-");
-    else snprintf(p, sizeof p, "%.2f %s", published, fmt_unit);
+    if (model < 0.0)
+        snprintf(m, sizeof m, "not reached");
+    else
+        snprintf(m, sizeof m, "%.2f %s", model, unit);
+    if (published < 0.0)
+        snprintf(p, sizeof p, "-");
+    else
+        snprintf(p, sizeof p, "%.2f %s", published, fmt_unit);
     printf("  %-26s %18s %18s\n", name, m, p);
 }
 
@@ -264,10 +269,8 @@ static int run_report(const options *o) {
     figure("quarter mile", sheet.quarter_mile_time, pub.quarter_mile_time, "s", "s");
     figure("quarter mile trap speed", sheet.quarter_mile_speed > 0 ? sheet.quarter_mile_speed / mph : -1.0,
            pub.quarter_mile_speed_mph, "mph", "mph");
-    figure("top speed", sheet.top_speed > 0 ? sheet.top_speed / mph : -1.0, pub.top_speed_mph,
-           "mph", "mph");
-    printf("  %-26s %13.1f km/h in gear %d\n", "top speed (metric)", sheet.top_speed * 3.6,
-           sheet.top_speed_gear);
+    figure("top speed", sheet.top_speed > 0 ? sheet.top_speed / mph : -1.0, pub.top_speed_mph, "mph", "mph");
+    printf("  %-26s %13.1f km/h in gear %d\n", "top speed (metric)", sheet.top_speed * 3.6, sheet.top_speed_gear);
     figure("braking 100-0 km/h", sheet.braking_100kmh, pub.braking_100kmh_m, "m", "m");
     figure("braking 60-0 mph", sheet.braking_60mph, pub.braking_60mph_m, "m", "m");
     figure("skidpad (300 ft circle)", sheet.skidpad_g, pub.skidpad_g, "g", "g");
@@ -321,8 +324,8 @@ static int run_replay(const options *o) {
     for (size_t i = 0; i < script.row_count; ++i) {
         const int g = script.rows[i].input.gear;
         if (g != KERB_GEAR_AUTOMATIC && g > def.gearbox.gear_count) {
-            fprintf(stderr, "kerb-replay: %s: row at t = %.9g: gear %d, the car has %d gears\n",
-                    o->inputs, script.rows[i].t, g, def.gearbox.gear_count);
+            fprintf(stderr, "kerb-replay: %s: row at t = %.9g: gear %d, the car has %d gears\n", o->inputs,
+                    script.rows[i].t, g, def.gearbox.gear_count);
             goto done;
         }
     }
@@ -353,12 +356,11 @@ static int run_replay(const options *o) {
 #endif
 
     const double hz = (double)o->hz;
-    const double duration =
-        o->duration > 0.0 ? o->duration : kerb_input_script_end_time(&script) + TAIL_SECONDS;
+    const double duration = o->duration > 0.0 ? o->duration : kerb_input_script_end_time(&script) + TAIL_SECONDS;
     const double steps_d = floor(duration * hz + 0.5);
     if (steps_d < 1.0 || steps_d > (double)MAX_STEPS) {
-        fprintf(stderr, "kerb-replay: %.9g s at %d Hz is %.0f steps (1..%ld allowed)\n", duration,
-                o->hz, steps_d, MAX_STEPS);
+        fprintf(stderr, "kerb-replay: %.9g s at %d Hz is %.0f steps (1..%ld allowed)\n", duration, o->hz, steps_d,
+                MAX_STEPS);
         goto done;
     }
     const long steps = (long)steps_d;
@@ -462,9 +464,8 @@ static int run_replay(const options *o) {
         driven[KERB_WHEEL_FRONT_LEFT] = driven[KERB_WHEEL_FRONT_RIGHT] = model.axle_drive_share[0] > 0.0;
         driven[KERB_WHEEL_REAR_LEFT] = driven[KERB_WHEEL_REAR_RIGHT] = model.axle_drive_share[1] > 0.0;
         char title[512];
-        snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs,
-                 track ? " on " : "", track ? track->name : "", o->hz,
-                 use_box2d ? "Box2D" : "kerb integrator");
+        snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs, track ? " on " : "",
+                 track ? track->name : "", o->hz, use_box2d ? "Box2D" : "kerb integrator");
         if (replay_svg_write(svg.f, track, samples, (size_t)steps + 1, driven, title) != 0) {
             fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp_path);
             goto done;
@@ -479,9 +480,8 @@ static int run_replay(const options *o) {
     printf("duration   %.3f s\n", (double)steps / hz);
     printf("distance   %.2f m\n", distance);
     printf("top speed  %.2f m/s (%.1f km/h)\n", top_speed, top_speed * 3.6);
-    printf("final pose x %.3f m, y %.3f m, heading %.4f rad, speed %.2f m/s, gear %d\n",
-           car.body.position.x, car.body.position.y, car.body.heading, kerb_car_speed(&car),
-           car.gear);
+    printf("final pose x %.3f m, y %.3f m, heading %.4f rad, speed %.2f m/s, gear %d\n", car.body.position.x,
+           car.body.position.y, car.body.heading, kerb_car_speed(&car), car.gear);
     if (track)
         printf("on asphalt %.1f %% of wheel-steps\n",
                wheel_samples ? 100.0 * (double)on_asphalt / (double)wheel_samples : 100.0);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb_game_loop: a complete fixed-step game loop with interpolated drawing
 # and input recording. Needs only the core library. Its ctests (the run, and
 # the comparison with kerb-replay) are in tests/loop.cmake.

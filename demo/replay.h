@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb-replay's pieces shared between its source files. */
 #ifndef KERB_REPLAY_H
 #define KERB_REPLAY_H
@@ -9,9 +10,9 @@
 
 /* What the plot needs from one step. */
 typedef struct replay_sample {
-    double t;        /* (s) */
-    double x, y;     /* centre of mass (m) */
-    double speed;    /* (m/s) */
+    double t;     /* (s) */
+    double x, y;  /* centre of mass (m) */
+    double speed; /* (m/s) */
     double rpm;
     int gear;
     double slip_ratio[KERB_WHEEL_COUNT];

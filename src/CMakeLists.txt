@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   HEADERS kerb.h kerb_export.h kerb_track.h kerb_report.h kerb_loop.h
   SOURCES

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The batch step: many cars at once, a lane width (8 or 4) at a time. Each car runs
  * the same phases as kerb_car_step_on() and kerb_car_compute_forces()
  * (kerb_substep_begin, the wheel solve, the limited-slip differential's
@@ -20,10 +21,10 @@ typedef struct chunk {
     const kerb_body_state *bodies;        /* forces only: the bodies to read */
     kerb_car_forces *out;                 /* forces only: where they go */
     double dt;
-    int lanes;             /* lane width, 8 or 4, or 0 for none */
-    long *lane_substeps;   /* may be NULL: counts car sub-steps set up in lanes */
+    int lanes;           /* lane width, 8 or 4, or 0 for none */
+    long *lane_substeps; /* may be NULL: counts car sub-steps set up in lanes */
     kerb_result *results;
-    kerb_substep *st;      /* the chunk's sub-steps: KERB_LANES_MAX, kept from chunk to chunk */
+    kerb_substep *st; /* the chunk's sub-steps: KERB_LANES_MAX, kept from chunk to chunk */
 } chunk;
 
 int kerb_lanes_available(void) {
@@ -34,8 +35,8 @@ int kerb_lanes_available(void) {
      * BMI1/2 (and F16C, LZCNT and MOVBE, which every such CPU has and clang
      * cannot ask for; the lane code uses none of them); v4 adds AVX-512 F,
      * BW, CD, DQ and VL. */
-    const int v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") &&
-                   __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2");
+    const int v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") && __builtin_cpu_supports("bmi") &&
+                   __builtin_cpu_supports("bmi2");
     const int v4 = v3 && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                    __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
                    __builtin_cpu_supports("avx512vl");
@@ -63,19 +64,25 @@ int kerb_wheels_lanes_key(const kerb_substep *st) {
 #if KERB_HAVE_LANES
 /* The lane functions of one width. */
 static void solve_lanes(int width, kerb_substep *const st[], int count, const kerb_lanes_inputs *in) {
-    if (width == 8) kerb_wheels_solve_lanes8(st, count, in);
-    else kerb_wheels_solve_lanes4(st, count, in);
+    if (width == 8)
+        kerb_wheels_solve_lanes8(st, count, in);
+    else
+        kerb_wheels_solve_lanes4(st, count, in);
 }
 static void begin_lanes(int width, kerb_car *const car[], const kerb_car_input *const in[],
                         const kerb_surface_contact *const surf[], int count, double h, int telemetry,
                         kerb_substep *const st[], kerb_lanes_inputs *rows) {
-    if (width == 8) kerb_substep_begin_lanes8(car, in, surf, count, h, telemetry, st, rows);
-    else kerb_substep_begin_lanes4(car, in, surf, count, h, telemetry, st, rows);
+    if (width == 8)
+        kerb_substep_begin_lanes8(car, in, surf, count, h, telemetry, st, rows);
+    else
+        kerb_substep_begin_lanes4(car, in, surf, count, h, telemetry, st, rows);
 }
 static void end_lanes(int width, kerb_car *const car[], int count, kerb_substep *const st[], int integrate,
                       kerb_car_forces *const out[]) {
-    if (width == 8) kerb_substep_end_lanes8(car, count, st, integrate, out);
-    else kerb_substep_end_lanes4(car, count, st, integrate, out);
+    if (width == 8)
+        kerb_substep_end_lanes8(car, count, st, integrate, out);
+    else
+        kerb_substep_end_lanes4(car, count, st, integrate, out);
 }
 #endif
 
@@ -169,8 +176,8 @@ static void solve_wheels(kerb_substep st[KERB_LANES_MAX], const int active[KERB_
 /* One sub-step of the active lanes (h[l] each; integrate, or write forces
  * to out[l]). */
 static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], const double h[KERB_LANES_MAX],
-                          const int telemetry[KERB_LANES_MAX], int integrate, kerb_car_forces *const out[KERB_LANES_MAX],
-                          kerb_substep st[KERB_LANES_MAX]) {
+                          const int telemetry[KERB_LANES_MAX], int integrate,
+                          kerb_car_forces *const out[KERB_LANES_MAX], kerb_substep st[KERB_LANES_MAX]) {
     const int n = ch->n;
     int in_lanes[KERB_LANES_MAX] = {0};
     int sharing = 0, count = 0;
@@ -213,8 +220,8 @@ static void substep_chunk(const chunk *ch, const int active[KERB_LANES_MAX], con
 #endif
     for (int l = 0; l < n; ++l)
         if (active[l] && !in_lanes[l])
-            kerb_substep_begin(ch->cars[l], &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, h[l],
-                               telemetry[l], &st[l]);
+            kerb_substep_begin(ch->cars[l], &ch->inputs[l], ch->surfaces ? &ch->surfaces[l] : NULL, h[l], telemetry[l],
+                               &st[l]);
     solve_wheels(st, active, n, ch->lanes);
     /* The limited-slip differentials' checks, and the solves again they
      * call for, shared too (kerb_substep_settle_differential). */
@@ -258,8 +265,10 @@ static void save_cars(int width, kerb_car saved[KERB_LANES_MAX], kerb_car *const
                 dst[count] = &saved[l];
                 src[count++] = cars[l];
             }
-        if (width == 8) kerb_cars_copy_lanes8(dst, src, count);
-        else kerb_cars_copy_lanes4(dst, src, count);
+        if (width == 8)
+            kerb_cars_copy_lanes8(dst, src, count);
+        else
+            kerb_cars_copy_lanes4(dst, src, count);
         return;
     }
 #else
@@ -393,8 +402,9 @@ static chunk whole_call(kerb_car *const cars[], const kerb_car_input inputs[], c
     return whole;
 }
 
-kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                            int count, double dt, kerb_result results[], int width, long *lane_substeps) {
+kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[],
+                            const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[],
+                            int width, long *lane_substeps) {
     if (count < 0) return KERB_ERROR_INVALID_INPUT;
     if (count > 0 && (!cars || !inputs)) return KERB_ERROR_NULL_ARGUMENT;
     return run_chunks(step_chunk, whole_call(cars, inputs, surfaces, dt, results, width, lane_substeps), count);
@@ -416,13 +426,13 @@ int kerb_cars_lane_width(void) {
     return width ? width : 1;
 }
 
-kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
-                           const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]) {
+kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                           int count, double dt, kerb_result results[]) {
     return kerb_batch_step(cars, inputs, surfaces, count, dt, results, kerb_lanes_available(), NULL);
 }
 
 kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
-                                     const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                                     int count, double dt, kerb_car_forces out[], kerb_result results[]) {
+                                     const kerb_car_input inputs[], const kerb_surface_contact surfaces[], int count,
+                                     double dt, kerb_car_forces out[], kerb_result results[]) {
     return kerb_batch_forces(cars, bodies, inputs, surfaces, count, dt, out, results, kerb_lanes_available(), NULL);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The car: one step of the whole model, in the order of the data flow
  * (steering -> contact velocities -> loads -> drivetrain and brakes -> tyres
  * -> resistance -> forces), and kerb's own integrator loop. */
@@ -39,8 +40,7 @@ kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel) {
     return kerb_v2(x, left ? half : -half);
 }
 
-kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position,
-                          double heading) {
+kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position, double heading) {
     if (!car || !model) return KERB_ERROR_NULL_ARGUMENT;
     if (model->magic != KERB_MODEL_MAGIC) return KERB_ERROR_UNINITIALIZED;
     if (!kerb_is_finite(position.x) || !kerb_is_finite(position.y) || !kerb_is_finite(heading))
@@ -93,9 +93,9 @@ kerb_result kerb_car_set_rolling(kerb_car *car, double speed) {
                 g, gear, kerb_rpm_from_wheel_spin(speed / radius, kerb_gearbox_ratio(g, gear), g->final_drive_ratio));
     car->gear = car->target_gear = gear;
     car->shift_timer = 0.0;
-    car->engine_rpm = kerb_clamp(
-        kerb_rpm_from_wheel_spin(speed / radius, kerb_gearbox_ratio(g, gear), g->final_drive_ratio),
-        m->def.engine.idle_rpm, m->def.engine.limiter_rpm);
+    car->engine_rpm =
+        kerb_clamp(kerb_rpm_from_wheel_spin(speed / radius, kerb_gearbox_ratio(g, gear), g->final_drive_ratio),
+                   m->def.engine.idle_rpm, m->def.engine.limiter_rpm);
     car->acceleration_local = kerb_v2(0.0, 0.0);
     return KERB_OK;
 }
@@ -139,8 +139,7 @@ static int car_state_finite(const kerb_car *c) {
 static kerb_result check_surfaces(const kerb_surface_contact *s) {
     if (!s) return KERB_OK;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        if (!kerb_is_finite(s->grip[i]) || s->grip[i] < 0.0 || !kerb_is_finite(s->rolling[i]) ||
-            s->rolling[i] < 0.0)
+        if (!kerb_is_finite(s->grip[i]) || s->grip[i] < 0.0 || !kerb_is_finite(s->rolling[i]) || s->rolling[i] < 0.0)
             return KERB_ERROR_INVALID_INPUT;
     return KERB_OK;
 }
@@ -182,8 +181,7 @@ void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_f
         }
         want = kerb_gearbox_automatic_gear(g, car->gear, rpm);
     } else {
-        want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE
-                                            : (in->gear > g->gear_count ? g->gear_count : in->gear);
+        want = in->gear < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE : (in->gear > g->gear_count ? g->gear_count : in->gear);
         /* The box refuses a gear the road speed would over-rev (a missed
          * downshift), or turn backwards past idle (reverse while rolling
          * forward, or first while rolling back): the request waits until the
@@ -232,15 +230,16 @@ static double traction_cut(const kerb_car *car, const kerb_engine_coupling *eng,
         }
         const double weaker = kerb_min(grip[0], grip[1]);
         double axle_grip = 2.0 * weaker;
-        if (d->driveline.differential == KERB_DIFF_LOCKED) axle_grip = grip[0] + grip[1];
+        if (d->driveline.differential == KERB_DIFF_LOCKED)
+            axle_grip = grip[0] + grip[1];
         else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP) {
-            const double limit = kerb_min(d->driveline.lsd_max_torque_nm,
-                                          d->driveline.lsd_preload_nm +
-                                              d->driveline.lsd_locking * fabs(eng->axle_torque) * share);
+            const double limit =
+                kerb_min(d->driveline.lsd_max_torque_nm,
+                         d->driveline.lsd_preload_nm + d->driveline.lsd_locking * fabs(eng->axle_torque) * share);
             axle_grip = kerb_min(grip[0] + grip[1], 2.0 * (weaker + limit));
         }
-        cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control,
-                                                      fabs(eng->axle_torque) * share, axle_grip));
+        cut = kerb_min(
+            cut, kerb_assist_torque_factor(d->assists.traction_control, fabs(eng->axle_torque) * share, axle_grip));
     }
     return cut;
 }
@@ -290,8 +289,10 @@ static void differential_trial(const kerb_car *car, double axle_torque_total, ke
         const double gap = KERB_SUBSTEP_INPUT(st, spin, 2 * axle + 1) - KERB_SUBSTEP_INPUT(st, spin, 2 * axle);
         const int last = car->differential_slip[axle];
         int state = 0;
-        if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1)) state = gap > 0.0 ? 1 : -1;
-        else if (last != 0 && gap * last > 0.0) state = last;
+        if (i0 * i1 * fabs(gap) > st->lsd_limit[axle] * st->h * (i0 + i1))
+            state = gap > 0.0 ? 1 : -1;
+        else if (last != 0 && gap * last > 0.0)
+            state = last;
         st->lsd_axle[axle] = 1;
         lsd_set_state(st, axle, state);
         /* Each axle changes state twice at most (+-1 to 0 to +-1, or 0 to
@@ -314,9 +315,8 @@ void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_fo
     const kerb_car_model *m = car->model;
     kerb_car_update_gearbox(car, in, v_forward, h);
     const int engaged = car->shift_timer <= 0.0 && car->gear != KERB_GEAR_NEUTRAL;
-    const double driven_spin =
-        m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
-        m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
+    const double driven_spin = m->axle_drive_share[0] * 0.5 * (car->wheels[0].spin + car->wheels[1].spin) +
+                               m->axle_drive_share[1] * 0.5 * (car->wheels[2].spin + car->wheels[3].spin);
     kerb_driveline_engine(m, car->gear, engaged, driven_spin, in->throttle, car->engine_rpm, h, eng);
 }
 
@@ -388,8 +388,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     /* Resistance (seed 1.2, 1.3) first: it is applied at the CG and limited so
      * that it can stop the car but never push it backwards. */
     double rolling_scale = 0.0;
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        rolling_scale += 0.25 * (surf ? surf->rolling[i] : 1.0);
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) rolling_scale += 0.25 * (surf ? surf->rolling[i] : 1.0);
     kerb_vec2 res_local = kerb_v2_add(
         kerb_drag_force(m->drag_constant, v_local),
         kerb_v2_add(kerb_rolling_resistance_force(d->resistance.rolling_resistance * rolling_scale, v_local),
@@ -420,10 +419,10 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
     const double axle_front = kerb_clamp(m->static_axle_load_front - transfer_long, 0.0, weight);
     const double axle_rear = weight - axle_front;
     const double roll = bd->mass * ay * bd->cg_height;
-    const double lat_front = kerb_clamp(roll * bd->roll_stiffness_front_share / bd->track_front,
-                                        -0.5 * axle_front, 0.5 * axle_front);
-    const double lat_rear = kerb_clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear,
-                                       -0.5 * axle_rear, 0.5 * axle_rear);
+    const double lat_front =
+        kerb_clamp(roll * bd->roll_stiffness_front_share / bd->track_front, -0.5 * axle_front, 0.5 * axle_front);
+    const double lat_rear =
+        kerb_clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear, -0.5 * axle_rear, 0.5 * axle_rear);
     double *const load = st->load;
     /* A left (positive) acceleration loads the right-hand wheels. */
     load[KERB_WHEEL_FRONT_LEFT] = 0.5 * axle_front - lat_front;
@@ -489,8 +488,8 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
         if (d->assists.abs > 0.0 && brake[i] > 0.0) {
             /* ABS holds each wheel's brake to what its tyre can take. */
             const int past = w->slip_ratio < -1.5 * m->peak_slip_ratio[axle];
-            const double grip = kerb_assist_grip_torque(peak[i], tyre->radius, effective_inertia,
-                                                        all_peak / bd->mass, past);
+            const double grip =
+                kerb_assist_grip_torque(peak[i], tyre->radius, effective_inertia, all_peak / bd->mass, past);
             wn->brake_torque *= kerb_assist_torque_factor(d->assists.abs, brake[i], grip);
         }
         wn->v_long0 = vw0.x;
@@ -554,8 +553,7 @@ int kerb_substep_differential_retry(kerb_substep *st) {
         if (state == 0) {
             const double transfer = st->transfer[axle];
             if (fabs(transfer) > st->lsd_limit[axle]) next = transfer > 0.0 ? 1 : -1;
-        } else if ((st->wo[2 * axle + 1].spin - st->wo[2 * axle].spin) * state < 0.0 &&
-                   !st->lsd_held_tried[axle]) {
+        } else if ((st->wo[2 * axle + 1].spin - st->wo[2 * axle].spin) * state < 0.0 && !st->lsd_held_tried[axle]) {
             next = 0;
         }
         if (next == state) continue;
@@ -610,16 +608,17 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_vec2 r = m->wheel_offset[i];
         /* Force in car axes, its moment about the CG, then world axes. */
-        const kerb_vec2 f_local = kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), st->wheel_c[i], st->wheel_s[i]);
+        const kerb_vec2 f_local =
+            kerb_v2_rotate(kerb_v2(wo[i].force_long, wo[i].force_lat), st->wheel_c[i], st->wheel_s[i]);
         total_torque += r.x * f_local.y - r.y * f_local.x;
         wheel_force_local[i] = f_local;
         total_force = kerb_v2_add(total_force, f_local);
     }
 
     /* Stability assist: a yaw torque toward the steered path. */
-    const double yaw_assist = kerb_assist_stability_torque(m, d->assists.stability, v_local.x,
-                                                           car->body.yaw_rate, car->steer_angle,
-                                                           st->friction_avg * d->assists.grip_multiplier * st->surface_grip_avg, h);
+    const double yaw_assist =
+        kerb_assist_stability_torque(m, d->assists.stability, v_local.x, car->body.yaw_rate, car->steer_angle,
+                                     st->friction_avg * d->assists.grip_multiplier * st->surface_grip_avg, h);
     total_torque += yaw_assist;
 
     total_force = kerb_v2_add(total_force, res_local);
@@ -653,8 +652,8 @@ void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out) {
 
 /* One step of the force model over h; advances the car's internal states and
  * writes the forces for the body (which the caller integrates). */
-static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf,
-                        double h, int telemetry, kerb_car_forces *out) {
+static void car_substep(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
+                        int telemetry, kerb_car_forces *out) {
     kerb_substep st;
     kerb_substep_begin(car, raw, surf, h, telemetry, &st);
     kerb_wheels_solve(st.wi, &st.par, st.wo, st.transfer);
@@ -680,9 +679,8 @@ kerb_result kerb_car_forces_outcome(const kerb_car *car, const kerb_car_forces *
     return KERB_OK;
 }
 
-kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
-                                    const kerb_car_input *input, const kerb_surface_contact *surfaces,
-                                    double dt, kerb_car_forces *out) {
+kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
+                                    const kerb_surface_contact *surfaces, double dt, kerb_car_forces *out) {
     const kerb_result r = kerb_car_forces_check(car, body, input, surfaces, dt, out);
     if (r != KERB_OK) return r;
     /* Stepped in place; the copy puts the car back if the step fails. */
@@ -698,8 +696,8 @@ kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
     return KERB_OK;
 }
 
-kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input,
-                                const kerb_surface_contact *surfaces, double dt) {
+kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                                double dt) {
     const kerb_result r = check_common(car, input, dt);
     return r != KERB_OK ? r : check_surfaces(surfaces);
 }
@@ -715,8 +713,8 @@ kerb_result kerb_car_step_outcome(const kerb_car *car) {
     return check_body(&car->body) == KERB_OK && car_state_finite(car) ? KERB_OK : KERB_ERROR_INVALID_STATE;
 }
 
-kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
-                             const kerb_surface_contact *surfaces, double dt) {
+kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                             double dt) {
     const kerb_result r = kerb_car_step_check(car, input, surfaces, dt);
     if (r != KERB_OK) return r;
     const kerb_car_def *d = &car->model->def;
@@ -727,8 +725,7 @@ kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
     for (int i = 0; i < n; ++i) {
         kerb_car_forces f;
         car_substep(car, input, surfaces, h, i == n - 1, &f);
-        kerb_body_integrate(&car->body, d->body.mass, d->body.yaw_inertia, f.total_force,
-                            f.total_torque, h);
+        kerb_body_integrate(&car->body, d->body.mass, d->body.yaw_inertia, f.total_force, f.total_torque, h);
     }
     if (kerb_car_step_outcome(car) != KERB_OK) {
         *car = before;
@@ -780,15 +777,14 @@ uint64_t kerb_car_checksum(const kerb_car *car) {
     h = fnv(h, &car->body, sizeof car->body);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_wheel_state *w = &car->wheels[i];
-        const double fields[] = {w->spin, w->rotation, w->steer_angle, w->load, w->slip_ratio,
-                                 w->slip_angle, w->force_long, w->force_lat, w->drive_torque,
-                                 w->brake_torque, w->surface_grip, w->surface_rolling};
+        const double fields[] = {w->spin,         w->rotation,     w->steer_angle,  w->load,
+                                 w->slip_ratio,   w->slip_angle,   w->force_long,   w->force_lat,
+                                 w->drive_torque, w->brake_torque, w->surface_grip, w->surface_rolling};
         h = fnv(h, fields, sizeof fields);
         h = fnv(h, &w->locked, sizeof w->locked);
     }
-    const double scalars[] = {car->engine_rpm, car->engine_torque, car->clutch_slip, car->shift_timer,
-                              car->steer_angle, car->acceleration_local.x, car->acceleration_local.y,
-                              car->time};
+    const double scalars[] = {car->engine_rpm,  car->engine_torque,        car->clutch_slip,          car->shift_timer,
+                              car->steer_angle, car->acceleration_local.x, car->acceleration_local.y, car->time};
     h = fnv(h, scalars, sizeof scalars);
     h = fnv(h, &car->gear, sizeof car->gear);
     h = fnv(h, car->differential_slip, sizeof car->differential_slip);

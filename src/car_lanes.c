@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb_substep_begin() and kerb_substep_end() of car.c for several cars of
  * one model at once, one car per SIMD lane, with the same sub-step;
  * lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4. The
@@ -20,12 +21,12 @@
 #include "kerb_lanes.h"
 
 #define CAR_FIELD(field) offsetof(kerb_car, field)
-#define WHEEL_STATE(i, field) \
+#define WHEEL_STATE(i, field)                                                                                          \
     (offsetof(kerb_car, wheels) + (size_t)(i) * sizeof(kerb_wheel_state) + offsetof(kerb_wheel_state, field))
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
-#define WHEEL_IN(i, field) \
+#define WHEEL_IN(i, field)                                                                                             \
     (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
-#define WHEEL_OUT(i, field) \
+#define WHEEL_OUT(i, field)                                                                                            \
     (offsetof(kerb_substep, wo) + (size_t)(i) * sizeof(kerb_wheel_solve_out) + offsetof(kerb_wheel_solve_out, field))
 
 /* As kerb_clamp: x < lo ? lo : (x > hi ? hi : x). */
@@ -79,10 +80,10 @@ KERB_LANES_INLINE unsigned ackermann(const kerb_steering_def *steering, double w
  * vector code: a call from AVX code into code built for the baseline
  * would pay for the upper register halves on every instruction. */
 typedef struct begin_state {
-    vd c, s;              /* heading */
-    vd lx, ly, yaw;       /* velocity in car axes, yaw rate */
-    vd previous, angle;   /* steering angle before and after */
-    vd steer[2];          /* front wheels' angles */
+    vd c, s;                  /* heading */
+    vd lx, ly, yaw;           /* velocity in car axes, yaw rate */
+    vd previous, angle;       /* steering angle before and after */
+    vd steer[2];              /* front wheels' angles */
     unsigned ackermann_alone; /* lanes whose Ackermann split is left to the scalar function */
     vd pedal, handbrake, steer_in;
     vd res_x, res_y, pred_x, pred_y;
@@ -165,7 +166,8 @@ static void begin_motion(const kerb_car_model *m, kerb_car *const car[KERB_LANES
     const vd axle_front = clamp(m->static_axle_load_front - transfer_long, zero, kerb_vsplat(weight));
     const vd axle_rear = weight - axle_front;
     const vd roll = bd->mass * ay * bd->cg_height;
-    const vd lat_front = clamp(roll * bd->roll_stiffness_front_share / bd->track_front, -0.5 * axle_front, 0.5 * axle_front);
+    const vd lat_front =
+        clamp(roll * bd->roll_stiffness_front_share / bd->track_front, -0.5 * axle_front, 0.5 * axle_front);
     const vd lat_rear =
         clamp(roll * (1.0 - bd->roll_stiffness_front_share) / bd->track_rear, -0.5 * axle_rear, 0.5 * axle_rear);
     b->load[0] = kerb_vmax(0.5 * axle_front - lat_front, zero);
@@ -472,7 +474,8 @@ static void end_body(const kerb_car_model *m, kerb_car *const car[KERB_LANES], i
     const vd force_x = e->force_x + res_x, force_y = e->force_y + res_y;
     const double inv_mass = 1.0 / bd->mass;
     const double blend = kerb_min(1.0, h / bd->load_transfer_time);
-    const vd acc_x = gather(cars, CAR_FIELD(acceleration_local.x)), acc_y = gather(cars, CAR_FIELD(acceleration_local.y));
+    const vd acc_x = gather(cars, CAR_FIELD(acceleration_local.x)),
+             acc_y = gather(cars, CAR_FIELD(acceleration_local.y));
     scatter(cars_out, count, CAR_FIELD(acceleration_local.x), acc_x + blend * (force_x * inv_mass - acc_x));
     scatter(cars_out, count, CAR_FIELD(acceleration_local.y), acc_y + blend * (force_y * inv_mass - acc_y));
 
@@ -487,7 +490,8 @@ static void end_body(const kerb_car_model *m, kerb_car *const car[KERB_LANES], i
     if (out) {
         for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
             const kerb_vec2 r = m->wheel_offset[i];
-            const vd fx = c_mid * e->local_x[i] - s_mid * e->local_y[i], fy = s_mid * e->local_x[i] + c_mid * e->local_y[i];
+            const vd fx = c_mid * e->local_x[i] - s_mid * e->local_y[i],
+                     fy = s_mid * e->local_x[i] + c_mid * e->local_y[i];
             const vd wx = px + (c_mid * r.x - s_mid * r.y), wy = py + (s_mid * r.x + c_mid * r.y);
             for (int l = 0; l < count; ++l) {
                 out[l]->wheel_force[i] = kerb_v2(fx[l], fy[l]);
@@ -531,11 +535,9 @@ void KERB_LANES_NAME(kerb_substep_end_lanes)(kerb_car *const car[], int count, k
      * as car.c does. */
     if (d->assists.stability > 0.0)
         for (int l = 0; l < count; ++l)
-            e.yaw_assist[l] = kerb_assist_stability_torque(m, d->assists.stability, st[l]->v_local.x, e.yaw[l],
-                                                           car[l]->steer_angle,
-                                                           st[l]->friction_avg * d->assists.grip_multiplier *
-                                                               st[l]->surface_grip_avg,
-                                                           h);
+            e.yaw_assist[l] = kerb_assist_stability_torque(
+                m, d->assists.stability, st[l]->v_local.x, e.yaw[l], car[l]->steer_angle,
+                st[l]->friction_avg * d->assists.grip_multiplier * st[l]->surface_grip_avg, h);
     end_body(m, car, count, st, integrate, out, &e);
 }
 

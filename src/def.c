@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Validation of a car def and building the shared model from it. */
 #include <stdio.h>
 #include <string.h>
@@ -14,9 +15,9 @@ static kerb_result fail(kerb_error *error, const char *field, const char *messag
 }
 
 /* Each check names the field exactly as it is spelled in kerb_car_def. */
-#define CHECK(cond, field, msg)                                   \
-    do {                                                          \
-        if (!(cond)) return fail(error, field, msg);              \
+#define CHECK(cond, field, msg)                                                                                        \
+    do {                                                                                                               \
+        if (!(cond)) return fail(error, field, msg);                                                                   \
     } while (0)
 #define FINITE(x) kerb_is_finite(x)
 #define POSITIVE(x, name) CHECK(FINITE(x) && (x) > 0.0, name, "must be a finite number > 0")
@@ -29,23 +30,22 @@ static kerb_result validate_tyre(const kerb_tyre_def *t, const char *prefix, ker
     CHECK(t->model == KERB_TYRE_SIMPLE || t->model == KERB_TYRE_PACEJKA, TNAME("model"),
           "must be KERB_TYRE_SIMPLE or KERB_TYRE_PACEJKA");
     POSITIVE(t->friction, TNAME("friction"));
-    CHECK(FINITE(t->peak_slip_ratio) && t->peak_slip_ratio > 0.0 && t->peak_slip_ratio < 1.0,
-          TNAME("peak_slip_ratio"), "must be between 0 and 1 (exclusive)");
-    CHECK(FINITE(t->peak_slip_angle) && t->peak_slip_angle > 0.0 && t->peak_slip_angle < 1.0,
-          TNAME("peak_slip_angle"), "must be between 0 and 1 rad (exclusive)");
+    CHECK(FINITE(t->peak_slip_ratio) && t->peak_slip_ratio > 0.0 && t->peak_slip_ratio < 1.0, TNAME("peak_slip_ratio"),
+          "must be between 0 and 1 (exclusive)");
+    CHECK(FINITE(t->peak_slip_angle) && t->peak_slip_angle > 0.0 && t->peak_slip_angle < 1.0, TNAME("peak_slip_angle"),
+          "must be between 0 and 1 rad (exclusive)");
     UNIT(t->slide_friction_ratio, TNAME("slide_friction_ratio"));
     if (t->model == KERB_TYRE_PACEJKA) {
         POSITIVE(t->pacejka_longitudinal.b, TNAME("pacejka_longitudinal.b"));
-        CHECK(FINITE(t->pacejka_longitudinal.c) && t->pacejka_longitudinal.c > 0.0 &&
-                  t->pacejka_longitudinal.c < 2.0,
+        CHECK(FINITE(t->pacejka_longitudinal.c) && t->pacejka_longitudinal.c > 0.0 && t->pacejka_longitudinal.c < 2.0,
               TNAME("pacejka_longitudinal.c"), "must be between 0 and 2 (exclusive)");
-        CHECK(FINITE(t->pacejka_longitudinal.e) && t->pacejka_longitudinal.e <= 1.0,
-              TNAME("pacejka_longitudinal.e"), "must be a finite number <= 1");
+        CHECK(FINITE(t->pacejka_longitudinal.e) && t->pacejka_longitudinal.e <= 1.0, TNAME("pacejka_longitudinal.e"),
+              "must be a finite number <= 1");
         POSITIVE(t->pacejka_lateral.b, TNAME("pacejka_lateral.b"));
         CHECK(FINITE(t->pacejka_lateral.c) && t->pacejka_lateral.c > 0.0 && t->pacejka_lateral.c < 2.0,
               TNAME("pacejka_lateral.c"), "must be between 0 and 2 (exclusive)");
-        CHECK(FINITE(t->pacejka_lateral.e) && t->pacejka_lateral.e <= 1.0,
-              TNAME("pacejka_lateral.e"), "must be a finite number <= 1");
+        CHECK(FINITE(t->pacejka_lateral.e) && t->pacejka_lateral.e <= 1.0, TNAME("pacejka_lateral.e"),
+              "must be a finite number <= 1");
     }
     CHECK(FINITE(t->load_sensitivity) && t->load_sensitivity >= 0.0 && t->load_sensitivity < 1.0,
           TNAME("load_sensitivity"), "must be between 0 and 1");
@@ -88,13 +88,12 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
           "resistance.rolling_coefficient", "must be between 0 and 1");
 
     const kerb_engine_def *e = &def->engine;
-    CHECK(e->torque_point_count >= 1 && e->torque_point_count <= KERB_MAX_TORQUE_POINTS,
-          "engine.torque_point_count", "must be between 1 and KERB_MAX_TORQUE_POINTS (the curve is empty)");
+    CHECK(e->torque_point_count >= 1 && e->torque_point_count <= KERB_MAX_TORQUE_POINTS, "engine.torque_point_count",
+          "must be between 1 and KERB_MAX_TORQUE_POINTS (the curve is empty)");
     for (int i = 0; i < e->torque_point_count; ++i) {
         char name[64];
         snprintf(name, sizeof name, "engine.torque_curve_rpm[%d]", i);
-        CHECK(FINITE(e->torque_curve_rpm[i]) && e->torque_curve_rpm[i] >= 0.0, name,
-              "must be a finite number >= 0");
+        CHECK(FINITE(e->torque_curve_rpm[i]) && e->torque_curve_rpm[i] >= 0.0, name, "must be a finite number >= 0");
         if (i > 0)
             CHECK(e->torque_curve_rpm[i] > e->torque_curve_rpm[i - 1], name,
                   "must be greater than the previous point (the curve must be sorted)");
@@ -109,8 +108,8 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
           "engine.limiter_band_rpm", "must be > 0 and narrower than idle..limiter");
     NON_NEGATIVE(e->engine_braking_nm, "engine.engine_braking_nm");
     POSITIVE(e->inertia, "engine.inertia");
-    CHECK(FINITE(e->launch_rpm) && e->launch_rpm >= e->idle_rpm && e->launch_rpm < e->limiter_rpm,
-          "engine.launch_rpm", "must be between engine.idle_rpm and engine.limiter_rpm");
+    CHECK(FINITE(e->launch_rpm) && e->launch_rpm >= e->idle_rpm && e->launch_rpm < e->limiter_rpm, "engine.launch_rpm",
+          "must be between engine.idle_rpm and engine.limiter_rpm");
 
     const kerb_gearbox_def *g = &def->gearbox;
     CHECK(g->gear_count >= 1 && g->gear_count <= KERB_MAX_GEARS, "gearbox.gear_count",
@@ -122,8 +121,8 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     }
     POSITIVE(g->reverse_ratio, "gearbox.reverse_ratio");
     POSITIVE(g->final_drive_ratio, "gearbox.final_drive_ratio");
-    CHECK(FINITE(g->efficiency) && g->efficiency > 0.0 && g->efficiency <= 1.0,
-          "gearbox.efficiency", "must be > 0 and <= 1");
+    CHECK(FINITE(g->efficiency) && g->efficiency > 0.0 && g->efficiency <= 1.0, "gearbox.efficiency",
+          "must be > 0 and <= 1");
     NON_NEGATIVE(g->shift_time, "gearbox.shift_time");
     CHECK(FINITE(g->upshift_rpm) && g->upshift_rpm > e->idle_rpm, "gearbox.upshift_rpm",
           "must be greater than engine.idle_rpm");
@@ -151,8 +150,7 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     UNIT(def->brakes.front_bias, "brakes.front_bias");
     NON_NEGATIVE(def->brakes.handbrake_torque_nm, "brakes.handbrake_torque_nm");
 
-    CHECK(FINITE(def->steering.max_angle) && def->steering.max_angle > 0.0 &&
-              def->steering.max_angle < 1.5,
+    CHECK(FINITE(def->steering.max_angle) && def->steering.max_angle > 0.0 && def->steering.max_angle < 1.5,
           "steering.max_angle", "must be between 0 and 1.5 rad (exclusive)");
     POSITIVE(def->steering.rate, "steering.rate");
     NON_NEGATIVE(def->steering.speed_sensitivity, "steering.speed_sensitivity");
@@ -189,23 +187,28 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
     kerb_car_model m;
     memset(&m, 0, sizeof m);
     m.def = *def;
-    m.drag_constant = kerb_drag_constant(def->resistance.drag_coefficient,
-                                         def->resistance.frontal_area, def->resistance.air_density);
-    kerb_load_static_axles(def->body.mass, def->body.gravity, def->body.cg_to_front_axle,
-                           def->body.cg_to_rear_axle, &m.static_axle_load_front,
-                           &m.static_axle_load_rear);
+    m.drag_constant =
+        kerb_drag_constant(def->resistance.drag_coefficient, def->resistance.frontal_area, def->resistance.air_density);
+    kerb_load_static_axles(def->body.mass, def->body.gravity, def->body.cg_to_front_axle, def->body.cg_to_rear_axle,
+                           &m.static_axle_load_front, &m.static_axle_load_rear);
     m.wheelbase = def->body.cg_to_front_axle + def->body.cg_to_rear_axle;
     const kerb_tyre_def *tyres[2] = {&def->front_tyre, &def->rear_tyre};
     for (int a = 0; a < 2; ++a) kerb_tyre_peaks(tyres[a], &m.peak_slip_ratio[a], &m.peak_slip_angle[a]);
     for (int a = 0; a < 2; ++a) m.tan_peak_slip_angle[a] = kerb_tan(m.peak_slip_angle[a]);
     switch (def->driveline.layout) {
-    case KERB_DRIVE_FRONT: m.axle_drive_share[0] = 1.0; m.axle_drive_share[1] = 0.0; break;
+    case KERB_DRIVE_FRONT:
+        m.axle_drive_share[0] = 1.0;
+        m.axle_drive_share[1] = 0.0;
+        break;
     case KERB_DRIVE_ALL:
         m.axle_drive_share[0] = def->driveline.awd_front_share;
         m.axle_drive_share[1] = 1.0 - def->driveline.awd_front_share;
         break;
     case KERB_DRIVE_REAR:
-    default: m.axle_drive_share[0] = 0.0; m.axle_drive_share[1] = 1.0; break;
+    default:
+        m.axle_drive_share[0] = 0.0;
+        m.axle_drive_share[1] = 1.0;
+        break;
     }
     m.magic = KERB_MODEL_MAGIC;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) m.wheel_offset[i] = kerb_model_wheel_offset(&m, i);

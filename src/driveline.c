@@ -1,9 +1,10 @@
+/* SPDX-License-Identifier: MIT */
 /* Driveline: clutch and engine coupling, drive torque at the wheels, wheel
  * spin against the tyre's reaction and the brakes, differential (seed 2.1-2.3). */
 #include "kerb_internal.h"
 
-void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
-                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
+                           double engine_rpm, double h, kerb_engine_coupling *out) {
     const kerb_engine_def *e = &model->def.engine;
     const kerb_gearbox_def *g = &model->def.gearbox;
     const double ratio = kerb_gearbox_ratio(g, gear) * g->final_drive_ratio;
@@ -49,15 +50,15 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
 /* What one wheel brings to the solve: its tyre's stiffness at the slip it
  * has now, and what its brake does. */
 typedef struct wheel_prep {
-    double spin;       /* after drive torque and brakes (rad/s) */
-    double hold_torque;   /* signed torque that stops its spin within the step (N*m) */
-    double brake;         /* brake torque on it, or on its locked axle (N*m) */
-    double brake_inv_inertia; /* 1 / the inertia the brake acts on (1/(kg*m^2)) */
-    double inv_vden;   /* 1 / |v_long|, floored (1/(m/s)) */
-    double tan_alpha0; /* tangent of the slip angle now */
+    double spin;                  /* after drive torque and brakes (rad/s) */
+    double hold_torque;           /* signed torque that stops its spin within the step (N*m) */
+    double brake;                 /* brake torque on it, or on its locked axle (N*m) */
+    double brake_inv_inertia;     /* 1 / the inertia the brake acts on (1/(kg*m^2)) */
+    double inv_vden;              /* 1 / |v_long|, floored (1/(m/s)) */
+    double tan_alpha0;            /* tangent of the slip angle now */
     double stiff_long, stiff_lat; /* secant stiffness (N per m/s of slip) */
-    double mu_n;       /* friction times load (N) */
-    double sx0;        /* normalised slip ratio now (1 at the peak), floored away from 0 */
+    double mu_n;                  /* friction times load (N) */
+    double sx0;                   /* normalised slip ratio now (1 at the peak), floored away from 0 */
 } wheel_prep;
 
 /* The tyre's secant stiffness K = curve force / slip at the slip the wheel
@@ -102,8 +103,8 @@ static double brake_spin(double spin, double brake_torque, double inv_inertia, d
  * torque that stopping it takes plus the tyres' torque on it; past that it
  * turns with what is left over, but never faster than rolling on the road
  * (road_spin), which a brake could not make it do. */
-static double release_spin(double hold_torque, double tyre_torque, double brake, double inv_inertia,
-                           double road_spin, double h, int *held) {
+static double release_spin(double hold_torque, double tyre_torque, double brake, double inv_inertia, double road_spin,
+                           double h, int *held) {
     const double net = hold_torque + tyre_torque;
     if (fabs(net) <= brake) {
         *held = 1;
@@ -132,8 +133,10 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
         double dj = c[j][j];
         for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
         const double floor = 1.0 / w[j];
-        if (w[j] > 0.0) d[j] = kerb_max(dj, floor);
-        else d[j] = kerb_min(kerb_max(dj, floor), 1e-12 * floor); /* negative, away from 0 */
+        if (w[j] > 0.0)
+            d[j] = kerb_max(dj, floor);
+        else
+            d[j] = kerb_min(kerb_max(dj, floor), 1e-12 * floor); /* negative, away from 0 */
         const double inv = inv_d[j] = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
             double v = c[i][j];
@@ -455,8 +458,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
         const double fl = f[2 * i], ft = f[2 * i + 1];
         const double mag = sqrt(fl * fl + ft * ft);
         double limit = p[i].mu_n;
-        const double sx = fabs(p[i].sx0) > 1.0 ? fl / kerb_max(p[i].stiff_long, 1e-9) * p[i].inv_vden * in[i].inv_peak_ratio
-                                                : 0.0;
+        const double sx =
+            fabs(p[i].sx0) > 1.0 ? fl / kerb_max(p[i].stiff_long, 1e-9) * p[i].inv_vden * in[i].inv_peak_ratio : 0.0;
         if (fabs(sx) > fabs(p[i].sx0) && limit > 0.0) {
             const double sy = -ft / kerb_max(p[i].stiff_lat, 1e-9) * p[i].inv_vden * in[i].inv_tan_peak_angle;
             double gx, gy;
@@ -487,8 +490,7 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      *    same coupled inertia. A held wheel, or a held locked axle as one,
      *    stays held while its brake covers it. */
     double q[KERB_WHEEL_COUNT] = {0.0, 0.0, 0.0, 0.0}, dw[KERB_WHEEL_COUNT];
-    for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) q[dofs.of_wheel[i]] += in[i].tyre->radius * f[2 * i];
     dofs_apply_inverse(&dofs, q, dw);
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1;
@@ -496,7 +498,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
             const double tyre = -(f[2 * i0] * in[i0].tyre->radius + f[2 * i1] * in[i1].tyre->radius);
             const double road = 0.5 * (v_long_after[i0] / in[i0].tyre->radius + v_long_after[i1] / in[i1].tyre->radius);
             int held_now;
-            const double spin_now = release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inv_inertia, road, h, &held_now);
+            const double spin_now =
+                release_spin(p[i0].hold_torque, tyre, p[i0].brake, p[i0].brake_inv_inertia, road, h, &held_now);
             out[i0].spin = out[i1].spin = spin_now;
             out[i0].held = out[i1].held = held_now;
             brake_sign[a] = kerb_sign(p[i0].hold_torque + tyre);

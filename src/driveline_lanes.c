@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The wheel solve of driveline.c for several cars at once, one car per SIMD
  * lane; lanes_avx512.c and lanes_avx2.c build it at KERB_LANES 8 and 4.
  * Every car of a call has the same structure (the same axles able to lock,
@@ -39,10 +40,10 @@ KERB_LANES_INLINE vd wheel_input(kerb_substep *const st[], const kerb_lanes_inpu
     return v;
 }
 #define SUBSTEP_FIELD(field) offsetof(kerb_substep, field)
-#define WHEEL_INPUT(i, field)                                                                                      \
-    wheel_input(st, in, offsetof(kerb_lanes_inputs, field) + (size_t)(i) * KERB_LANES_MAX * sizeof(double), \
+#define WHEEL_INPUT(i, field)                                                                                          \
+    wheel_input(st, in, offsetof(kerb_lanes_inputs, field) + (size_t)(i)*KERB_LANES_MAX * sizeof(double),              \
                 WHEEL_FIELD(i, field))
-#define WHEEL_FIELD(i, field) \
+#define WHEEL_FIELD(i, field)                                                                                          \
     (offsetof(kerb_substep, wi) + (size_t)(i) * sizeof(kerb_wheel_solve_in) + offsetof(kerb_wheel_solve_in, field))
 
 /* kerb_tyre_simple_shape(s, slide) / s, 0 where s is not positive, as
@@ -68,8 +69,8 @@ KERB_LANES_INLINE vd simple_secant(vd sx, vd sy, vd slide) {
 typedef struct lane_dofs {
     int lockable[2];
     int engine_row;
-    vm locked[2];                  /* per axle */
-    vm inert[N_DOFS];              /* empty (a locked axle's second) or held */
+    vm locked[2];     /* per axle */
+    vm inert[N_DOFS]; /* empty (a locked axle's second) or held */
     vd inertia[N_DOFS], inv_inertia[N_DOFS], weight[N_DOFS], g[N_DOFS];
     vd wheels_inertia[N_DOFS];
     vd beta;
@@ -108,7 +109,8 @@ KERB_LANES_INLINE void finish(lane_dofs *d, vd engine_inertia) {
     const vm one_driven = free_driven == 1.0;
     vd cg = zero;
     for (int k = 0; k < N_DOFS; ++k) {
-        d->inertia[k] = d->wheels_inertia[k] + kerb_vsel(one_driven & last[k], engine_inertia * d->weight[k] * d->weight[k], zero);
+        d->inertia[k] =
+            d->wheels_inertia[k] + kerb_vsel(one_driven & last[k], engine_inertia * d->weight[k] * d->weight[k], zero);
         d->inv_inertia[k] = kerb_vsel(d->inert[k], zero, 1.0 / d->inertia[k]);
         d->g[k] = d->weight[k] * d->inv_inertia[k];
         cg += d->weight[k] * d->g[k];
@@ -134,8 +136,10 @@ KERB_LANES_INLINE void solve_small(int r, vd c[MAX_RANK][MAX_RANK], vd b[MAX_RAN
         vd dj = c[j][j];
         for (int k = 0; k < j; ++k) dj -= c[j][k] * c[j][k] * d[k];
         const vd floor = 1.0 / w[j];
-        if (positive[j]) d[j] = kerb_vmax(dj, floor);
-        else d[j] = kerb_vmin(kerb_vmax(dj, floor), 1e-12 * floor);
+        if (positive[j])
+            d[j] = kerb_vmax(dj, floor);
+        else
+            d[j] = kerb_vmin(kerb_vmax(dj, floor), 1e-12 * floor);
         const vd inv = inv_d[j] = 1.0 / d[j];
         for (int i = j + 1; i < r; ++i) {
             vd v = c[i][j];
@@ -392,8 +396,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
         const vd mag = kerb_vsqrt(fl * fl + ft * ft);
         vd limit = mu_n[i];
         const vm past = kerb_vabs(sx0[i]) > 1.0;
-        const vd sx = kerb_vsel(past, fl / kerb_vmax(stiff_long[i], kerb_vsplat(1e-9)) * inv_vden[i] * inv_peak_ratio[i],
-                                zero);
+        const vd sx =
+            kerb_vsel(past, fl / kerb_vmax(stiff_long[i], kerb_vsplat(1e-9)) * inv_vden[i] * inv_peak_ratio[i], zero);
         const vm grows = (kerb_vabs(sx) > kerb_vabs(sx0[i])) & (limit > zero);
         if (kerb_vbits(grows)) {
             const vd sy = -ft / kerb_vmax(stiff_lat[i], kerb_vsplat(1e-9)) * inv_vden[i] * inv_tan_peak_angle[i];
@@ -450,8 +454,8 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
             if (i == i0 && dofs.lockable[a]) /* let go, the brakes act against its new way */
                 brake_sign[a] = kerb_vsel(was_held & dofs.locked[a], kerb_vsign(net), brake_sign[a]);
             const vd turns = h * (net - kerb_vsign(net) * brake_of[i]) * brake_inv_inertia[i];
-            const vd released = kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)),
-                                          kerb_vmax(turns, kerb_vmin(road, zero)));
+            const vd released =
+                kerb_vsel(net > zero, kerb_vmin(turns, kerb_vmax(road, zero)), kerb_vmax(turns, kerb_vmin(road, zero)));
             spin_out[i] = kerb_vsel(was_held, kerb_vsel(stays, zero, released), spin_out[i]);
             held_out[i] = was_held & stays;
             if (i == i1 && dofs.lockable[a]) { /* the locked axle's second wheel: as its first */
@@ -467,14 +471,13 @@ void KERB_LANES_NAME(kerb_wheels_solve_lanes)(kerb_substep *const st[], int coun
     }
     for (int a = 0; a < 2; ++a) { /* tyre, drive, brake and the gap, as kerb_wheels_solve() */
         const int i0 = 2 * a, i1 = 2 * a + 1;
-        transfer[a] = dofs.lockable[a]
-                          ? kerb_vsel(dofs.locked[a] & ~held_out[i0],
-                                      0.5 * ((radius[i0] * f[2 * i0] - radius[i1] * f[2 * i1]) +
-                                             (drive_torque[i1] - drive_torque[i0]) +
-                                             brake_sign[a] * (brake_torque[i0] - brake_torque[i1]) +
-                                             inertia[i0] * (spin0[i1] - spin0[i0]) / h),
-                                      zero)
-                          : zero;
+        transfer[a] = dofs.lockable[a] ? kerb_vsel(dofs.locked[a] & ~held_out[i0],
+                                                   0.5 * ((radius[i0] * f[2 * i0] - radius[i1] * f[2 * i1]) +
+                                                          (drive_torque[i1] - drive_torque[i0]) +
+                                                          brake_sign[a] * (brake_torque[i0] - brake_torque[i1]) +
+                                                          inertia[i0] * (spin0[i1] - spin0[i0]) / h),
+                                                   zero)
+                                       : zero;
     }
 
     for (int l = 0; l < count; ++l) {

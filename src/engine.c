@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Engine: torque curve, throttle, limiter, engine braking (seed 1.1, 2.1). */
 #include "kerb_internal.h"
 
@@ -31,8 +32,6 @@ double kerb_engine_torque(const kerb_engine_def *engine, double rpm, double thro
 
 double kerb_horsepower(double torque_lbft, double rpm) { return torque_lbft * rpm / 5252.0; }
 
-double kerb_power_kw(double torque_nm, double rpm) {
-    return torque_nm * rpm / KERB_RPM_PER_RAD_S / 1000.0;
-}
+double kerb_power_kw(double torque_nm, double rpm) { return torque_nm * rpm / KERB_RPM_PER_RAD_S / 1000.0; }
 
 double kerb_nm_to_lbft(double torque_nm) { return torque_nm / 1.3558179483314004; }

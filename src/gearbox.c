@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Gearbox and final drive: ratios, rpm from wheel spin, automatic choice (seed 1.1, 2.1). */
 #include "kerb_internal.h"
 
@@ -7,8 +8,8 @@ double kerb_rpm_from_wheel_spin(double wheel_spin, double gear_ratio, double fin
     return wheel_spin * gear_ratio * final_drive_ratio * KERB_RPM_PER_RAD_S;
 }
 
-double kerb_drive_force(double engine_torque, double gear_ratio, double final_drive_ratio,
-                        double efficiency, double wheel_radius) {
+double kerb_drive_force(double engine_torque, double gear_ratio, double final_drive_ratio, double efficiency,
+                        double wheel_radius) {
     return engine_torque * gear_ratio * final_drive_ratio * efficiency / wheel_radius;
 }
 
@@ -19,8 +20,7 @@ int kerb_gearbox_automatic_gear(const kerb_gearbox_def *gearbox, int gear, doubl
     if (rpm < gearbox->downshift_rpm && gear > 1) {
         /* Only shift down if the lower gear will not immediately want to shift
          * back up: this margin is the hysteresis that stops hunting. */
-        const double lower_rpm =
-            rpm * gearbox->gear_ratios[gear - 2] / gearbox->gear_ratios[gear - 1];
+        const double lower_rpm = rpm * gearbox->gear_ratios[gear - 2] / gearbox->gear_ratios[gear - 1];
         if (lower_rpm < gearbox->upshift_rpm - gearbox->auto_hysteresis_rpm) return gear - 1;
     }
     return gear;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The batch step's internal interface (batch.c and the lane functions,
  * which lanes_avx512.c and lanes_avx2.c build from car_lanes.c and
  * driveline_lanes.c at eight and four doubles a vector). Private. */
@@ -19,8 +20,9 @@
 /* kerb_cars_step() and kerb_cars_compute_forces() with lanes of `width`
  * doubles (8 or 4, at most kerb_lanes_available()), or 0 for none;
  * *lane_substeps (may be NULL) counts the car sub-steps set up in lanes. */
-kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
-                            int count, double dt, kerb_result results[], int width, long *lane_substeps);
+kerb_result kerb_batch_step(kerb_car *const cars[], const kerb_car_input inputs[],
+                            const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[],
+                            int width, long *lane_substeps);
 kerb_result kerb_batch_forces(kerb_car *const cars[], const kerb_body_state bodies[], const kerb_car_input inputs[],
                               const kerb_surface_contact surfaces[], int count, double dt, kerb_car_forces out[],
                               kerb_result results[], int width, long *lane_substeps);
@@ -61,13 +63,13 @@ int kerb_wheels_lanes_key(const kerb_substep *st);
  *
  * kerb_cars_copy_lanesW(): *dst[l] = *src[l] for l < count, in whole
  * vector registers. */
-#define KERB_DECLARE_LANES(W)                                                                                   \
-    void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count, const kerb_lanes_inputs *in);      \
-    void kerb_substep_begin_lanes##W(kerb_car *const car[], const kerb_car_input *const raw[],              \
-                                     const kerb_surface_contact *const surf[], int count, double h,         \
-                                     int telemetry, kerb_substep *const st[], kerb_lanes_inputs *in);       \
-    void kerb_substep_end_lanes##W(kerb_car *const car[], int count, kerb_substep *const st[], int integrate, \
-                                   kerb_car_forces *const out[]);                                          \
+#define KERB_DECLARE_LANES(W)                                                                                          \
+    void kerb_wheels_solve_lanes##W(kerb_substep *const st[], int count, const kerb_lanes_inputs *in);                 \
+    void kerb_substep_begin_lanes##W(kerb_car *const car[], const kerb_car_input *const raw[],                         \
+                                     const kerb_surface_contact *const surf[], int count, double h, int telemetry,     \
+                                     kerb_substep *const st[], kerb_lanes_inputs *in);                                 \
+    void kerb_substep_end_lanes##W(kerb_car *const car[], int count, kerb_substep *const st[], int integrate,          \
+                                   kerb_car_forces *const out[]);                                                      \
     void kerb_cars_copy_lanes##W(kerb_car *const dst[], kerb_car *const src[], int count);
 KERB_DECLARE_LANES(8)
 KERB_DECLARE_LANES(4)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private helpers shared by kerb's source files. Not installed. */
 #ifndef KERB_INTERNAL_H
 #define KERB_INTERNAL_H
@@ -30,9 +31,7 @@
  * result insensitive to its exact value. */
 #define KERB_SLIP_SPEED_FLOOR 2.0
 
-static inline double kerb_clamp(double x, double lo, double hi) {
-    return x < lo ? lo : (x > hi ? hi : x);
-}
+static inline double kerb_clamp(double x, double lo, double hi) { return x < lo ? lo : (x > hi ? hi : x); }
 static inline double kerb_min(double a, double b) { return a < b ? a : b; }
 static inline double kerb_max(double a, double b) { return a > b ? a : b; }
 static inline double kerb_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
@@ -80,15 +79,13 @@ double kerb_tyre_effective_friction(const kerb_tyre_def *tyre, double load, doub
 
 /* The tyre's combined force for normalised slips, used by the step. peak_ratio
  * and peak_angle come from the model. */
-kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
-                                         double slip_angle, double load, double friction_scale,
-                                         double peak_ratio, double peak_angle);
+kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle, double load,
+                                         double friction_scale, double peak_ratio, double peak_angle);
 
 /* The same with the slip angle given as its tangent (v_lat / |v_long|) and
  * the peak angle's tangent: the form the step uses, free of atan/tan pairs. */
-kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle,
-                                       double load, double friction_scale, double peak_ratio,
-                                       double tan_peak_angle);
+kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle, double load,
+                                       double friction_scale, double peak_ratio, double tan_peak_angle);
 
 /* 1 / the Pacejka curves' values at their peaks, along [0] and across [1]
  * (1 for the simple curve): the factor that makes the peak exactly mu*N. */
@@ -102,8 +99,8 @@ void kerb_tyre_secant(const kerb_tyre_def *tyre, double sx, double sy, double pe
                       const double scale[2], double *gx, double *gy);
 
 /* Integrates the rigid body over h with semi-implicit Euler (body.c). */
-void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
-                         kerb_vec2 force, double torque, double h);
+void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia, kerb_vec2 force, double torque,
+                         double h);
 
 /* Brakes (brakes.c): torque on each wheel from pedal and handbrake (N*m). */
 void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, double handbrake,
@@ -113,11 +110,10 @@ void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, doub
  * wheel's brake or drive torque to what its tyre can pass on at its peak
  * (grip torque), plus what the wheel's own spin change takes while the car
  * accelerates at `accel` (m/s^2). The factor blends by strength 0..1. */
-double kerb_assist_grip_torque(double peak_force, double radius, double inertia, double accel,
-                               int past_peak);
+double kerb_assist_grip_torque(double peak_force, double radius, double inertia, double accel, int past_peak);
 double kerb_assist_torque_factor(double strength, double torque, double grip_torque);
-double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long,
-                                    double yaw_rate, double steer_angle, double friction, double h);
+double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long, double yaw_rate,
+                                    double steer_angle, double friction, double h);
 
 /* Driveline (driveline.c). */
 typedef struct kerb_engine_coupling {
@@ -128,25 +124,25 @@ typedef struct kerb_engine_coupling {
     double reflected_inertia; /* engine inertia seen at the driven wheels (kg*m^2), 0 if slipping */
 } kerb_engine_coupling;
 
-void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin,
-                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
+                           double engine_rpm, double h, kerb_engine_coupling *out);
 
 typedef struct kerb_wheel_solve_in {
     const kerb_tyre_def *tyre;
     double peak_ratio, peak_angle, tan_peak_angle; /* from the model (angle in rad) */
     double inv_peak_ratio, inv_tan_peak_angle;
-    const double *peak_scale; /* the model's tyre_peak_scale of the wheel's axle */
-    double mu_n;          /* friction after load sensitivity and surface, times load (N) */
-    int telemetry;        /* also compute the slip angle in radians */
-    double spin;          /* rad/s at the start of the step */
-    double inertia;       /* the wheel's own (kg*m^2) */
-    double drive_weight;  /* share of the engine's speed this wheel makes: share of its axle / 2 */
-    double drive_torque;  /* N*m */
-    double brake_torque;  /* N*m, >= 0 */
-    double v_long0, v_lat0; /* contact-patch velocity in wheel axes now (m/s): the slip the tyre has */
-    double v_long, v_lat; /* the same at the end of the step before the tyre forces act (m/s) */
-    double load;          /* N */
-    kerb_vec2 offset;     /* contact patch from the centre of mass, car axes (m) */
+    const double *peak_scale;    /* the model's tyre_peak_scale of the wheel's axle */
+    double mu_n;                 /* friction after load sensitivity and surface, times load (N) */
+    int telemetry;               /* also compute the slip angle in radians */
+    double spin;                 /* rad/s at the start of the step */
+    double inertia;              /* the wheel's own (kg*m^2) */
+    double drive_weight;         /* share of the engine's speed this wheel makes: share of its axle / 2 */
+    double drive_torque;         /* N*m */
+    double brake_torque;         /* N*m, >= 0 */
+    double v_long0, v_lat0;      /* contact-patch velocity in wheel axes now (m/s): the slip the tyre has */
+    double v_long, v_lat;        /* the same at the end of the step before the tyre forces act (m/s) */
+    double load;                 /* N */
+    kerb_vec2 offset;            /* contact patch from the centre of mass, car axes (m) */
     double cos_steer, sin_steer; /* the wheel's direction in car axes */
 } kerb_wheel_solve_in;
 
@@ -212,29 +208,29 @@ typedef struct kerb_lanes_inputs {
  * kerb_substep_end() stores the wheels' states and writes the forces for
  * the body. */
 typedef struct kerb_substep {
-    double h;                              /* the sub-step (s) */
-    int telemetry;                         /* fill the telemetry fields */
-    double heading_c, heading_s;           /* cos and sin of the heading at the start */
-    kerb_vec2 v_local;                     /* velocity in car axes at the start (m/s) */
-    kerb_vec2 res_local;                   /* drag and rolling resistance, car axes (N) */
-    double steer[KERB_WHEEL_COUNT];        /* each wheel's steer angle (rad) */
+    double h;                                                    /* the sub-step (s) */
+    int telemetry;                                               /* fill the telemetry fields */
+    double heading_c, heading_s;                                 /* cos and sin of the heading at the start */
+    kerb_vec2 v_local;                                           /* velocity in car axes at the start (m/s) */
+    kerb_vec2 res_local;                                         /* drag and rolling resistance, car axes (N) */
+    double steer[KERB_WHEEL_COUNT];                              /* each wheel's steer angle (rad) */
     double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT]; /* its cos and sin */
-    double load[KERB_WHEEL_COUNT];         /* N */
-    double friction_avg, surface_grip_avg; /* for the stability assist */
+    double load[KERB_WHEEL_COUNT];                               /* N */
+    double friction_avg, surface_grip_avg;                       /* for the stability assist */
     kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
-    const kerb_car_model *wi_model;        /* the model whose constants wi holds (the batch keeps them) */
-    kerb_lanes_inputs *lanes_in;           /* NULL, or where wi's per-sub-step fields are, in lane `lane` */
+    const kerb_car_model *wi_model; /* the model whose constants wi holds (the batch keeps them) */
+    kerb_lanes_inputs *lanes_in;    /* NULL, or where wi's per-sub-step fields are, in lane `lane` */
     int lane;
     kerb_wheels_params par;
     kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
     double transfer[2];
-    int lsd;                               /* the differential is limited-slip */
-    double lsd_limit[2];                   /* its torque limit per axle (N*m) */
-    int slip_dir[2];                       /* each limited-slip axle: held (0), slipping with the right
+    int lsd;               /* the differential is limited-slip */
+    double lsd_limit[2];   /* its torque limit per axle (N*m) */
+    int slip_dir[2];       /* each limited-slip axle: held (0), slipping with the right
                                               wheel faster (+1) or the left (-1) */
-    int lsd_axle[2];                       /* a limited-slip axle that can lock (driven) */
-    int lsd_held_tried[2];                 /* held was tried this sub-step */
-    int lsd_solves_left;                   /* solves its checks may still ask for: a guard, as each
+    int lsd_axle[2];       /* a limited-slip axle that can lock (driven) */
+    int lsd_held_tried[2]; /* held was tried this sub-step */
+    int lsd_solves_left;   /* solves its checks may still ask for: a guard, as each
                                               axle changes state twice at most */
 } kerb_substep;
 
@@ -242,7 +238,7 @@ void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_sur
                         int telemetry, kerb_substep *st);
 /* A per-sub-step field of a wheel's solve input, wherever it is (wi, or
  * the lanes' rows), as an lvalue. */
-#define KERB_SUBSTEP_INPUT(st, field, wheel) \
+#define KERB_SUBSTEP_INPUT(st, field, wheel)                                                                           \
     (*((st)->lanes_in ? &(st)->lanes_in->field[wheel][(st)->lane] : &(st)->wi[wheel].field))
 /* Moves the fields kept in the lanes' rows into st->wi (nothing if they
  * are there already), for code that reads wi whole. */
@@ -281,8 +277,8 @@ void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);
 /* The parts of kerb_car_step_on() that the batch step shares: the checks
  * of its arguments (KERB_OK or the error), the number of sub-steps dt
  * splits into, and whether the state a step left is valid. */
-kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input,
-                                const kerb_surface_contact *surfaces, double dt);
+kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                                double dt);
 int kerb_car_substeps(const kerb_car *car, double dt);
 kerb_result kerb_car_step_outcome(const kerb_car *car);
 /* The same for kerb_car_compute_forces(): its arguments, and whether the

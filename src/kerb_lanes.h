@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Lanes: several cars' doubles side by side in one SIMD vector, for the
  * lane functions (car_lanes.c, driveline_lanes.c). The including file sets
  * KERB_LANES to 8 (one AVX-512 register) or 4 (one AVX2 register). Private.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb's own sine, cosine, tangent and arctangent, for the step.
  *
  * Why not libm: the step calls these a dozen times per sub-step, and glibc's
@@ -55,15 +56,13 @@
 
 /* The kernels' Horner steps, for doubles here and for the batch step's
  * lanes (car_lanes.c): the same operations in the same order. */
-#define KERB_SIN_KERNEL(r, z, p)                                                       \
-    ((p) = (p) * (z) + KERB_SIN_P4, (p) = (p) * (z) + KERB_SIN_P3,                     \
-     (p) = (p) * (z) + KERB_SIN_P2, (p) = (p) * (z) + KERB_SIN_P1,                     \
-     (p) = (p) * (z) + KERB_SIN_P0, (r) + (r) * (z) * (p))
+#define KERB_SIN_KERNEL(r, z, p)                                                                                       \
+    ((p) = (p) * (z) + KERB_SIN_P4, (p) = (p) * (z) + KERB_SIN_P3, (p) = (p) * (z) + KERB_SIN_P2,                      \
+     (p) = (p) * (z) + KERB_SIN_P1, (p) = (p) * (z) + KERB_SIN_P0, (r) + (r) * (z) * (p))
 /* 1 - z/2 + z^2 p, with the large terms added last. */
-#define KERB_COS_KERNEL(z, p)                                                          \
-    ((p) = (p) * (z) + KERB_COS_Q4, (p) = (p) * (z) + KERB_COS_Q3,                     \
-     (p) = (p) * (z) + KERB_COS_Q2, (p) = (p) * (z) + KERB_COS_Q1,                     \
-     (p) = (p) * (z) + KERB_COS_Q0, 1.0 - (0.5 * (z) - (z) * (z) * (p)))
+#define KERB_COS_KERNEL(z, p)                                                                                          \
+    ((p) = (p) * (z) + KERB_COS_Q4, (p) = (p) * (z) + KERB_COS_Q3, (p) = (p) * (z) + KERB_COS_Q2,                      \
+     (p) = (p) * (z) + KERB_COS_Q1, (p) = (p) * (z) + KERB_COS_Q0, 1.0 - (0.5 * (z) - (z) * (z) * (p)))
 
 static inline double kerb_sin_kernel(double r) {
     const double z = r * r;
@@ -97,10 +96,22 @@ static inline void kerb_sincos(double x, double *s, double *c) {
     const double sr = kerb_sin_kernel(r), cr = kerb_cos_kernel(r);
     double sv, cv;
     switch (quadrant) {
-    case 0: sv = sr; cv = cr; break;
-    case 1: sv = cr; cv = -sr; break;
-    case 2: sv = -sr; cv = -cr; break;
-    default: sv = -cr; cv = sr; break;
+    case 0:
+        sv = sr;
+        cv = cr;
+        break;
+    case 1:
+        sv = cr;
+        cv = -sr;
+        break;
+    case 2:
+        sv = -sr;
+        cv = -cr;
+        break;
+    default:
+        sv = -cr;
+        cv = sr;
+        break;
     }
     *s = signbit(x) ? -sv : sv;
     *c = cv;
@@ -134,10 +145,9 @@ static const double kerb_atan_lo[9] = {0.0,
 
 /* atan t for |t| <= 1/16 by its series, z = t^2, p a scratch variable
  * holding 1/15 on entry: for doubles here and for the batch step's lanes. */
-#define KERB_ATAN_SERIES(t, z, p)                                                          \
-    ((p) = -(p) * (z) + 1.0 / 13.0, (p) = -(p) * (z) + 1.0 / 11.0, (p) = -(p) * (z) + 1.0 / 9.0, \
-     (p) = -(p) * (z) + 1.0 / 7.0, (p) = -(p) * (z) + 1.0 / 5.0, (p) = -(p) * (z) + 1.0 / 3.0,     \
-     (t) - (t) * (z) * (p))
+#define KERB_ATAN_SERIES(t, z, p)                                                                                      \
+    ((p) = -(p) * (z) + 1.0 / 13.0, (p) = -(p) * (z) + 1.0 / 11.0, (p) = -(p) * (z) + 1.0 / 9.0,                       \
+     (p) = -(p) * (z) + 1.0 / 7.0, (p) = -(p) * (z) + 1.0 / 5.0, (p) = -(p) * (z) + 1.0 / 3.0, (t) - (t) * (z) * (p))
 
 static inline double kerb_atan(double x) {
     if (x != x) return x;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Game-loop integration: the fixed-step accumulator, interpolation of a car's
  * pose for drawing, and recording of inputs as an input script. */
 #include <string.h>
@@ -11,8 +12,7 @@
 
 #define NS_PER_SECOND INT64_C(1000000000)
 
-static void stepper_setup(kerb_stepper *s, double dt, int hz, int64_t units_per_ns,
-                          int64_t step_units, int max_steps) {
+static void stepper_setup(kerb_stepper *s, double dt, int hz, int64_t units_per_ns, int64_t step_units, int max_steps) {
     memset(s, 0, sizeof *s);
     s->dt = dt;
     s->hz = hz;
@@ -32,8 +32,7 @@ kerb_result kerb_stepper_init_hz(kerb_stepper *stepper, int hz, int max_steps) {
 
 kerb_result kerb_stepper_init(kerb_stepper *stepper, double dt, int max_steps) {
     if (!stepper) return KERB_ERROR_NULL_ARGUMENT;
-    if (!kerb_is_finite(dt) || dt <= 0.0 || dt > KERB_STEPPER_MAX_STEP || max_steps < 1)
-        return KERB_ERROR_INVALID_DT;
+    if (!kerb_is_finite(dt) || dt <= 0.0 || dt > KERB_STEPPER_MAX_STEP || max_steps < 1) return KERB_ERROR_INVALID_DT;
     /* A dt written as 1.0 / N is the integer rate N: accumulate it exactly. */
     const double rate = floor(1.0 / dt + 0.5);
     if (rate >= 1.0 && rate <= (double)KERB_STEPPER_MAX_HZ && 1.0 / rate == dt)
@@ -74,8 +73,7 @@ static void frame_idle(const kerb_stepper *stepper, kerb_stepper_frame *frame) {
     frame->dropped_seconds = 0.0;
 }
 
-kerb_result kerb_stepper_advance_ns(kerb_stepper *stepper, int64_t frame_ns,
-                                    kerb_stepper_frame *frame) {
+kerb_result kerb_stepper_advance_ns(kerb_stepper *stepper, int64_t frame_ns, kerb_stepper_frame *frame) {
     if (!stepper || !frame) return KERB_ERROR_NULL_ARGUMENT;
     if (frame_ns < 0 || stepper->step_units <= 0) {
         if (stepper->step_units > 0) stepper->rejected_frames++;
@@ -114,8 +112,7 @@ kerb_result kerb_stepper_advance_ns(kerb_stepper *stepper, int64_t frame_ns,
     return KERB_OK;
 }
 
-kerb_result kerb_stepper_advance(kerb_stepper *stepper, double frame_seconds,
-                                 kerb_stepper_frame *frame) {
+kerb_result kerb_stepper_advance(kerb_stepper *stepper, double frame_seconds, kerb_stepper_frame *frame) {
     if (!stepper || !frame) return KERB_ERROR_NULL_ARGUMENT;
     if (!kerb_is_finite(frame_seconds) || frame_seconds < 0.0) {
         if (stepper->step_units > 0) stepper->rejected_frames++;
@@ -154,12 +151,10 @@ static double wrap_rotation(double x) {
     return y;
 }
 
-double kerb_lerp_angle(double a, double b, double alpha) {
-    return a + wrap_pi(b - a) * alpha;
-}
+double kerb_lerp_angle(double a, double b, double alpha) { return a + wrap_pi(b - a) * alpha; }
 
-double kerb_lerp_wheel_rotation(double rotation_a, double spin_a, double rotation_b,
-                                double spin_b, double dt, double alpha) {
+double kerb_lerp_wheel_rotation(double rotation_a, double spin_a, double rotation_b, double spin_b, double dt,
+                                double alpha) {
     double turn = wrap_pi(rotation_b - rotation_a);
     const double estimate = 0.5 * (spin_a + spin_b) * dt;
     if (kerb_is_finite(dt) && dt > 0.0 && kerb_is_finite(estimate)) {
@@ -175,8 +170,7 @@ static double clamp_alpha(double alpha) {
     return alpha > 1.0 ? 1.0 : alpha;
 }
 
-kerb_body_state kerb_body_state_lerp(const kerb_body_state *a, const kerb_body_state *b,
-                                     double alpha) {
+kerb_body_state kerb_body_state_lerp(const kerb_body_state *a, const kerb_body_state *b, double alpha) {
     kerb_body_state out;
     memset(&out, 0, sizeof out);
     if (!a || !b) return out;
@@ -216,8 +210,7 @@ kerb_result kerb_car_pose_get(const kerb_car *car, kerb_car_pose *pose) {
     return KERB_OK;
 }
 
-kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alpha,
-                               kerb_car_pose *pose) {
+kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alpha, kerb_car_pose *pose) {
     if (!a || !b || !pose) return KERB_ERROR_NULL_ARGUMENT;
     if (!car_ready(a) || !car_ready(b)) return KERB_ERROR_UNINITIALIZED;
     const double t = clamp_alpha(alpha);
@@ -228,8 +221,7 @@ kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alph
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_wheel_state *wa = &a->wheels[i], *wb = &b->wheels[i];
         pose->wheel_steer[i] = kerb_lerp(wa->steer_angle, wb->steer_angle, t);
-        pose->wheel_rotation[i] =
-            kerb_lerp_wheel_rotation(wa->rotation, wa->spin, wb->rotation, wb->spin, dt, t);
+        pose->wheel_rotation[i] = kerb_lerp_wheel_rotation(wa->rotation, wa->spin, wb->rotation, wb->spin, dt, t);
     }
     pose_wheel_positions(a->model, pose);
     return KERB_OK;
@@ -241,12 +233,18 @@ kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alph
 
 const char *kerb_record_result_string(kerb_record_result result) {
     switch (result) {
-    case KERB_RECORD_OK: return "ok";
-    case KERB_RECORD_NULL_ARGUMENT: return "null argument";
-    case KERB_RECORD_INVALID_RATE: return "invalid step rate";
-    case KERB_RECORD_INVALID_INPUT: return "invalid input";
-    case KERB_RECORD_BUFFER_FULL: return "recording buffer full";
-    case KERB_RECORD_FILE_ERROR: return "error writing recording file";
+    case KERB_RECORD_OK:
+        return "ok";
+    case KERB_RECORD_NULL_ARGUMENT:
+        return "null argument";
+    case KERB_RECORD_INVALID_RATE:
+        return "invalid step rate";
+    case KERB_RECORD_INVALID_INPUT:
+        return "invalid input";
+    case KERB_RECORD_BUFFER_FULL:
+        return "recording buffer full";
+    case KERB_RECORD_FILE_ERROR:
+        return "error writing recording file";
     }
     return "unknown recorder result";
 }
@@ -273,13 +271,10 @@ static kerb_record_result emit(kerb_input_recorder *r, const char *text, size_t 
     return KERB_RECORD_OK;
 }
 
-static kerb_record_result emit_string(kerb_input_recorder *r, const char *text) {
-    return emit(r, text, strlen(text));
-}
+static kerb_record_result emit_string(kerb_input_recorder *r, const char *text) { return emit(r, text, strlen(text)); }
 
-kerb_record_result kerb_input_recorder_init(kerb_input_recorder *recorder, double hz,
-                                            char *buffer, size_t capacity, FILE *file,
-                                            int compact) {
+kerb_record_result kerb_input_recorder_init(kerb_input_recorder *recorder, double hz, char *buffer, size_t capacity,
+                                            FILE *file, int compact) {
     if (!recorder || (!buffer && !file)) return KERB_RECORD_NULL_ARGUMENT;
     if (!kerb_is_finite(hz) || hz <= 0.0) return KERB_RECORD_INVALID_RATE;
     memset(recorder, 0, sizeof *recorder);
@@ -304,17 +299,15 @@ static int input_equal(const kerb_car_input *a, const kerb_car_input *b) {
     /* Compare bits, not values: -0.0 and 0.0 print differently, and a
      * replay must read back exactly what the game passed. */
     return memcmp(&a->throttle, &b->throttle, sizeof(double)) == 0 &&
-           memcmp(&a->brake, &b->brake, sizeof(double)) == 0 &&
-           memcmp(&a->steer, &b->steer, sizeof(double)) == 0 &&
+           memcmp(&a->brake, &b->brake, sizeof(double)) == 0 && memcmp(&a->steer, &b->steer, sizeof(double)) == 0 &&
            memcmp(&a->handbrake, &b->handbrake, sizeof(double)) == 0 && a->gear == b->gear;
 }
 
-kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
-                                              const kerb_car_input *input) {
+kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder, const kerb_car_input *input) {
     if (!recorder || !input) return KERB_RECORD_NULL_ARGUMENT;
     if (recorder->status != KERB_RECORD_OK) return recorder->status;
-    if (!kerb_is_finite(input->throttle) || !kerb_is_finite(input->brake) ||
-        !kerb_is_finite(input->steer) || !kerb_is_finite(input->handbrake))
+    if (!kerb_is_finite(input->throttle) || !kerb_is_finite(input->brake) || !kerb_is_finite(input->steer) ||
+        !kerb_is_finite(input->handbrake))
         return KERB_RECORD_INVALID_INPUT;
 
     /* The same clamps as kerb_car_step(); clamping twice changes nothing, so
@@ -337,11 +330,11 @@ kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
         char line[192];
         int n;
         if (in.gear == KERB_GEAR_AUTOMATIC)
-            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,\n", t, in.throttle,
-                         in.brake, in.steer, in.handbrake);
+            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,\n", t, in.throttle, in.brake, in.steer,
+                         in.handbrake);
         else
-            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", t,
-                         in.throttle, in.brake, in.steer, in.handbrake, in.gear);
+            n = snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%d\n", t, in.throttle, in.brake, in.steer,
+                         in.handbrake, in.gear);
         if (n < 0 || (size_t)n >= sizeof line) return KERB_RECORD_INVALID_INPUT;
         if (emit(recorder, line, (size_t)n) != KERB_RECORD_OK) return recorder->status;
         recorder->rows++;
@@ -359,8 +352,8 @@ double kerb_input_recorder_duration(const kerb_input_recorder *recorder) {
 kerb_record_result kerb_input_recorder_finish(kerb_input_recorder *recorder) {
     if (!recorder) return KERB_RECORD_NULL_ARGUMENT;
     char line[96];
-    const int n = snprintf(line, sizeof line, "# steps = %lld, duration = %.17g\n",
-                           (long long)recorder->steps, kerb_input_recorder_duration(recorder));
+    const int n = snprintf(line, sizeof line, "# steps = %lld, duration = %.17g\n", (long long)recorder->steps,
+                           kerb_input_recorder_duration(recorder));
     if (n > 0 && (size_t)n < sizeof line) emit(recorder, line, (size_t)n);
     if (recorder->file && fflush(recorder->file) != 0 && recorder->status == KERB_RECORD_OK)
         recorder->status = KERB_RECORD_FILE_ERROR;

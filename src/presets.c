@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Built-in presets. The Corvette C5 is the seed's car; every figure's source
  * is given beside it (shared reference data: published specification). */
 #include <string.h>
@@ -13,7 +14,7 @@ kerb_car_def kerb_corvette_c5_def(void) {
     d.body.mass = 1560.0;
     d.body.cg_to_front_axle = 2.654 * 0.49; /* front axle carries 51 % */
     d.body.cg_to_rear_axle = 2.654 * 0.51;
-    d.body.cg_height = 0.50; /* front-engined coupe on 17/18-inch wheels */
+    d.body.cg_height = 0.50;     /* front-engined coupe on 17/18-inch wheels */
     d.body.yaw_inertia = 2750.0; /* ~ m*a*b: a dynamic index near 1 */
     d.body.track_front = 1.575;
     d.body.track_rear = 1.577;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The spec sheet: standard road-test manoeuvres on kerb's own integrator. */
 #include <string.h>
 
@@ -55,8 +56,10 @@ double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
         const double course_error = wrap_angle(course - tangent);
         const double angle = kerb_atan(L / radius) + 0.08 * radial_error - 0.8 * course_error;
         in.steer = kerb_clamp(angle / model->def.steering.max_angle, -1.0, 1.0);
-        if (radial_error < 0.5) target += 0.15 * dt;
-        else target -= 0.3 * dt;
+        if (radial_error < 0.5)
+            target += 0.15 * dt;
+        else
+            target -= 0.3 * dt;
         in.throttle = kerb_clamp(0.4 * (target - speed) + 0.2, 0.0, 1.0);
         in.brake = speed > target + 1.0 ? 0.3 : 0.0;
         if (kerb_car_step(&car, &in, dt) != KERB_OK) return -1.0;
@@ -130,7 +133,8 @@ kerb_result kerb_spec_sheet_measure(const kerb_car_model *model, kerb_spec_sheet
         s.rpm[k] = rpm;
         const double engine_nm = kerb_engine_torque(e, rpm, 1.0);
         for (int gear = 1; gear <= g->gear_count; ++gear) {
-            s.wheel_torque_nm[gear - 1][k] = engine_nm * kerb_gearbox_ratio(g, gear) * g->final_drive_ratio * g->efficiency;
+            s.wheel_torque_nm[gear - 1][k] =
+                engine_nm * kerb_gearbox_ratio(g, gear) * g->final_drive_ratio * g->efficiency;
             s.wheel_power_kw[gear - 1][k] = kerb_power_kw(engine_nm, rpm) * g->efficiency;
         }
     }

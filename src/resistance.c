@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Resistance: aerodynamic drag and rolling resistance (seed 1.2, 1.3). */
 #include "kerb_internal.h"
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Steering: lock, speed sensitivity, Ackermann; low-speed turning geometry (seed 2.4). */
 #include "kerb_internal.h"
 
@@ -5,8 +6,8 @@ double kerb_steering_lock(const kerb_steering_def *steering, double speed) {
     return steering->max_angle / (1.0 + steering->speed_sensitivity * fabs(speed));
 }
 
-void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase, double track,
-                             double angle, double *left, double *right) {
+void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase, double track, double angle,
+                             double *left, double *right) {
     double l = angle, r = angle;
     if (angle != 0.0 && steering->ackermann > 0.0) {
         /* Both wheels point at one turn centre on the rear axle line:

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tracks: surface zones under the wheels. */
 #include "kerb/kerb_track.h"
 
@@ -82,8 +83,7 @@ static void build_bands(kerb_track *track, kerb_track_zone *zone) {
 }
 
 static int zone_span_ok(const kerb_track *track, const kerb_track_zone *zone) {
-    return zone->span.first >= 0 && zone->span.count >= 3 &&
-           zone->span.first + zone->span.count <= track->point_count;
+    return zone->span.first >= 0 && zone->span.count >= 3 && zone->span.first + zone->span.count <= track->point_count;
 }
 
 void kerb_track_update_bounds(kerb_track *track) {
@@ -124,14 +124,13 @@ kerb_surface_type kerb_track_surface_at(const kerb_track *track, kerb_vec2 point
                            zone->band_start[KERB_TRACK_ZONE_BANDS] > zone->band_start[0] &&
                            zone->band_start[KERB_TRACK_ZONE_BANDS] <= track->band_edge_count;
         const int in = banded ? inside_banded(track, zone, point)
-                           : inside(track->points + zone->span.first, zone->span.count, point);
+                              : inside(track->points + zone->span.first, zone->span.count, point);
         if (in) return zone->surface;
     }
     return track->default_surface;
 }
 
-void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car,
-                                kerb_surface_contact *contact,
+void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car, kerb_surface_contact *contact,
                                 kerb_surface_type types[KERB_WHEEL_COUNT]) {
     /* The wheels' world positions, as kerb_car_wheel_position() gives them,
      * with the heading's sine and cosine taken once. */

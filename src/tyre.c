@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tyre: slip ratio, slip angle and the forces they produce (seed 2.2, 2.5),
  * the seed's simple curve and Pacejka's magic formula, combined slip. */
 #include "kerb_internal.h"
@@ -42,8 +43,10 @@ double kerb_tyre_pacejka_peak_slip(const kerb_pacejka_coefficients *p, double x_
     const double g = 0.6180339887498949;
     for (int i = 0; i < 60; ++i) {
         const double a = hi - g * (hi - lo), b = lo + g * (hi - lo);
-        if (pacejka_shape(p, a) > pacejka_shape(p, b)) hi = b;
-        else lo = a;
+        if (pacejka_shape(p, a) > pacejka_shape(p, b))
+            hi = b;
+        else
+            lo = a;
     }
     return 0.5 * (lo + hi);
 }
@@ -91,9 +94,8 @@ void kerb_tyre_secant(const kerb_tyre_def *tyre, double sx, double sy, double pe
     }
 }
 
-kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle,
-                                       double load, double friction_scale, double peak_ratio,
-                                       double tan_peak_angle) {
+kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ratio, double tan_slip_angle, double load,
+                                       double friction_scale, double peak_ratio, double tan_peak_angle) {
     kerb_vec2 f = {0.0, 0.0};
     if (!(load > 0.0)) return f;
     /* Normalised slips: 1 means "at this direction's peak". Their vector sum
@@ -113,9 +115,8 @@ kerb_vec2 kerb_tyre_force_combined_tan(const kerb_tyre_def *tyre, double slip_ra
     return f;
 }
 
-kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio,
-                                         double slip_angle, double load, double friction_scale,
-                                         double peak_ratio, double peak_angle) {
+kerb_vec2 kerb_tyre_force_combined_peaks(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle, double load,
+                                         double friction_scale, double peak_ratio, double peak_angle) {
     return kerb_tyre_force_combined_tan(tyre, slip_ratio, kerb_tan(kerb_clamp(slip_angle, -1.5, 1.5)), load,
                                         friction_scale, peak_ratio, kerb_tan(peak_angle));
 }
@@ -130,19 +131,17 @@ void kerb_tyre_peaks(const kerb_tyre_def *tyre, double *ratio, double *angle) {
     }
 }
 
-kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle,
-                                   double load, double friction_scale) {
+kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle, double load,
+                                   double friction_scale) {
     double pr, pa;
     kerb_tyre_peaks(tyre, &pr, &pa);
     return kerb_tyre_force_combined_peaks(tyre, slip_ratio, slip_angle, load, friction_scale, pr, pa);
 }
 
-double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load,
-                            double friction_scale) {
+double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load, double friction_scale) {
     return kerb_tyre_force_combined(tyre, slip_ratio, 0.0, load, friction_scale).x;
 }
 
-double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load,
-                           double friction_scale) {
+double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load, double friction_scale) {
     return kerb_tyre_force_combined(tyre, 0.0, slip_angle, load, friction_scale).y;
 }

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # cmocka from Debian ships no imported target; pkg-config provides one.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Speed, determinism and robustness checks. Included by tests/CMakeLists.txt.
 #
 #   test_batch                     kerb_cars_step() bit-identical to car-by-car steps

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * Where a batch step's time goes: the benchmark's 1,000-car field (the C5
  * at 60 Hz, kerb-bench's driving patterns), timed through kerb_cars_step()
@@ -40,8 +41,10 @@ static long solve_in_lanes(int width) {
         while (i < CARS && count < width && key[i] == key[first]) lanes[count++] = &st[i++];
         for (int j = count; j < width; ++j) lanes[j] = lanes[0];
         if (key[first] < 0 || count < 3) continue;
-        if (width == 8) kerb_wheels_solve_lanes8(lanes, count, NULL);
-        else kerb_wheels_solve_lanes4(lanes, count, NULL);
+        if (width == 8)
+            kerb_wheels_solve_lanes8(lanes, count, NULL);
+        else
+            kerb_wheels_solve_lanes4(lanes, count, NULL);
         taken += count;
     }
 #else
@@ -104,8 +107,8 @@ int main(int argc, char **argv) {
             best_in_lanes = in_lanes;
         }
     }
-    printf("bench_parts: %d cars, %d steps at 60 Hz, %d-wide lanes (0: none), best of %d run(s)\n", CARS,
-           steps, width, runs);
+    printf("bench_parts: %d cars, %d steps at 60 Hz, %d-wide lanes (0: none), best of %d run(s)\n", CARS, steps, width,
+           runs);
     printf("kerb_cars_step, whole          %8.1f ns per car-step\n", 1e9 * best[0]);
     if (width)
         printf("the wheel solve alone, lanes   %8.1f ns per car  (%.0f %% of the step; %ld of %ld cars)\n",

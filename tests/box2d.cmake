@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Tests of the Box2D adapter (kerb_box2d). Included by tests/CMakeLists.txt.
 if(TARGET kerb_box2d)
   enable_language(CXX)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Each bundled car reproduces the published figures named in its file.
 if(TARGET kerb_io)
   add_executable(test_calibration test_calibration.c)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Packaging: kerb can be installed and found three ways.
 foreach(mode find_package pkg-config subdirectory)
   kerb_add_package_test(package_${mode} MODE ${mode})

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Runs each program of PROGRAMS on the same input script and requires every
 # one to print the same final "checksum 0x..." line.
 #   cmake "-DPROGRAMS=a;b;c" -DINPUTS=script.csv -P determinism_compare.cmake

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Replays the lap twice with kerb-replay and requires the two trajectory CSVs
 # (every step of every run) to be identical byte for byte, and the summaries
 # to print the same checksum.

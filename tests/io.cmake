@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb_io and kerb-replay. Every test name contains "io".
 if(TARGET kerb_io)
   kerb_add_test(test_io SOURCES test_io.c LIBS kerb_io m LABELS io)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.25)
 # cmake -P script for kerb-replay's end-to-end tests.
 #   -DREPLAY=exe -DMODE=run|same|fail|report -DCAR=.. -DINPUTS=.. [-DTRACK=..]

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared by kerb's cmocka tests: includes in the order cmocka needs, and a
  * few helpers to build a car and drive it. */
 #ifndef KERB_TEST_H
@@ -19,14 +20,13 @@
 #define KT_PI 3.14159265358979323846
 
 /* Asserts |a - b| <= tol, printing both on failure. */
-#define assert_near(a, b, tol)                                                              \
-    do {                                                                                    \
-        const double kt_a_ = (a), kt_b_ = (b), kt_t_ = (tol);                               \
-        if (!(fabs(kt_a_ - kt_b_) <= kt_t_)) {                                              \
-            print_error("%s = %.9g, expected %s = %.9g within %.3g\n", #a, kt_a_, #b, kt_b_, \
-                        kt_t_);                                                             \
-            fail();                                                                         \
-        }                                                                                   \
+#define assert_near(a, b, tol)                                                                                         \
+    do {                                                                                                               \
+        const double kt_a_ = (a), kt_b_ = (b), kt_t_ = (tol);                                                          \
+        if (!(fabs(kt_a_ - kt_b_) <= kt_t_)) {                                                                         \
+            print_error("%s = %.9g, expected %s = %.9g within %.3g\n", #a, kt_a_, #b, kt_b_, kt_t_);                   \
+            fail();                                                                                                    \
+        }                                                                                                              \
     } while (0)
 
 /* Asserts a relative difference of at most rel. */
@@ -68,8 +68,8 @@ static inline double kerb_max_test(double a, double b) { return a > b ? a : b; }
 static inline double kerb_v2_distance_sq_test(kerb_vec2 p) { return p.x * p.x + p.y * p.y; }
 
 static inline int kt_body_finite(const kerb_body_state *b) {
-    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) &&
-           isfinite(b->velocity.x) && isfinite(b->velocity.y) && isfinite(b->yaw_rate);
+    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) && isfinite(b->velocity.x) &&
+           isfinite(b->velocity.y) && isfinite(b->yaw_rate);
 }
 
 #endif

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Game-loop integration: stepper, interpolation, input recording.
 kerb_add_test(test_loop SOURCES test_loop.c LIBS m)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # cmake -P script: runs the example game loop, which records its inputs, then
 # kerb-replay on that recording for the same number of steps, and checks
 # that both end with the same checksum of the car's state.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The README's C examples are compiled and run, so they stay true. The
 # first is a fragment (wrapped in main here); the others are whole programs.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/README.md)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # What the cmake -P test scripts share; they include() it.
 
 # kerb_script_require(SCRIPT VAR...): stops unless each -DVAR=... is given.

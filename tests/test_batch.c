@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * The batch step: kerb_cars_step() must give every car exactly what
  * kerb_car_step_on() gives it, bit for bit, and its shared lane solve must
@@ -26,7 +27,7 @@
  * side, then three more: every chunk of eight mixes defs, every def is the
  * majority of some chunk (so runs in lanes), and the last chunk is partial. */
 #define FLEET (3 + 8 * DEF_COUNT + 3)
-#define DEF_OF(c) ((c) < 3 ? (c) : ((c) - 3) / 8 % DEF_COUNT)
+#define DEF_OF(c) ((c) < 3 ? (c) : ((c)-3) / 8 % DEF_COUNT)
 
 static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
 static double rng_unit(void) {
@@ -60,9 +61,8 @@ static void build_models(void) {
 }
 
 static void random_car(kerb_car *car, const kerb_car_model *model) {
-    assert_int_equal(kerb_car_init(car, model, kerb_v2(rng_range(-100, 100), rng_range(-100, 100)),
-                                   rng_range(-3.1, 3.1)),
-                     KERB_OK);
+    assert_int_equal(
+        kerb_car_init(car, model, kerb_v2(rng_range(-100, 100), rng_range(-100, 100)), rng_range(-3.1, 3.1)), KERB_OK);
     assert_int_equal(kerb_car_set_rolling(car, rng_unit() < 0.2 ? 0.0 : rng_range(-5.0, 60.0)), KERB_OK);
     car->body.yaw_rate = rng_range(-1.0, 1.0);
     car->body.velocity.y += rng_range(-3.0, 3.0);
@@ -152,8 +152,10 @@ static void batch_equals_car_by_car(void **state) {
     for (int k = 0; k < WAYS; ++k) {
         print_message("lanes %s (%d wide) set up %ld car sub-steps in %ld car steps\n", way_name[k], way_width(k),
                       lane_substeps[k], 1200L * FLEET);
-        if (way_width(k)) assert_true(lane_substeps[k] > 1200L * FLEET / 2);
-        else assert_int_equal(lane_substeps[k], 0);
+        if (way_width(k))
+            assert_true(lane_substeps[k] > 1200L * FLEET / 2);
+        else
+            assert_int_equal(lane_substeps[k], 0);
     }
 }
 
@@ -210,7 +212,8 @@ static void batch_forces_equal_car_by_car(void **state) {
                               &lane_substeps[k]);
         for (int c = 0; c < FLEET; ++c) {
             kerb_car_forces f;
-            const kerb_result r = kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], on ? &on[c] : NULL, 1.0 / 60.0, &f);
+            const kerb_result r =
+                kerb_car_compute_forces(&alone[c], &bodies[c], &in[c], on ? &on[c] : NULL, 1.0 / 60.0, &f);
             for (int k = 0; k < WAYS; ++k) {
                 assert_int_equal(results[k][c], r);
                 if (r != KERB_OK) continue;
@@ -235,8 +238,8 @@ static void lane_width_follows_the_cpu(void **state) {
 #if KERB_HAVE_LANES
     __builtin_cpu_init();
     expected = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl") ? 8
-               : __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")    ? 4
-                                                                                     : 1;
+               : __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")       ? 4
+                                                                                       : 1;
 #endif
     assert_int_equal(kerb_cars_lane_width(), expected);
 }
@@ -311,8 +314,10 @@ static void lanes_solve_equals_wheels_solve(void **state) {
                 }
                 assert_true(kerb_wheels_lanes_key(&st[0]) >= 0);
                 for (int j = count; j < width; ++j) lanes[j] = lanes[0];
-                if (width == 8) kerb_wheels_solve_lanes8(lanes, count, NULL);
-                else kerb_wheels_solve_lanes4(lanes, count, NULL);
+                if (width == 8)
+                    kerb_wheels_solve_lanes8(lanes, count, NULL);
+                else
+                    kerb_wheels_solve_lanes4(lanes, count, NULL);
                 for (int j = 0; j < count; ++j) {
                     kerb_wheels_solve(ref[j].wi, &ref[j].par, ref[j].wo, ref[j].transfer);
                     ++compared;
@@ -342,12 +347,9 @@ static void lanes_solve_equals_wheels_solve(void **state) {
 int main(void) {
     build_models();
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(batch_equals_car_by_car),
-        cmocka_unit_test(batch_steps_a_repeated_car_twice),
-        cmocka_unit_test(batch_forces_equal_car_by_car),
-        cmocka_unit_test(batch_reports_each_car),
-        cmocka_unit_test(lane_width_follows_the_cpu),
-        cmocka_unit_test(lanes_solve_equals_wheels_solve),
+        cmocka_unit_test(batch_equals_car_by_car),       cmocka_unit_test(batch_steps_a_repeated_car_twice),
+        cmocka_unit_test(batch_forces_equal_car_by_car), cmocka_unit_test(batch_reports_each_car),
+        cmocka_unit_test(lane_width_follows_the_cpu),    cmocka_unit_test(lanes_solve_equals_wheels_solve),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The Box2D adapter, tested from C through kerb_box2d.h: walls stop fast cars,
  * surfaces under each wheel, car-versus-car contact, agreement with kerb's own
  * integrator, and the API's error handling. */
@@ -22,13 +23,13 @@
 static kerb_track g_track, g_track2;
 static kerb_car_model g_c5;
 
-#define assert_lt(a, b)                                                          \
-    do {                                                                         \
-        const double a_ = (a), b_ = (b);                                         \
-        if (!(a_ < b_)) {                                                        \
-            print_error("%s = %.9g is not below %s = %.9g\n", #a, a_, #b, b_);   \
-            fail();                                                              \
-        }                                                                        \
+#define assert_lt(a, b)                                                                                                \
+    do {                                                                                                               \
+        const double a_ = (a), b_ = (b);                                                                               \
+        if (!(a_ < b_)) {                                                                                              \
+            print_error("%s = %.9g is not below %s = %.9g\n", #a, a_, #b, b_);                                         \
+            fail();                                                                                                    \
+        }                                                                                                              \
     } while (0)
 
 static int setup(void **state) {
@@ -58,13 +59,11 @@ static kerb_b2_world *new_world(void) {
 }
 
 /* A car at a pose moving forward at `speed`, wheels rolling, in `gear`. */
-static void place(kerb_car *car, const kerb_car_model *model, kerb_vec2 p, double heading,
-                  double speed, int gear) {
+static void place(kerb_car *car, const kerb_car_model *model, kerb_vec2 p, double heading, double speed, int gear) {
     assert_int_equal(kerb_car_init(car, model, p, heading), KERB_OK);
     car->body.velocity = v2(speed * cos(heading), speed * sin(heading));
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
-        car->wheels[i].spin =
-            speed / (i < 2 ? model->def.front_tyre.radius : model->def.rear_tyre.radius);
+        car->wheels[i].spin = speed / (i < 2 ? model->def.front_tyre.radius : model->def.rear_tyre.radius);
     car->gear = car->target_gear = gear;
 }
 
@@ -86,8 +85,7 @@ static void add_wall(kerb_track *t, const double *xy, int n, int closed) {
     for (int i = 0; i < n; ++i) add_point(t, xy[2 * i], xy[2 * i + 1]);
 }
 
-static void add_zone(kerb_track *t, kerb_surface_type s, double x0, double y0, double x1,
-                     double y1) {
+static void add_zone(kerb_track *t, kerb_surface_type s, double x0, double y0, double x1, double y1) {
     kerb_track_zone *z = &t->zones[t->zone_count++];
     z->span.first = t->point_count;
     z->span.count = 4;
@@ -99,8 +97,8 @@ static void add_zone(kerb_track *t, kerb_surface_type s, double x0, double y0, d
 }
 
 static int body_finite(const kerb_body_state *b) {
-    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) &&
-           isfinite(b->velocity.x) && isfinite(b->velocity.y) && isfinite(b->yaw_rate);
+    return isfinite(b->position.x) && isfinite(b->position.y) && isfinite(b->heading) && isfinite(b->velocity.x) &&
+           isfinite(b->velocity.y) && isfinite(b->yaw_rate);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -149,10 +147,10 @@ static void drive_at_wall(double direction, int substeps, int bullet) {
         }
     }
     print_message("wall at %+.0f m: nose got to %.3f m of it, %d hit(s), approach %.1f m/s, "
-                  "impulse %.0f N*s, bounced back at %.1f m/s\n", wall_x, 60.0 - furthest, hits,
-                  approach, impulse, kerb_car_speed(&car));
+                  "impulse %.0f N*s, bounced back at %.1f m/s\n",
+                  wall_x, 60.0 - furthest, hits, approach, impulse, kerb_car_speed(&car));
     assert_true(hits >= 1);
-    assert_lt(60.0, approach); /* the first contact saw the full speed */
+    assert_lt(60.0, approach);                               /* the first contact saw the full speed */
     assert_lt(0.5 * g_c5.def.body.mass * approach, impulse); /* and stopped a car at that speed */
     assert_lt(direction * car.body.position.x, 60.0 - half + 0.05);
     assert_lt(fabs(car.body.velocity.x), 75.0); /* it did bounce, not pass */
@@ -216,8 +214,8 @@ static void test_closed_wall_keeps_cars_inside(void **state) {
 /* Runs one car for `steps` on a track whose default surface is `surface`.
  * Returns the final car; *max_slip gets the largest |slip ratio| of the rear
  * wheels and *max_angle the largest |slip angle| of the front wheels. */
-static kerb_car run_on(kerb_surface_type surface, double speed, kerb_car_input in, int steps,
-                       double *max_slip, double *max_angle) {
+static kerb_car run_on(kerb_surface_type surface, double speed, kerb_car_input in, int steps, double *max_slip,
+                       double *max_angle) {
     clear_track(&g_track);
     g_track.default_surface = surface;
     kerb_b2_world *w = new_world();
@@ -251,8 +249,8 @@ static void test_grass_slows_a_coasting_car_more(void **state) {
     const kerb_car_input in = kerb_default_input();
     const kerb_car asphalt = run_on(KERB_SURFACE_ASPHALT, 30.0, in, 180, NULL, NULL);
     const kerb_car grass = run_on(KERB_SURFACE_GRASS, 30.0, in, 180, NULL, NULL);
-    print_message("coast 3 s from 30 m/s: asphalt %.2f m/s, grass %.2f m/s\n",
-                  kerb_car_speed(&asphalt), kerb_car_speed(&grass));
+    print_message("coast 3 s from 30 m/s: asphalt %.2f m/s, grass %.2f m/s\n", kerb_car_speed(&asphalt),
+                  kerb_car_speed(&grass));
     assert_lt(kerb_car_speed(&grass) + 1.0, kerb_car_speed(&asphalt));
     assert_lt(grass.body.position.x, asphalt.body.position.x);
 }
@@ -263,8 +261,8 @@ static void test_grass_slows_a_car_at_full_throttle(void **state) {
     in.throttle = 1.0;
     const kerb_car asphalt = run_on(KERB_SURFACE_ASPHALT, 0.0, in, 300, NULL, NULL);
     const kerb_car grass = run_on(KERB_SURFACE_GRASS, 0.0, in, 300, NULL, NULL);
-    print_message("5 s full throttle from rest: asphalt %.1f m, grass %.1f m\n",
-                  asphalt.body.position.x, grass.body.position.x);
+    print_message("5 s full throttle from rest: asphalt %.1f m, grass %.1f m\n", asphalt.body.position.x,
+                  grass.body.position.x);
     assert_lt(grass.body.position.x, asphalt.body.position.x);
     assert_lt(kerb_car_speed(&grass), kerb_car_speed(&asphalt));
 }
@@ -285,8 +283,7 @@ static void test_ice_wheels_slip_more(void **state) {
     double angle_asphalt = 0.0, angle_ice = 0.0;
     run_on(KERB_SURFACE_ASPHALT, 25.0, turn, 90, NULL, &angle_asphalt);
     run_on(KERB_SURFACE_ICE, 25.0, turn, 90, NULL, &angle_ice);
-    print_message("turn: front slip angle asphalt %.3f rad, ice %.3f rad\n", angle_asphalt,
-                  angle_ice);
+    print_message("turn: front slip angle asphalt %.3f rad, ice %.3f rad\n", angle_asphalt, angle_ice);
     assert_lt(angle_asphalt, angle_ice);
 }
 
@@ -316,11 +313,9 @@ static void test_surface_per_wheel(void **state) {
         left = fmax(left, fabs(car.wheels[KERB_WHEEL_REAR_LEFT].slip_ratio));
         right = fmax(right, fabs(car.wheels[KERB_WHEEL_REAR_RIGHT].slip_ratio));
     }
-    print_message("split surface launch: rear-left (ice) %.3f, rear-right (asphalt) %.3f\n", left,
-                  right);
+    print_message("split surface launch: rear-left (ice) %.3f, rear-right (asphalt) %.3f\n", left, right);
     assert_lt(right, left);
-    assert_true(car.wheels[KERB_WHEEL_REAR_LEFT].surface_grip ==
-                kerb_surface_of(KERB_SURFACE_ICE).grip);
+    assert_true(car.wheels[KERB_WHEEL_REAR_LEFT].surface_grip == kerb_surface_of(KERB_SURFACE_ICE).grip);
     kerb_b2_world_destroy(w);
 }
 
@@ -347,8 +342,10 @@ static void test_two_cars_collide(void **state) {
             const kerb_b2_hit h = kerb_b2_world_hit(w, i);
             assert_int_equal(h.other_car, 1 - h.car);
             assert_true(isfinite(h.normal_impulse) && h.normal_impulse >= 0.0);
-            if (h.car == 0) ++hits_a;
-            else ++hits_b;
+            if (h.car == 0)
+                ++hits_a;
+            else
+                ++hits_b;
         }
         assert_true(body_finite(&a.body) && body_finite(&b.body));
         assert_lt(kerb_car_speed(&a), 40.0);
@@ -361,8 +358,8 @@ static void test_two_cars_collide(void **state) {
     /* Both changed course: A picked up +y motion or turned, B lost its line. */
     const double course_a = atan2(a.body.velocity.y, a.body.velocity.x);
     const double course_b = atan2(b.body.velocity.y, b.body.velocity.x);
-    print_message("after the crash: A course %.1f deg (was 0), B course %.1f deg (was 90)\n",
-                  course_a * 180.0 / PI, course_b * 180.0 / PI);
+    print_message("after the crash: A course %.1f deg (was 0), B course %.1f deg (was 90)\n", course_a * 180.0 / PI,
+                  course_b * 180.0 / PI);
     assert_lt(5.0 * PI / 180.0, fabs(wrap(course_a - 0.0)) + fabs(a.body.position.y) * 0.1);
     assert_lt(5.0 * PI / 180.0, fabs(wrap(course_b - 0.5 * PI)) + fabs(b.body.position.x) * 0.1);
     assert_lt(1.0, fabs(a.body.position.y));
@@ -425,8 +422,7 @@ static kerb_car_input manoeuvre(double t) {
 
 /* Drives the manoeuvre on both integrators; returns the position error
  * relative to the distance travelled and writes the heading error (rad). */
-static double agreement(const kerb_car_model *model, int substeps, double *heading_error,
-                        double *distance) {
+static double agreement(const kerb_car_model *model, int substeps, double *heading_error, double *distance) {
     kerb_b2_world *w = new_world();
     kerb_car alone, boxed;
     /* Rolling start (a standing start is mostly wheelspin at the limiter). */
@@ -440,11 +436,10 @@ static double agreement(const kerb_car_model *model, int substeps, double *headi
         const kerb_vec2 before = alone.body.position;
         assert_int_equal(kerb_car_step(&alone, &in, DT), KERB_OK);
         assert_int_equal(kerb_b2_world_step(w, &in, DT, substeps), KERB_OK);
-        assert_int_equal(kerb_b2_world_last_substeps(w),
-                         (int)ceil(DT / model->def.max_substep - 1e-9));
+        assert_int_equal(kerb_b2_world_last_substeps(w), (int)ceil(DT / model->def.max_substep - 1e-9));
         travelled += hypot(alone.body.position.x - before.x, alone.body.position.y - before.y);
-        const double e = hypot(alone.body.position.x - boxed.body.position.x,
-                               alone.body.position.y - boxed.body.position.y);
+        const double e =
+            hypot(alone.body.position.x - boxed.body.position.x, alone.body.position.y - boxed.body.position.y);
         if (travelled > 1.0 && e / travelled > worst) worst = e / travelled;
         const double eh = fabs(wrap(alone.body.heading - boxed.body.heading));
         if (eh > worst_heading) worst_heading = eh;
@@ -462,7 +457,8 @@ static void test_agrees_with_standalone_integrator(void **state) {
      * the world's default rule picks the same count. */
     const double rel = agreement(&g_c5, KERB_B2_WORLD_SUBSTEPS, &heading, &distance);
     print_message("agreement, h = 1/240 s: %.1f m travelled, worst position error %.2e of it, "
-                  "worst heading error %.2e rad\n", distance, rel, heading);
+                  "worst heading error %.2e rad\n",
+                  distance, rel, heading);
     assert_lt(300.0, distance);
     assert_lt(rel, 0.01);
     assert_lt(heading, 0.01);
@@ -477,7 +473,8 @@ static void test_agrees_with_one_substep(void **state) {
     double heading = 0.0, distance = 0.0;
     const double rel = agreement(&model, 1, &heading, &distance);
     print_message("agreement, h = 1/60 s: %.1f m travelled, worst position error %.2e of it, "
-                  "worst heading error %.2e rad\n", distance, rel, heading);
+                  "worst heading error %.2e rad\n",
+                  distance, rel, heading);
     assert_lt(rel, 0.01);
     /* One coarse step through a slalom at the limit: Box2D's float state
      * rounds differently and the slide amplifies it; 0.02 rad is still
@@ -552,8 +549,7 @@ static uint64_t run_grid(void) {
     kerb_car cars[N];
     kerb_car_input in[N];
     for (int i = 0; i < N; ++i) {
-        assert_int_equal(kerb_car_init(&cars[i], &g_c5, v2(-30.0 + 12.0 * (i % 6), -20.0 + 8.0 * (i / 6)),
-                                       0.25 * PI),
+        assert_int_equal(kerb_car_init(&cars[i], &g_c5, v2(-30.0 + 12.0 * (i % 6), -20.0 + 8.0 * (i / 6)), 0.25 * PI),
                          KERB_OK);
         assert_non_null(kerb_b2_car_add(w, &cars[i]));
         assert_int_equal(kerb_b2_car_index(kerb_b2_world_car(w, i)), i);
@@ -620,8 +616,7 @@ static void test_bad_arguments(void **state) {
     assert_int_equal(kerb_b2_world_step(w, &in, NAN, 1), KERB_ERROR_INVALID_DT);
     assert_int_equal(kerb_b2_world_step(w, &in, 100.0, 1), KERB_ERROR_INVALID_DT);
     assert_int_equal(kerb_b2_world_step(w, &in, DT, -1), KERB_ERROR_INVALID_INPUT);
-    assert_int_equal(kerb_b2_world_step(w, &in, DT, KERB_B2_MAX_SUBSTEPS + 1),
-                     KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(kerb_b2_world_step(w, &in, DT, KERB_B2_MAX_SUBSTEPS + 1), KERB_ERROR_INVALID_INPUT);
     in.steer = NAN;
     assert_int_equal(kerb_b2_world_step(w, &in, DT, 1), KERB_ERROR_INVALID_INPUT);
     assert_memory_equal(&car, &before, sizeof car);

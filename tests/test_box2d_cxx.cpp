@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 // kerb_box2d.h compiles as C++ and, with Box2D's header included first,
 // offers typed accessors; the car body's mass data are the def's exactly.
 #include <box2d/box2d.h>
@@ -54,10 +55,8 @@ int main() {
         const float length = box.upperBound.x - box.lowerBound.x;
         const float width = box.upperBound.y - box.lowerBound.y;
         // The AABB includes Box2D's polygon skin (b2_polygonRadius on each side).
-        check(std::fabs(length - static_cast<float>(def.body.length) - 2.0f * b2_polygonRadius) < 1e-4f,
-              "box length");
-        check(std::fabs(width - static_cast<float>(def.body.width) - 2.0f * b2_polygonRadius) < 1e-4f,
-              "box width");
+        check(std::fabs(length - static_cast<float>(def.body.length) - 2.0f * b2_polygonRadius) < 1e-4f, "box length");
+        check(std::fabs(width - static_cast<float>(def.body.width) - 2.0f * b2_polygonRadius) < 1e-4f, "box width");
     }
 
     kerb_car_input in = kerb_default_input();

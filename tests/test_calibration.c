@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Every bundled car against the published figures in its own file: each
  * figure the file's [published] section gives must come out of the spec
  * sheet within 5 %. Run once per car file (the path is the argument). */
@@ -32,9 +33,8 @@ static void matches_published_figures(void **state) {
     assert_int_equal(kerb_spec_sheet_measure(&m, &s), KERB_OK);
     print_message("%s (%s)\n", car_path, pub.source);
     int given = 0;
-    const double figures[] = {pub.zero_to_60mph, pub.zero_to_100kmh, pub.quarter_mile_time,
-                              pub.quarter_mile_speed_mph, pub.top_speed_mph, pub.braking_60mph_m,
-                              pub.braking_100kmh_m, pub.skidpad_g};
+    const double figures[] = {pub.zero_to_60mph, pub.zero_to_100kmh,  pub.quarter_mile_time, pub.quarter_mile_speed_mph,
+                              pub.top_speed_mph, pub.braking_60mph_m, pub.braking_100kmh_m,  pub.skidpad_g};
     for (size_t i = 0; i < sizeof figures / sizeof figures[0]; ++i) given += figures[i] >= 0.0;
     assert_true(given >= 1); /* every bundled car names at least one real figure */
     check("0-60 mph (s)", s.zero_to_60mph, pub.zero_to_60mph);

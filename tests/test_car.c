@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The whole car on kerb's own integrator, in a straight line (seed 1.4-1.9,
  * 2.1-2.3): top speed, standstill, braking, coasting, convergence,
  * determinism. */
@@ -13,13 +14,15 @@ static double balance_speed(const kerb_car_model *m, int gear) {
     for (int i = 0; i < 200; ++i) {
         const double v = 0.5 * (lo + hi);
         const double rpm = kerb_rpm_from_wheel_spin(v / r, ratio, 1.0);
-        const double drive = kerb_drive_force(kerb_engine_torque(&d->engine, rpm, 1.0),
-                                              kerb_gearbox_ratio(&d->gearbox, gear),
-                                              d->gearbox.final_drive_ratio, d->gearbox.efficiency, r);
+        const double drive =
+            kerb_drive_force(kerb_engine_torque(&d->engine, rpm, 1.0), kerb_gearbox_ratio(&d->gearbox, gear),
+                             d->gearbox.final_drive_ratio, d->gearbox.efficiency, r);
         const double resist = m->drag_constant * v * v + d->resistance.rolling_resistance * v +
                               d->resistance.rolling_coefficient * d->body.mass * d->body.gravity;
-        if (drive > resist) lo = v;
-        else hi = v;
+        if (drive > resist)
+            lo = v;
+        else
+            hi = v;
     }
     return 0.5 * (lo + hi);
 }
@@ -130,7 +133,8 @@ static void coasting_slows_monotonically(void **state) {
     for (int i = 0; i < 60 * 240; ++i) {
         assert_int_equal(kerb_car_step(&c, &coast, 1.0 / 60.0), KERB_OK);
         const double v = kerb_car_speed(&c);
-        if (!(v <= prev + 1e-9)) print_error("t=%.3f v=%.9f prev=%.9f gear %d rpm %.1f\n", c.time, v, prev, c.gear, c.engine_rpm);
+        if (!(v <= prev + 1e-9))
+            print_error("t=%.3f v=%.9f prev=%.9f gear %d rpm %.1f\n", c.time, v, prev, c.gear, c.engine_rpm);
         assert_true(v <= prev + 1e-9);
         assert_true(c.engine_rpm >= m.def.engine.idle_rpm); /* never stalls */
         assert_true(kerb_car_local_velocity(&c).x >= -1e-9);
@@ -172,12 +176,12 @@ static kerb_car steady_turn(int hz) {
 static void steady_turn_converges_60_vs_1000_hz(void **state) {
     (void)state;
     const kerb_car coarse = steady_turn(60), fine = steady_turn(1000);
-    const double dv = hypot(coarse.body.velocity.x, coarse.body.velocity.y) -
-                      hypot(fine.body.velocity.x, fine.body.velocity.y);
-    const double dp = hypot(coarse.body.position.x - fine.body.position.x,
-                            coarse.body.position.y - fine.body.position.y);
-    print_message("steady turn, 60 vs 1000 Hz after 10 s: speed %+.4f m/s, position %.3f m, heading %+.4f rad\n",
-                  dv, dp, coarse.body.heading - fine.body.heading);
+    const double dv =
+        hypot(coarse.body.velocity.x, coarse.body.velocity.y) - hypot(fine.body.velocity.x, fine.body.velocity.y);
+    const double dp =
+        hypot(coarse.body.position.x - fine.body.position.x, coarse.body.position.y - fine.body.position.y);
+    print_message("steady turn, 60 vs 1000 Hz after 10 s: speed %+.4f m/s, position %.3f m, heading %+.4f rad\n", dv,
+                  dp, coarse.body.heading - fine.body.heading);
     assert_true(fabs(fine.body.yaw_rate) > 0.2); /* it is turning */
     assert_near(dv, 0.0, 0.02);
     assert_near(dp, 0.0, 1.0); /* about 300 m of arc */
@@ -204,14 +208,10 @@ static void same_run_is_bit_identical(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(top_speed_matches_force_balance),
-        cmocka_unit_test(parked_car_stays_put),
-        cmocka_unit_test(braking_from_30_stops_and_stays),
-        cmocka_unit_test(braked_wheels_never_outrun_the_road),
-        cmocka_unit_test(coasting_slows_monotonically),
-        cmocka_unit_test(launch_converges_60_vs_1000_hz),
-        cmocka_unit_test(steady_turn_converges_60_vs_1000_hz),
-        cmocka_unit_test(same_run_is_bit_identical),
+        cmocka_unit_test(top_speed_matches_force_balance),     cmocka_unit_test(parked_car_stays_put),
+        cmocka_unit_test(braking_from_30_stops_and_stays),     cmocka_unit_test(braked_wheels_never_outrun_the_road),
+        cmocka_unit_test(coasting_slows_monotonically),        cmocka_unit_test(launch_converges_60_vs_1000_hz),
+        cmocka_unit_test(steady_turn_converges_60_vs_1000_hz), cmocka_unit_test(same_run_is_bit_identical),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

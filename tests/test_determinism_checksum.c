@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * Determinism across builds: replays an input script (the bundled lap) on
  * kerb's standalone integrator for several car variants and prints one
@@ -98,8 +99,10 @@ static const kerb_car_input *sample(double t) {
     }
     while (hi - lo > 1) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (rows[mid].t <= t + 1e-9) lo = mid;
-        else hi = mid;
+        if (rows[mid].t <= t + 1e-9)
+            lo = mid;
+        else
+            hi = mid;
     }
     return &rows[lo].in;
 }
@@ -157,8 +160,8 @@ int main(int argc, char **argv) {
             }
         }
         const uint64_t c = kerb_car_checksum(&car);
-        printf("variant %d: x %.17g y %.17g heading %.17g checksum 0x%016llx\n", v,
-               car.body.position.x, car.body.position.y, car.body.heading, (unsigned long long)c);
+        printf("variant %d: x %.17g y %.17g heading %.17g checksum 0x%016llx\n", v, car.body.position.x,
+               car.body.position.y, car.body.heading, (unsigned long long)c);
         total = mix(total, c);
     }
     printf("checksum 0x%016llx\n", (unsigned long long)total);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * Convergence in the step rate: the bundled lap (Corvette C5 on the Kerb
  * Ring, standalone integrator with the track's surfaces under each wheel)
@@ -37,8 +38,7 @@ static double wrap_angle(double a) {
     return a;
 }
 
-static run_result run(const kerb_car_def *base, const kerb_input_script *script, int hz,
-                      int substep_is_dt) {
+static run_result run(const kerb_car_def *base, const kerb_input_script *script, int hz, int substep_is_dt) {
     run_result out;
     memset(&out, 0, sizeof out);
     kerb_car_def def = *base;
@@ -94,8 +94,8 @@ int main(int argc, char **argv) {
     int failed = 0;
     for (int mode = 0; mode < 2; ++mode) {
         if (mode == 0)
-            printf("max_substep as in the car file (%.9g s = 1/%.4g s), 30 s of the lap:\n",
-                   def.max_substep, 1.0 / def.max_substep);
+            printf("max_substep as in the car file (%.9g s = 1/%.4g s), 30 s of the lap:\n", def.max_substep,
+                   1.0 / def.max_substep);
         else
             printf("for information, max_substep = dt (no sub-stepping):\n");
         run_result res[4];
@@ -114,19 +114,18 @@ int main(int argc, char **argv) {
                 continue;
             }
             const run_result *r = &res[i];
-            const double dpos = hypot(r->body.position.x - ref->body.position.x,
-                                      r->body.position.y - ref->body.position.y);
+            const double dpos =
+                hypot(r->body.position.x - ref->body.position.x, r->body.position.y - ref->body.position.y);
             const double dhead = fabs(wrap_angle(r->body.heading - ref->body.heading));
-            const double dspeed = hypot(r->body.velocity.x, r->body.velocity.y) -
-                                  hypot(ref->body.velocity.x, ref->body.velocity.y);
+            const double dspeed =
+                hypot(r->body.velocity.x, r->body.velocity.y) - hypot(ref->body.velocity.x, ref->body.velocity.y);
             const int gated = mode == 0 && rates[i] == 60;
             const int pass = dpos <= POSITION_TOLERANCE && dhead <= HEADING_TOLERANCE;
             printf("  %4d Hz: x %.4f m, y %.4f m, heading %.5f rad; vs 1000 Hz: position %.4f m, "
                    "heading %.5f rad, speed %+.4f m/s, distance %+.3f m%s\n",
-                   rates[i], r->body.position.x, r->body.position.y, r->body.heading, dpos, dhead,
-                   dspeed, r->distance - ref->distance,
-                   gated ? (pass ? "  [within 1 m / 0.05 rad: ok]" : "  [within 1 m / 0.05 rad: FAILED]")
-                         : "");
+                   rates[i], r->body.position.x, r->body.position.y, r->body.heading, dpos, dhead, dspeed,
+                   r->distance - ref->distance,
+                   gated ? (pass ? "  [within 1 m / 0.05 rad: ok]" : "  [within 1 m / 0.05 rad: FAILED]") : "");
             if (gated && !pass) failed = 1;
         }
     }

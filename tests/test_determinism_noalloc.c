@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * No allocation in kerb's core: this program is linked together with the
  * core's sources and -Wl,--wrap=malloc (and calloc, realloc, free,
@@ -126,8 +127,7 @@ int main(void) {
     kerb_stepper stepper;
     ok = ok && kerb_stepper_init_hz(&stepper, 60, 8) == KERB_OK;
     kerb_input_recorder rec;
-    ok = ok && kerb_input_recorder_init(&rec, 60.0, record_buffer, sizeof record_buffer, NULL, 1) ==
-                   KERB_RECORD_OK;
+    ok = ok && kerb_input_recorder_init(&rec, 60.0, record_buffer, sizeof record_buffer, NULL, 1) == KERB_RECORD_OK;
     double checksum_mix = 0.0;
     for (int k = 0; k < STEPS && ok; ++k) {
         kerb_stepper_frame frame;
@@ -199,8 +199,8 @@ int main(void) {
     kerb_input_recorder_finish(&rec);
     armed = 0;
 
-    printf("%d cars x %d frames stepped; %ld allocation calls from kerb while stepping (mix %g)\n",
-           CARS, STEPS, allocations, checksum_mix);
+    printf("%d cars x %d frames stepped; %ld allocation calls from kerb while stepping (mix %g)\n", CARS, STEPS,
+           allocations, checksum_mix);
     if (!ok) return 1;
     if (allocations != 0) {
         printf("FAILED: kerb allocated\n");

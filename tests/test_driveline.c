@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Driveline (seed 2.1-2.3): clutch launch, engine speed from wheel spin,
  * drive layouts, differentials, and the assists that act on torque. */
 #include "kerb_test.h"
@@ -80,8 +81,7 @@ static kerb_surface_contact ice_under_rear_left(void) {
 }
 
 /* One driven rear wheel on ice, the other on asphalt. */
-static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap,
-                                  double *force_ratio) {
+static void split_friction_launch(kerb_differential_type diff, double *speed, double *spin_gap, double *force_ratio) {
     kerb_car_def d = c5();
     d.driveline.differential = diff;
     const kerb_car_model m = kt_model(d);
@@ -113,8 +113,8 @@ static void differentials_on_split_friction(void **state) {
      * push alike and the icy one sets the pace. */
     assert_near(r_open, 1.0, 0.2);
     assert_true(r_locked > 3.0);
-    print_message("split-mu launch, 3 s: open %.2f m/s (gap %.1f rad/s), LSD %.2f (%.1f), locked %.2f (%.1f)\n",
-                  v_open, gap_open, v_lsd, gap_lsd, v_locked, gap_locked);
+    print_message("split-mu launch, 3 s: open %.2f m/s (gap %.1f rad/s), LSD %.2f (%.1f), locked %.2f (%.1f)\n", v_open,
+                  gap_open, v_lsd, gap_lsd, v_locked, gap_locked);
     /* Open: the icy wheel spins away and limits both (equal torque). */
     assert_true(gap_open > 20.0);
     /* Locked: both turn together. */
@@ -144,7 +144,7 @@ static void traction_control_limits_wheelspin(void **state) {
         }
     }
     print_message("full-throttle launch: peak rear slip ratio %.2f without TC, %.3f with\n", worst_off, worst_on);
-    assert_true(worst_off > 0.5);                    /* the C5 lights its tyres */
+    assert_true(worst_off > 0.5);                         /* the C5 lights its tyres */
     assert_true(worst_on < 2.0 * off.peak_slip_ratio[1]); /* TC holds it near the peak */
     assert_true(kerb_car_speed(&b) > kerb_car_speed(&a)); /* and gets away faster */
 }
@@ -193,8 +193,8 @@ static void limited_slip_memory_changes_nothing(void **state) {
     int last = 0;
     for (int k = 0; k < 60 * 20; ++k) {
         const double t = k / 60.0;
-        const kerb_car_input in = kt_input(t < 10.0 ? 0.8 : 0.5 + 0.5 * sin(t), 0.0,
-                                           t < 10.0 ? 0.5 : 0.8 * sin(1.7 * t));
+        const kerb_car_input in =
+            kt_input(t < 10.0 ? 0.8 : 0.5 + 0.5 * sin(t), 0.0, t < 10.0 ? 0.5 : 0.8 * sin(1.7 * t));
         cold.differential_slip[0] = cold.differential_slip[1] = 0;
         assert_int_equal(kerb_car_step(&warm, &in, 1.0 / 60.0), KERB_OK);
         assert_int_equal(kerb_car_step(&cold, &in, 1.0 / 60.0), KERB_OK);
@@ -207,7 +207,7 @@ static void limited_slip_memory_changes_nothing(void **state) {
     print_message("rear differential slipping in %ld of 1200 steps, %ld changes; warm and cold start %.3g m apart\n",
                   slipping, changes, dp);
     assert_true(slipping > 100 && changes > 4); /* both states were visited */
-    assert_true(dp < 0.01); /* after about 500 m */
+    assert_true(dp < 0.01);                     /* after about 500 m */
     assert_near(warm.body.heading, cold.body.heading, 1e-4);
 }
 
@@ -237,8 +237,9 @@ static void spinning_wheel_slides_at_60_hz(void **state) {
     const double coarse = rear_force_in_wheelspin(60, &slip60, &peak60);
     const double fine = rear_force_in_wheelspin(1000, &slip1000, &peak1000);
     print_message("rear force 0.1 s into a launch: %.0f N at 60 Hz (slip %.2f), %.0f N at 1000 Hz (slip %.2f); "
-                  "peak %.0f N\n", coarse, slip60, fine, slip1000, peak1000);
-    assert_true(slip1000 > 3.0);      /* well past the peak */
+                  "peak %.0f N\n",
+                  coarse, slip60, fine, slip1000, peak1000);
+    assert_true(slip1000 > 3.0);        /* well past the peak */
     assert_true(fine < 0.9 * peak1000); /* sliding, on the falling curve */
     assert_rel(coarse, fine, 0.03);
 }
@@ -255,10 +256,9 @@ static double held_axle_share_of_limit(const kerb_car *c, int axle, double gap_b
     const double axle_torque = fabs(l->drive_torque + r->drive_torque);
     const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
     const double brake_sign = l->spin > 0.0 ? 1.0 : (l->spin < 0.0 ? -1.0 : 0.0);
-    const double moved = 0.5 * fabs(tyre->radius * (l->force_long - r->force_long) +
-                                    (r->drive_torque - l->drive_torque) +
-                                    brake_sign * (l->brake_torque - r->brake_torque) +
-                                    tyre->wheel_inertia * gap_before / h);
+    const double moved =
+        0.5 * fabs(tyre->radius * (l->force_long - r->force_long) + (r->drive_torque - l->drive_torque) +
+                   brake_sign * (l->brake_torque - r->brake_torque) + tyre->wheel_inertia * gap_before / h);
     return moved / limit;
 }
 
@@ -428,8 +428,9 @@ static void braking_in_gear_conserves_driveline_momentum(void **state) {
     const double ratio = kerb_gearbox_ratio(&def.gearbox, c.gear) * def.gearbox.final_drive_ratio;
     const double inertia_w = def.front_tyre.wheel_inertia, inertia_e = def.engine.inertia * ratio * ratio;
     const double radius = def.front_tyre.radius;
-#define KT_MOMENTUM(car) (inertia_w * ((car).wheels[0].spin + (car).wheels[1].spin) + \
-                          inertia_e * 0.5 * ((car).wheels[0].spin + (car).wheels[1].spin))
+#define KT_MOMENTUM(car)                                                                                               \
+    (inertia_w * ((car).wheels[0].spin + (car).wheels[1].spin) +                                                       \
+     inertia_e * 0.5 * ((car).wheels[0].spin + (car).wheels[1].spin))
     kt_run(&c, &in, 60.0, 0.2); /* the brakes applied, the clutch closed */
     assert_near(c.clutch_slip, 0.0, 0.0);
     const double start = KT_MOMENTUM(c);
@@ -449,7 +450,8 @@ static void braking_in_gear_conserves_driveline_momentum(void **state) {
     const double change = KT_MOMENTUM(c) - start;
 #undef KT_MOMENTUM
     print_message("braking in gear %d for %.2f s: momentum change %.3f N*m*s, torque impulse %.3f "
-                  "(brakes %.1f)\n", c.gear, steps * h, change, impulse, brake_impulse);
+                  "(brakes %.1f)\n",
+                  c.gear, steps * h, change, impulse, brake_impulse);
     assert_true(steps > 30);
     assert_near(change, impulse, 1e-6 * brake_impulse);
 }

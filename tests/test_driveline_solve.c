@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * The wheel solve's locked axle (src/driveline.c, internal): the torque it
  * reports moving between its wheels is the one that holds them together.
@@ -56,8 +57,8 @@ static double transfer_holds_wheels_together(kerb_substep st, const char *what) 
     st.wi[RIGHT].drive_torque -= transfer[REAR];
     kerb_wheels_solve(st.wi, &st.par, apart, transfer_apart);
     const double spin = locked[LEFT].spin, scale = fmax(1.0, fabs(spin));
-    print_message("%s: transfer %.2f N*m; locked spin %.6f, apart %.6f / %.6f rad/s; held %d\n", what,
-                  transfer[REAR], spin, apart[LEFT].spin, apart[RIGHT].spin, locked[LEFT].held);
+    print_message("%s: transfer %.2f N*m; locked spin %.6f, apart %.6f / %.6f rad/s; held %d\n", what, transfer[REAR],
+                  spin, apart[LEFT].spin, apart[RIGHT].spin, locked[LEFT].held);
     assert_int_equal(locked[LEFT].held, 0);
     assert_near(apart[LEFT].spin, spin, 1e-9 * scale);
     assert_near(apart[RIGHT].spin, spin, 1e-9 * scale);
@@ -73,8 +74,8 @@ static void locked_axle_transfer_is_the_torque_that_holds_it(void **state) {
     const kerb_car_model m = kt_model(kerb_corvette_c5_def());
 
     /* Under power in a turn: the tyres' torques differ (uneven loads). */
-    const double cornering = transfer_holds_wheels_together(rear_locked_substep(&m, 20.0, 0.3, 0.4, 0.0, 1),
-                                                            "power in a turn");
+    const double cornering =
+        transfer_holds_wheels_together(rear_locked_substep(&m, 20.0, 0.3, 0.4, 0.0, 1), "power in a turn");
     assert_true(fabs(cornering) > 1.0);
 
     /* Sliding brakes, 500 and 200 N*m: half their difference goes to the

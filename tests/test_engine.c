@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Engine: torque curve lookup (seed 2.1), throttle, limiter, engine braking, HP (seed 1.1). */
 #include "kerb_test.h"
 
@@ -93,10 +94,10 @@ static void horsepower_formula(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(curve_exact_at_points),   cmocka_unit_test(curve_linear_between_points),
-        cmocka_unit_test(curve_clamped_outside),   cmocka_unit_test(single_point_curve_is_flat),
-        cmocka_unit_test(throttle_scales_torque),  cmocka_unit_test(engine_braking_when_closed),
-        cmocka_unit_test(limiter_cuts_drive),      cmocka_unit_test(horsepower_formula),
+        cmocka_unit_test(curve_exact_at_points),  cmocka_unit_test(curve_linear_between_points),
+        cmocka_unit_test(curve_clamped_outside),  cmocka_unit_test(single_point_curve_is_flat),
+        cmocka_unit_test(throttle_scales_torque), cmocka_unit_test(engine_braking_when_closed),
+        cmocka_unit_test(limiter_cuts_drive),     cmocka_unit_test(horsepower_formula),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Gearbox and final drive (seed 1.1, 2.1): drive force, rpm from wheel spin,
  * the automatic's hysteresis, shifting in the car. */
 #include "kerb_test.h"
@@ -42,8 +43,10 @@ static void automatic_never_hunts(void **state) {
                 const int after = kerb_gearbox_automatic_gear(&g, next, new_rpm);
                 /* It may carry on in the same direction (several downshifts
                  * when stopping) but never straight back. */
-                if (next > gear) assert_true(after >= next);
-                else assert_true(after <= next);
+                if (next > gear)
+                    assert_true(after >= next);
+                else
+                    assert_true(after <= next);
             }
         }
     }
@@ -139,10 +142,11 @@ static void automatic_upshift_is_not_late(void **state) {
         if (rpm < lowest) lowest = rpm;
     }
     print_message("engine speed before the upshift at 60 Hz: mean %.2f rpm, lowest %.2f (upshift_rpm %.0f, "
-                  "rise per step %.2f rpm)\n", mean, lowest, up, rise);
+                  "rise per step %.2f rpm)\n",
+                  mean, lowest, up, rise);
     assert_true(rise > 4.0);
-    assert_true(lowest < up);                     /* some shifts come before the crossing */
-    assert_true(fabs(mean - up) < 0.2 * rise);    /* and on average at it */
+    assert_true(lowest < up);                  /* some shifts come before the crossing */
+    assert_true(fabs(mean - up) < 0.2 * rise); /* and on average at it */
 }
 
 static void automatic_shifts_up_through_the_box(void **state) {

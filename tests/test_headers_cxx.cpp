@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 // kerb's C headers compile as C++ and link from C++ code.
 #include "kerb/kerb.h"
 #include "kerb/kerb_report.h"

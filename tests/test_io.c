@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb_io: car files, input scripts, track files. */
 #include "kerb_test.h"
 
@@ -12,42 +13,79 @@
 
 #define SAME(field) assert_true(a->field == b->field)
 static void assert_tyre_equal(const kerb_tyre_def *a, const kerb_tyre_def *b) {
-    SAME(model); SAME(friction); SAME(peak_slip_ratio); SAME(peak_slip_angle);
-    SAME(slide_friction_ratio); SAME(pacejka_longitudinal.b); SAME(pacejka_longitudinal.c);
-    SAME(pacejka_longitudinal.e); SAME(pacejka_lateral.b); SAME(pacejka_lateral.c);
-    SAME(pacejka_lateral.e); SAME(load_sensitivity); SAME(nominal_load); SAME(radius);
+    SAME(model);
+    SAME(friction);
+    SAME(peak_slip_ratio);
+    SAME(peak_slip_angle);
+    SAME(slide_friction_ratio);
+    SAME(pacejka_longitudinal.b);
+    SAME(pacejka_longitudinal.c);
+    SAME(pacejka_longitudinal.e);
+    SAME(pacejka_lateral.b);
+    SAME(pacejka_lateral.c);
+    SAME(pacejka_lateral.e);
+    SAME(load_sensitivity);
+    SAME(nominal_load);
+    SAME(radius);
     SAME(wheel_inertia);
 }
 
 static void assert_def_equal(const kerb_car_def *a, const kerb_car_def *b) {
-    SAME(body.mass); SAME(body.yaw_inertia); SAME(body.cg_to_front_axle);
-    SAME(body.cg_to_rear_axle); SAME(body.cg_height); SAME(body.track_front);
-    SAME(body.track_rear); SAME(body.roll_stiffness_front_share); SAME(body.length);
-    SAME(body.width); SAME(body.load_transfer_time); SAME(body.gravity);
-    SAME(resistance.drag_coefficient); SAME(resistance.frontal_area);
-    SAME(resistance.air_density); SAME(resistance.rolling_resistance);
+    SAME(body.mass);
+    SAME(body.yaw_inertia);
+    SAME(body.cg_to_front_axle);
+    SAME(body.cg_to_rear_axle);
+    SAME(body.cg_height);
+    SAME(body.track_front);
+    SAME(body.track_rear);
+    SAME(body.roll_stiffness_front_share);
+    SAME(body.length);
+    SAME(body.width);
+    SAME(body.load_transfer_time);
+    SAME(body.gravity);
+    SAME(resistance.drag_coefficient);
+    SAME(resistance.frontal_area);
+    SAME(resistance.air_density);
+    SAME(resistance.rolling_resistance);
     SAME(resistance.rolling_coefficient);
     SAME(engine.torque_point_count);
     for (int i = 0; i < a->engine.torque_point_count; ++i) {
         SAME(engine.torque_curve_rpm[i]);
         SAME(engine.torque_curve_nm[i]);
     }
-    SAME(engine.idle_rpm); SAME(engine.limiter_rpm); SAME(engine.limiter_band_rpm);
-    SAME(engine.engine_braking_nm); SAME(engine.inertia); SAME(engine.launch_rpm);
+    SAME(engine.idle_rpm);
+    SAME(engine.limiter_rpm);
+    SAME(engine.limiter_band_rpm);
+    SAME(engine.engine_braking_nm);
+    SAME(engine.inertia);
+    SAME(engine.launch_rpm);
     SAME(gearbox.gear_count);
     for (int i = 0; i < a->gearbox.gear_count; ++i) SAME(gearbox.gear_ratios[i]);
-    SAME(gearbox.reverse_ratio); SAME(gearbox.final_drive_ratio); SAME(gearbox.efficiency);
-    SAME(gearbox.shift_time); SAME(gearbox.upshift_rpm); SAME(gearbox.downshift_rpm);
+    SAME(gearbox.reverse_ratio);
+    SAME(gearbox.final_drive_ratio);
+    SAME(gearbox.efficiency);
+    SAME(gearbox.shift_time);
+    SAME(gearbox.upshift_rpm);
+    SAME(gearbox.downshift_rpm);
     SAME(gearbox.auto_hysteresis_rpm);
-    SAME(driveline.layout); SAME(driveline.differential); SAME(driveline.lsd_max_torque_nm);
-    SAME(driveline.lsd_preload_nm); SAME(driveline.lsd_locking);
+    SAME(driveline.layout);
+    SAME(driveline.differential);
+    SAME(driveline.lsd_max_torque_nm);
+    SAME(driveline.lsd_preload_nm);
+    SAME(driveline.lsd_locking);
     SAME(driveline.awd_front_share);
     assert_tyre_equal(&a->front_tyre, &b->front_tyre);
     assert_tyre_equal(&a->rear_tyre, &b->rear_tyre);
-    SAME(brakes.max_torque_nm); SAME(brakes.front_bias); SAME(brakes.handbrake_torque_nm);
-    SAME(steering.max_angle); SAME(steering.rate); SAME(steering.speed_sensitivity);
+    SAME(brakes.max_torque_nm);
+    SAME(brakes.front_bias);
+    SAME(brakes.handbrake_torque_nm);
+    SAME(steering.max_angle);
+    SAME(steering.rate);
+    SAME(steering.speed_sensitivity);
     SAME(steering.ackermann);
-    SAME(assists.abs); SAME(assists.traction_control); SAME(assists.stability);
+    SAME(assists.abs);
+    SAME(assists.traction_control);
+    SAME(assists.stability);
     SAME(assists.grip_multiplier);
     SAME(max_substep);
 }
@@ -71,8 +109,7 @@ static void test_c5_file_equals_preset(void **state) {
 
 static void test_every_bundled_car_builds_a_model(void **state) {
     (void)state;
-    const char *cars[] = {ASSET("cars/corvette_c5.ini"), ASSET("cars/golf_gti_mk4.ini"),
-                          ASSET("cars/kart_kz2.ini")};
+    const char *cars[] = {ASSET("cars/corvette_c5.ini"), ASSET("cars/golf_gti_mk4.ini"), ASSET("cars/kart_kz2.ini")};
     int pacejka = 0, front = 0;
     for (size_t i = 0; i < sizeof cars / sizeof cars[0]; ++i) {
         kerb_io_published pub;
@@ -115,8 +152,7 @@ static void test_small_car_parses_from_memory(void **state) {
     kerb_car_def def;
     kerb_io_published pub;
     kerb_io_error err;
-    assert_int_equal(kerb_io_car_parse(small_car, strlen(small_car), "small", &def, &pub, &err),
-                     KERB_IO_OK);
+    assert_int_equal(kerb_io_car_parse(small_car, strlen(small_car), "small", &def, &pub, &err), KERB_IO_OK);
     assert_int_equal(def.engine.torque_point_count, 3);
     assert_true(def.engine.torque_curve_rpm[1] == 5000.0 && def.engine.torque_curve_nm[2] == 120.0);
     assert_int_equal(def.gearbox.gear_count, 4);
@@ -126,8 +162,8 @@ static void test_small_car_parses_from_memory(void **state) {
     assert_true(def.rear_tyre.peak_slip_angle == 0.07);
     assert_true(def.steering.rate == 120.0 * KT_PI / 180.0);
     /* Absent [assists]: off, full grip. Absent [published]: every figure negative. */
-    assert_true(def.assists.abs == 0.0 && def.assists.traction_control == 0.0 &&
-                def.assists.stability == 0.0 && def.assists.grip_multiplier == 1.0);
+    assert_true(def.assists.abs == 0.0 && def.assists.traction_control == 0.0 && def.assists.stability == 0.0 &&
+                def.assists.grip_multiplier == 1.0);
     assert_true(pub.zero_to_60mph < 0.0 && pub.skidpad_g < 0.0 && pub.source[0] == '\0');
     /* Keys of options not chosen fall back to the default def. */
     const kerb_car_def d = kerb_default_car_def();
@@ -162,8 +198,7 @@ static void expect_car_error(const char *text, const char *key, int line) {
     memset(&def, 0x33, sizeof def);
     before = def;
     kerb_io_error err;
-    assert_int_equal(kerb_io_car_parse(text, strlen(text), "edited.ini", &def, NULL, &err),
-                     KERB_IO_ERROR_PARSE);
+    assert_int_equal(kerb_io_car_parse(text, strlen(text), "edited.ini", &def, NULL, &err), KERB_IO_ERROR_PARSE);
     assert_memory_equal(&def, &before, sizeof def);
     char msg[600];
     print_message("%s\n", kerb_io_error_format(&err, msg, sizeof msg));
@@ -271,8 +306,8 @@ static void test_long_script_samples_like_a_linear_search(void **state) {
     assert_non_null(text);
     size_t n = (size_t)sprintf(text, "t,throttle,brake,steer,gear\n");
     for (size_t i = 0; i < rows; ++i)
-        n += (size_t)sprintf(text + n, "%.17g,%.3f,0,%.3f,%d\n", (double)i / 60.0,
-                             (double)(i % 1000) / 1000.0, (double)(i % 7) / 7.0, (int)(i % 6) + 1);
+        n += (size_t)sprintf(text + n, "%.17g,%.3f,0,%.3f,%d\n", (double)i / 60.0, (double)(i % 1000) / 1000.0,
+                             (double)(i % 7) / 7.0, (int)(i % 6) + 1);
     kerb_input_script s = parse_script(text);
     free(text);
     assert_int_equal(s.row_count, rows);
@@ -292,8 +327,7 @@ static void test_long_script_samples_like_a_linear_search(void **state) {
 static void expect_script_error(const char *text, const char *key, int line) {
     kerb_input_script s = {NULL, 0, 0, 0};
     kerb_io_error err;
-    assert_int_equal(kerb_input_script_parse(text, strlen(text), "bad.csv", &s, &err),
-                     KERB_IO_ERROR_PARSE);
+    assert_int_equal(kerb_input_script_parse(text, strlen(text), "bad.csv", &s, &err), KERB_IO_ERROR_PARSE);
     assert_null(s.rows);
     assert_string_equal(err.key, key);
     assert_int_equal(err.line, line);
@@ -364,8 +398,7 @@ static void test_error_format_names_file_line_key(void **state) {
     char buf[64];
     assert_string_equal(kerb_io_error_format(&e, buf, sizeof buf), "a.ini:7: body.mass: bad");
     kerb_io_error missing;
-    assert_int_equal(kerb_io_car_load(ASSET("cars/does_not_exist.ini"), NULL, NULL, &missing),
-                     KERB_IO_ERROR_OPEN);
+    assert_int_equal(kerb_io_car_load(ASSET("cars/does_not_exist.ini"), NULL, NULL, &missing), KERB_IO_ERROR_OPEN);
 }
 
 int main(void) {

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Each malformed file under tests/data/io names the error it must give in
  * its first line: "# expect: line N key K". Run with the file as argument. */
 #include "kerb_test.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Load: static axle loads and weight transfer (seed 1.9). */
 #include "kerb_test.h"
 
@@ -46,8 +47,7 @@ static void car_loads_shift_under_acceleration_and_conserve(void **state) {
     /* Accelerating: the rear carries more than its static share, by m a h / L. */
     const double rear = c.wheels[2].load + c.wheels[3].load;
     const double expected = m.static_axle_load_rear +
-                            kerb_load_longitudinal_transfer(m.def.body.mass, accel,
-                                                            m.def.body.cg_height, m.wheelbase);
+                            kerb_load_longitudinal_transfer(m.def.body.mass, accel, m.def.body.cg_height, m.wheelbase);
     assert_true(rear > m.static_axle_load_rear + 500.0);
     assert_near(rear, expected, 1e-6 * w);
 }

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Game-loop integration: the stepper's integer accumulator, alpha, the cap,
  * bad frame times, interpolation across +-pi and of fast wheels, and a
  * recorded session replayed bit for bit. */
@@ -30,9 +31,7 @@ static uint64_t rng_next(void) {
     return rng_state * 2685821657736338717ull;
 }
 /* Uniform integer in [lo, hi]. */
-static int64_t rng_range(int64_t lo, int64_t hi) {
-    return lo + (int64_t)(rng_next() % (uint64_t)(hi - lo + 1));
-}
+static int64_t rng_range(int64_t lo, int64_t hi) { return lo + (int64_t)(rng_next() % (uint64_t)(hi - lo + 1)); }
 
 /* Feeds total_ns to a fresh stepper in random pieces of [lo, hi] ns. */
 static kerb_stepper run_split_ns(int hz, int64_t total_ns, int64_t lo, int64_t hi) {
@@ -355,8 +354,7 @@ static void test_car_pose(void **state) {
     assert_true(fabs(remainder(p1.heading - now.heading, 2.0 * PI)) < 1e-12);
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
         assert_true(fabs(p1.wheel_steer[w] - car.wheels[w].steer_angle) < 1e-12);
-        assert_true(fabs(remainder(p1.wheel_rotation[w] - car.wheels[w].rotation, 2.0 * PI)) <
-                    1e-9);
+        assert_true(fabs(remainder(p1.wheel_rotation[w] - car.wheels[w].rotation, 2.0 * PI)) < 1e-9);
         assert_true(mid.wheel_rotation[w] >= 0.0 && mid.wheel_rotation[w] < 2.0 * PI);
         const kerb_vec2 wp = kerb_car_wheel_position(&car, w);
         assert_true(fabs(p1.wheel_position[w].x - wp.x) < 1e-9);
@@ -479,9 +477,7 @@ static void check_session(int hz, int compact) {
     static char buffer[1 << 20];
     static script_row rows[20000];
     kerb_input_recorder rec;
-    assert_int_equal(kerb_input_recorder_init(&rec, (double)hz, buffer, sizeof buffer, NULL,
-                                              compact),
-                     KERB_RECORD_OK);
+    assert_int_equal(kerb_input_recorder_init(&rec, (double)hz, buffer, sizeof buffer, NULL, compact), KERB_RECORD_OK);
     const session played = play_and_record(&rec, hz);
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
     const size_t count = read_script(buffer, rows, sizeof rows / sizeof rows[0]);
@@ -502,15 +498,13 @@ static void check_session(int hz, int compact) {
 static void check_session_io(int hz) {
     static char buffer[1 << 20];
     kerb_input_recorder rec;
-    assert_int_equal(kerb_input_recorder_init(&rec, (double)hz, buffer, sizeof buffer, NULL, 1),
-                     KERB_RECORD_OK);
+    assert_int_equal(kerb_input_recorder_init(&rec, (double)hz, buffer, sizeof buffer, NULL, 1), KERB_RECORD_OK);
     const session played = play_and_record(&rec, hz);
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
     kerb_input_script script;
     memset(&script, 0, sizeof script);
     kerb_io_error err;
-    assert_int_equal(kerb_input_script_parse(buffer, rec.length, "recorded", &script, &err),
-                     KERB_IO_OK);
+    assert_int_equal(kerb_input_script_parse(buffer, rec.length, "recorded", &script, &err), KERB_IO_OK);
     assert_int_equal((int64_t)script.row_count, rec.rows);
     kerb_car_model model = c5_model();
     kerb_car car;
@@ -544,8 +538,7 @@ static void test_record_format(void **state) {
     (void)state;
     char buf[512];
     kerb_input_recorder rec;
-    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, buf, sizeof buf, NULL, 1),
-                     KERB_RECORD_OK);
+    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, buf, sizeof buf, NULL, 1), KERB_RECORD_OK);
     kerb_car_input in = kerb_default_input();
     in.throttle = 0.1;
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
@@ -562,23 +555,19 @@ static void test_record_format(void **state) {
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
     assert_int_equal(rec.steps, 5);
     assert_int_equal(rec.rows, 3);
-    assert_string_equal(buf,
-                        "# kerb input script\n"
-                        "# hz = 60\n"
-                        "t,throttle,brake,steer,handbrake,gear\n"
-                        "0,0.10000000000000001,0,0,0,\n"
-                        "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n"
-                        "0.066666666666666666,0.10000000000000001,0,-1,0,10\n");
+    assert_string_equal(buf, "# kerb input script\n"
+                             "# hz = 60\n"
+                             "t,throttle,brake,steer,handbrake,gear\n"
+                             "0,0.10000000000000001,0,0,0,\n"
+                             "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n"
+                             "0.066666666666666666,0.10000000000000001,0,-1,0,10\n");
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
     assert_non_null(strstr(buf, "# steps = 5, duration = 0.083333333333333329\n"));
     assert_int_equal(rec.length, strlen(buf));
 
-    assert_int_equal(kerb_input_recorder_init(&rec, 0.0, buf, sizeof buf, NULL, 1),
-                     KERB_RECORD_INVALID_RATE);
-    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, NULL, 0, NULL, 1),
-                     KERB_RECORD_NULL_ARGUMENT);
-    assert_string_equal(kerb_record_result_string(KERB_RECORD_BUFFER_FULL),
-                        "recording buffer full");
+    assert_int_equal(kerb_input_recorder_init(&rec, 0.0, buf, sizeof buf, NULL, 1), KERB_RECORD_INVALID_RATE);
+    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, NULL, 0, NULL, 1), KERB_RECORD_NULL_ARGUMENT);
+    assert_string_equal(kerb_record_result_string(KERB_RECORD_BUFFER_FULL), "recording buffer full");
 }
 
 static void test_record_buffer_full(void **state) {
@@ -606,8 +595,7 @@ static void test_record_buffer_full(void **state) {
 
     /* Too small even for the header. */
     char tiny[16];
-    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, tiny, sizeof tiny, NULL, 0),
-                     KERB_RECORD_BUFFER_FULL);
+    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, tiny, sizeof tiny, NULL, 0), KERB_RECORD_BUFFER_FULL);
     assert_string_equal(tiny, "");
 }
 
@@ -617,8 +605,7 @@ static void test_record_file(void **state) {
     if (!f) skip();
     char buf[4096];
     kerb_input_recorder rec;
-    assert_int_equal(kerb_input_recorder_init(&rec, 100.0, buf, sizeof buf, f, 1),
-                     KERB_RECORD_OK);
+    assert_int_equal(kerb_input_recorder_init(&rec, 100.0, buf, sizeof buf, f, 1), KERB_RECORD_OK);
     for (int i = 0; i < 50; ++i) {
         const kerb_car_input in = driver(i * 0.1);
         assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* kerb's own sine, cosine, tangent and arctangent (src/kerb_math.h) against
  * libm: the largest error in ulps over the ranges the step uses and beyond,
  * the identities the step relies on, and the edge cases. */
@@ -118,10 +119,8 @@ static void edge_cases_match_libm(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(sine_and_cosine_within_two_ulps),
-        cmocka_unit_test(arctangent_within_two_ulps),
-        cmocka_unit_test(tangent_within_three_ulps),
-        cmocka_unit_test(quadrant_boundaries_and_odd_symmetry),
+        cmocka_unit_test(sine_and_cosine_within_two_ulps), cmocka_unit_test(arctangent_within_two_ulps),
+        cmocka_unit_test(tangent_within_three_ulps),       cmocka_unit_test(quadrant_boundaries_and_odd_symmetry),
         cmocka_unit_test(edge_cases_match_libm),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * API misuse: NULL pointers, never-initialised (garbage) defs, models and
  * cars, bad time steps, NaN and infinite inputs and states. Each call must
@@ -116,8 +117,7 @@ static void test_step_bad_surfaces(void **unused) {
         s.rolling[(i + 1) % 4] = bad[i];
         assert_int_equal(kerb_car_step_on(&car, &in, &s, 1.0 / 60.0), KERB_ERROR_INVALID_INPUT);
         kerb_car_forces out;
-        assert_int_equal(kerb_car_compute_forces(&car, &car.body, &in, &s, 1.0 / 60.0, &out),
-                         KERB_ERROR_INVALID_INPUT);
+        assert_int_equal(kerb_car_compute_forces(&car, &car.body, &in, &s, 1.0 / 60.0, &out), KERB_ERROR_INVALID_INPUT);
     }
     assert_memory_equal(&car, &before, sizeof car);
 }
@@ -133,14 +133,10 @@ static void test_null_arguments(void **unused) {
     assert_int_equal(kerb_car_step(&car, NULL, 1.0 / 60.0), KERB_ERROR_NULL_ARGUMENT);
     assert_int_equal(kerb_car_step_on(NULL, &in, NULL, 1.0 / 60.0), KERB_ERROR_NULL_ARGUMENT);
     assert_int_equal(kerb_car_step_on(&car, NULL, NULL, 1.0 / 60.0), KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_car_compute_forces(NULL, &car.body, &in, NULL, 1.0 / 60.0, &out),
-                     KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_car_compute_forces(&car, NULL, &in, NULL, 1.0 / 60.0, &out),
-                     KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_car_compute_forces(&car, &car.body, NULL, NULL, 1.0 / 60.0, &out),
-                     KERB_ERROR_NULL_ARGUMENT);
-    assert_int_equal(kerb_car_compute_forces(&car, &car.body, &in, NULL, 1.0 / 60.0, NULL),
-                     KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_car_compute_forces(NULL, &car.body, &in, NULL, 1.0 / 60.0, &out), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_car_compute_forces(&car, NULL, &in, NULL, 1.0 / 60.0, &out), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_car_compute_forces(&car, &car.body, NULL, NULL, 1.0 / 60.0, &out), KERB_ERROR_NULL_ARGUMENT);
+    assert_int_equal(kerb_car_compute_forces(&car, &car.body, &in, NULL, 1.0 / 60.0, NULL), KERB_ERROR_NULL_ARGUMENT);
     assert_memory_equal(&car, &before, sizeof car);
     assert_int_equal(kerb_car_init(NULL, &model, origin, 0.0), KERB_ERROR_NULL_ARGUMENT);
     assert_int_equal(kerb_car_init(&car, NULL, origin, 0.0), KERB_ERROR_NULL_ARGUMENT);
@@ -206,8 +202,7 @@ static void test_garbage_model_and_car(void **unused) {
         const kerb_car before = car;
         assert_int_equal(kerb_car_step(&car, &in, 1.0 / 60.0), KERB_ERROR_UNINITIALIZED);
         assert_int_equal(kerb_car_step_on(&car, &in, NULL, 1.0 / 60.0), KERB_ERROR_UNINITIALIZED);
-        assert_int_equal(kerb_car_compute_forces(&car, &body, &in, NULL, 1.0 / 60.0, &out),
-                         KERB_ERROR_UNINITIALIZED);
+        assert_int_equal(kerb_car_compute_forces(&car, &body, &in, NULL, 1.0 / 60.0, &out), KERB_ERROR_UNINITIALIZED);
         assert_int_equal(kerb_car_set_rolling(&car, 5.0), KERB_ERROR_UNINITIALIZED);
         kerb_car_pose pose;
         assert_int_equal(kerb_car_pose_get(&car, &pose), KERB_ERROR_UNINITIALIZED);
@@ -236,15 +231,13 @@ static void test_bad_states(void **unused) {
     /* A body state from a physics engine that went wrong. */
     for (int field = 0; field < 6; ++field) {
         kerb_body_state b = car.body;
-        double *f[6] = {&b.position.x, &b.position.y, &b.heading, &b.velocity.x, &b.velocity.y,
-                        &b.yaw_rate};
+        double *f[6] = {&b.position.x, &b.position.y, &b.heading, &b.velocity.x, &b.velocity.y, &b.yaw_rate};
         *f[field] = field % 2 ? INFINITY : NAN;
         const kerb_car before = car;
         kerb_car_forces out;
         memset(&out, 0x11, sizeof out);
         const kerb_car_forces out_before = out;
-        assert_int_equal(kerb_car_compute_forces(&car, &b, &in, NULL, 1.0 / 60.0, &out),
-                         KERB_ERROR_INVALID_STATE);
+        assert_int_equal(kerb_car_compute_forces(&car, &b, &in, NULL, 1.0 / 60.0, &out), KERB_ERROR_INVALID_STATE);
         assert_memory_equal(&car, &before, sizeof car);
         assert_memory_equal(&out, &out_before, sizeof out);
     }
@@ -302,13 +295,10 @@ static void test_loop_misuse(void **unused) {
     kerb_input_recorder rec;
     char buf[256];
     const kerb_car_input in = kerb_default_input();
-    assert_int_equal(kerb_input_recorder_init(NULL, 60.0, buf, sizeof buf, NULL, 0),
-                     KERB_RECORD_NULL_ARGUMENT);
+    assert_int_equal(kerb_input_recorder_init(NULL, 60.0, buf, sizeof buf, NULL, 0), KERB_RECORD_NULL_ARGUMENT);
     assert_int_equal(kerb_input_recorder_init(&rec, 60.0, NULL, 0, NULL, 0), KERB_RECORD_NULL_ARGUMENT);
-    assert_int_equal(kerb_input_recorder_init(&rec, NAN, buf, sizeof buf, NULL, 0),
-                     KERB_RECORD_INVALID_RATE);
-    assert_int_equal(kerb_input_recorder_init(&rec, -60.0, buf, sizeof buf, NULL, 0),
-                     KERB_RECORD_INVALID_RATE);
+    assert_int_equal(kerb_input_recorder_init(&rec, NAN, buf, sizeof buf, NULL, 0), KERB_RECORD_INVALID_RATE);
+    assert_int_equal(kerb_input_recorder_init(&rec, -60.0, buf, sizeof buf, NULL, 0), KERB_RECORD_INVALID_RATE);
     assert_int_equal(kerb_input_recorder_record(NULL, &in), KERB_RECORD_NULL_ARGUMENT);
     assert_int_equal(kerb_input_recorder_finish(NULL), KERB_RECORD_NULL_ARGUMENT);
     assert_true(kerb_input_recorder_duration(NULL) == 0.0);
@@ -348,15 +338,13 @@ static void test_io_misuse(void **unused) {
     kerb_input_script script;
     static kerb_track track;
     assert_int_equal(kerb_io_car_parse(NULL, 10, "x", &def, NULL, &err), KERB_IO_ERROR_ARGUMENT);
-    assert_int_equal(kerb_io_car_parse(text, sizeof text - 1, "x", NULL, NULL, &err),
-                     KERB_IO_ERROR_ARGUMENT);
+    assert_int_equal(kerb_io_car_parse(text, sizeof text - 1, "x", NULL, NULL, &err), KERB_IO_ERROR_ARGUMENT);
     assert_int_equal(kerb_io_car_parse(NULL, 0, NULL, NULL, NULL, NULL), KERB_IO_ERROR_ARGUMENT);
     assert_int_equal(kerb_io_car_load(NULL, &def, NULL, &err), KERB_IO_ERROR_ARGUMENT);
     assert_int_equal(kerb_io_car_load("/nonexistent/kerb/car.ini", &def, NULL, &err), KERB_IO_ERROR_OPEN);
     memset(&script, 0, sizeof script);
     assert_int_equal(kerb_input_script_parse(NULL, 10, "x", &script, &err), KERB_IO_ERROR_ARGUMENT);
-    assert_int_equal(kerb_input_script_parse(text, sizeof text - 1, "x", NULL, &err),
-                     KERB_IO_ERROR_ARGUMENT);
+    assert_int_equal(kerb_input_script_parse(text, sizeof text - 1, "x", NULL, &err), KERB_IO_ERROR_ARGUMENT);
     assert_int_equal(kerb_input_script_load(NULL, &script, &err), KERB_IO_ERROR_ARGUMENT);
     assert_null(script.rows);
     kerb_input_script_free(NULL);
@@ -430,16 +418,14 @@ static void test_box2d_misuse(void **unused) {
      * while dt / substeps <= KERB_MAX_DT, so only the others are errors. */
     for (size_t i = 0; i < sizeof bad_dts / sizeof bad_dts[0]; ++i)
         assert_int_equal(kerb_b2_world_step(world, &in, bad_dts[i], 1), KERB_ERROR_INVALID_DT);
-    const double bad_any[] = {0.0, -1.0, NAN, INFINITY, -INFINITY, 1e300,
-                              KERB_MAX_DT * KERB_B2_MAX_SUBSTEPS * 1.01};
+    const double bad_any[] = {0.0, -1.0, NAN, INFINITY, -INFINITY, 1e300, KERB_MAX_DT * KERB_B2_MAX_SUBSTEPS * 1.01};
     for (size_t i = 0; i < sizeof bad_any / sizeof bad_any[0]; ++i)
         assert_int_equal(kerb_b2_world_step(world, &in, bad_any[i], 0), KERB_ERROR_INVALID_DT);
     kerb_car_input nan_in = in;
     nan_in.throttle = NAN;
     assert_int_equal(kerb_b2_world_step(world, &nan_in, 1.0 / 60.0, 0), KERB_ERROR_INVALID_INPUT);
     assert_int_equal(kerb_b2_world_step(world, &in, 1.0 / 60.0, -1), KERB_ERROR_INVALID_INPUT);
-    assert_int_equal(kerb_b2_world_step(world, &in, 1.0 / 60.0, KERB_B2_MAX_SUBSTEPS + 1),
-                     KERB_ERROR_INVALID_INPUT);
+    assert_int_equal(kerb_b2_world_step(world, &in, 1.0 / 60.0, KERB_B2_MAX_SUBSTEPS + 1), KERB_ERROR_INVALID_INPUT);
     const kerb_body_state after = kerb_b2_car_state(body);
     assert_memory_equal(&before, &after, sizeof before);
     kerb_body_state nan_state = after;
@@ -453,14 +439,10 @@ static void test_box2d_misuse(void **unused) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_step_bad_dt),
-        cmocka_unit_test(test_step_bad_input),
-        cmocka_unit_test(test_step_bad_surfaces),
-        cmocka_unit_test(test_null_arguments),
-        cmocka_unit_test(test_garbage_def),
-        cmocka_unit_test(test_garbage_model_and_car),
-        cmocka_unit_test(test_bad_states),
-        cmocka_unit_test(test_loop_misuse),
+        cmocka_unit_test(test_step_bad_dt),       cmocka_unit_test(test_step_bad_input),
+        cmocka_unit_test(test_step_bad_surfaces), cmocka_unit_test(test_null_arguments),
+        cmocka_unit_test(test_garbage_def),       cmocka_unit_test(test_garbage_model_and_car),
+        cmocka_unit_test(test_bad_states),        cmocka_unit_test(test_loop_misuse),
         cmocka_unit_test(test_track_misuse),
 #ifdef KERB_MISUSE_WITH_IO
         cmocka_unit_test(test_io_misuse),

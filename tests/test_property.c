@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * Property test: from random states and under random inputs, kerb never
  * produces NaN, infinity, absurd speeds or absurd yaw rates.
@@ -133,23 +134,36 @@ static void build_defs(void) {
 
 static double random_control(double lo, double hi) {
     switch (rng_int(10)) {
-    case 0: return lo;
-    case 1: return hi;
-    case 2: return rng_range(-3.0, 3.0); /* out of range, clamped */
-    case 3: return rng_int(2) ? 1e300 : -1e300;
-    default: return rng_range(lo, hi);
+    case 0:
+        return lo;
+    case 1:
+        return hi;
+    case 2:
+        return rng_range(-3.0, 3.0); /* out of range, clamped */
+    case 3:
+        return rng_int(2) ? 1e300 : -1e300;
+    default:
+        return rng_range(lo, hi);
     }
 }
 
 static int random_gear(int gear_count) {
     switch (rng_int(12)) {
-    case 0: return INT_MIN;
-    case 1: return INT_MAX;
-    case 2: return rng_int(200) - 100;
-    case 3: return KERB_GEAR_REVERSE;
-    case 4: return KERB_GEAR_NEUTRAL;
-    case 5: case 6: return 1 + rng_int(gear_count);
-    default: return KERB_GEAR_AUTOMATIC;
+    case 0:
+        return INT_MIN;
+    case 1:
+        return INT_MAX;
+    case 2:
+        return rng_int(200) - 100;
+    case 3:
+        return KERB_GEAR_REVERSE;
+    case 4:
+        return KERB_GEAR_NEUTRAL;
+    case 5:
+    case 6:
+        return 1 + rng_int(gear_count);
+    default:
+        return KERB_GEAR_AUTOMATIC;
     }
 }
 
@@ -173,10 +187,20 @@ static void randomise_state(kerb_car *car, int gear_count) {
 
 static int state_ok(const kerb_car *car, char *why, size_t size) {
     const kerb_body_state *b = &car->body;
-    const double v[] = {b->position.x, b->position.y, b->heading, b->velocity.x, b->velocity.y,
-                        b->yaw_rate, car->engine_rpm, car->engine_torque, car->clutch_slip,
-                        car->shift_timer, car->steer_angle, car->acceleration_local.x,
-                        car->acceleration_local.y, car->time};
+    const double v[] = {b->position.x,
+                        b->position.y,
+                        b->heading,
+                        b->velocity.x,
+                        b->velocity.y,
+                        b->yaw_rate,
+                        car->engine_rpm,
+                        car->engine_torque,
+                        car->clutch_slip,
+                        car->shift_timer,
+                        car->steer_angle,
+                        car->acceleration_local.x,
+                        car->acceleration_local.y,
+                        car->time};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) {
             snprintf(why, size, "state value %zu is %g", i, v[i]);
@@ -184,9 +208,8 @@ static int state_ok(const kerb_car *car, char *why, size_t size) {
         }
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
         const kerb_wheel_state *ws = &car->wheels[w];
-        const double wv[] = {ws->spin, ws->rotation, ws->steer_angle, ws->load, ws->slip_ratio,
-                             ws->slip_angle, ws->force_long, ws->force_lat, ws->drive_torque,
-                             ws->brake_torque};
+        const double wv[] = {ws->spin,       ws->rotation,   ws->steer_angle, ws->load,         ws->slip_ratio,
+                             ws->slip_angle, ws->force_long, ws->force_lat,   ws->drive_torque, ws->brake_torque};
         for (size_t i = 0; i < sizeof wv / sizeof wv[0]; ++i)
             if (!isfinite(wv[i])) {
                 snprintf(why, size, "wheel %d value %zu is %g", w, i, wv[i]);
@@ -236,9 +259,12 @@ static void test_random_states_and_inputs(void **unused) {
         /* Mostly 60 Hz; sometimes a game running at another fixed rate. */
         double dt = 1.0 / 60.0;
         const int pick = rng_int(10);
-        if (pick == 0) dt = rng_range(1e-4, 1.0 / 30.0);
-        else if (pick == 1) dt = 1.0 / 30.0;
-        else if (pick == 2) dt = 1.0 / 144.0;
+        if (pick == 0)
+            dt = rng_range(1e-4, 1.0 / 30.0);
+        else if (pick == 1)
+            dt = 1.0 / 30.0;
+        else if (pick == 2)
+            dt = 1.0 / 144.0;
         const long length = 200 + rng_int(400);
         kerb_car_input in = kerb_default_input();
         int hold = 0;
@@ -258,8 +284,8 @@ static void test_random_states_and_inputs(void **unused) {
             if (!state_ok(&car, why, sizeof why))
                 fail_msg("%s, episode %ld step %ld (dt %g): %s (throttle %g brake %g steer %g "
                          "handbrake %g gear %d)",
-                         def_names[which], episodes, k, dt, why, in.throttle, in.brake, in.steer,
-                         in.handbrake, in.gear);
+                         def_names[which], episodes, k, dt, why, in.throttle, in.brake, in.steer, in.handbrake,
+                         in.gear);
             const double v = kerb_car_speed(&car);
             if (v > top_speed) top_speed = v;
             if (fabs(car.body.yaw_rate) > top_yaw) top_yaw = fabs(car.body.yaw_rate);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The spec sheet and the calibration of the Corvette C5 preset against its
  * published road tests (shared reference data): each within 5 %. A change to
  * the physics that breaks the calibration fails here. */
@@ -20,8 +21,8 @@ static void c5_matches_road_tests(void **state) {
     (void)state;
     print_message("0-60 mph %.2f s (4.8), quarter %.2f s (13.3) at %.1f mph (108), top %.1f mph in %d (172-175 in 5th),"
                   " 60-0 %.1f m (35.4), skidpad %.3f g (0.90)\n",
-                  sheet.zero_to_60mph, sheet.quarter_mile_time, sheet.quarter_mile_speed / MPH,
-                  sheet.top_speed / MPH, sheet.top_speed_gear, sheet.braking_60mph, sheet.skidpad_g);
+                  sheet.zero_to_60mph, sheet.quarter_mile_time, sheet.quarter_mile_speed / MPH, sheet.top_speed / MPH,
+                  sheet.top_speed_gear, sheet.braking_60mph, sheet.skidpad_g);
     assert_rel(sheet.zero_to_60mph, 4.8, 0.05);
     assert_rel(sheet.quarter_mile_time, 13.3, 0.05);
     assert_rel(sheet.quarter_mile_speed, 108.0 * MPH, 0.05);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Steering and cornering (seed 2.4, 2.5): kinematic circles at low speed,
  * the slip-angle regime at speed, symmetry, handbrake turns, reversing,
  * ABS in a turn, convergence, and robustness under random input. */
@@ -8,8 +9,7 @@ static kerb_car_model c5(void) { return kt_model(kerb_corvette_c5_def()); }
 
 /* Centre and radius of the circle through three points. */
 static double circle_radius(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c) {
-    const double ab = hypot(a.x - b.x, a.y - b.y), bc = hypot(b.x - c.x, b.y - c.y),
-                 ca = hypot(c.x - a.x, c.y - a.y);
+    const double ab = hypot(a.x - b.x, a.y - b.y), bc = hypot(b.x - c.x, b.y - c.y), ca = hypot(c.x - a.x, c.y - a.y);
     const double area2 = fabs((b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y));
     return ab * bc * ca / (2.0 * area2);
 }
@@ -165,8 +165,8 @@ static void balance_follows_tyres_and_weight(void **state) {
     const double steer = 0.12;
     const double ru_slow = radius_at(&under, steer, 8.0), ru_fast = radius_at(&under, steer, 19.0);
     const double ro_slow = radius_at(&over, steer, 8.0), ro_fast = radius_at(&over, steer, 19.0);
-    print_message("radius at 8 and 19 m/s: %.1f -> %.1f m (grippy rear), %.1f -> %.1f m (grippy front)\n",
-                  ru_slow, ru_fast, ro_slow, ro_fast);
+    print_message("radius at 8 and 19 m/s: %.1f -> %.1f m (grippy rear), %.1f -> %.1f m (grippy front)\n", ru_slow,
+                  ru_fast, ro_slow, ro_fast);
     assert_true(ru_fast > 1.15 * ru_slow);
     assert_true(ro_fast < ru_fast);
     /* Weight: tyres lose grip per newton as load rises (load sensitivity),
@@ -259,8 +259,8 @@ static void abs_keeps_steering_when_braking_in_a_turn(void **state) {
     const double rolling = heading_change_in_turn(0.0, 0.0);
     const double with_abs = heading_change_in_turn(1.0, 1.0);
     const double without = heading_change_in_turn(0.0, 1.0);
-    print_message("heading change in 1.2 s at 25 m/s: %.3f rad rolling, %.3f braking with ABS, %.3f without\n",
-                  rolling, with_abs, without);
+    print_message("heading change in 1.2 s at 25 m/s: %.3f rad rolling, %.3f braking with ABS, %.3f without\n", rolling,
+                  with_abs, without);
     /* With ABS the braking car still turns (the friction circle shares the
      * grip); with the fronts locked it ploughs straight on. */
     assert_true(with_abs > 0.5 * rolling);
@@ -286,7 +286,8 @@ static void slalom_converges_60_vs_1000_hz(void **state) {
     slalom(&b, 1000.0);
     const double dist = hypot(b.body.position.x, b.body.position.y);
     const double err = hypot(a.body.position.x - b.body.position.x, a.body.position.y - b.body.position.y);
-    print_message("slalom: %.3f m apart after %.1f m; heading %.4f vs %.4f rad\n", err, dist, a.body.heading, b.body.heading);
+    print_message("slalom: %.3f m apart after %.1f m; heading %.4f vs %.4f rad\n", err, dist, a.body.heading,
+                  b.body.heading);
     assert_true(dist > 250.0);
     assert_true(err < 0.02 * dist);
     assert_near(a.body.heading, b.body.heading, 0.02 * KT_PI);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tracks: surface zones under the wheels, with and without bounding boxes. */
 #include "kerb_test.h"
 #include "kerb/kerb_track.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Tyre: slip ratio and slip angle (seed 2.2, 2.5), pure and combined forces,
  * the simple curve and the magic formula. */
 #include "kerb_test.h"
@@ -13,7 +14,7 @@ static void slip_ratio_formula_and_standstill(void **state) {
     (void)state;
     /* Seed 2.2: (w R - v) / |v|. */
     assert_near(kerb_tyre_slip_ratio(100.0, 0.34, 30.0), (34.0 - 30.0) / 30.0, 1e-12);
-    assert_near(kerb_tyre_slip_ratio(0.0, 0.34, 30.0), -1.0, 1e-12); /* locked */
+    assert_near(kerb_tyre_slip_ratio(0.0, 0.34, 30.0), -1.0, 1e-12);   /* locked */
     assert_near(kerb_tyre_slip_ratio(-80.0, 0.34, -27.2), 0.0, 1e-12); /* rolling backwards */
     /* Standstill: finite, never NaN. */
     assert_true(isfinite(kerb_tyre_slip_ratio(0.0, 0.34, 0.0)));
@@ -32,12 +33,15 @@ static void check_curve_shape(const kerb_tyre_def *t, double peak_ratio, double 
     for (double k = 0.0; k <= 1.0; k += 0.0005) {
         const double f = kerb_tyre_force_long(t, k, load, 1.0);
         assert_true(f <= mu_n * 1.06 + 1e-9);
-        if (f > best) { best = f; best_k = k; }
+        if (f > best) {
+            best = f;
+            best_k = k;
+        }
     }
     assert_near(best_k, peak_ratio, 0.01);
     assert_true(best > 0.9 * mu_n);
     assert_true(kerb_tyre_force_long(t, 1.0, load, 1.0) < 0.95 * best); /* falls off when sliding */
-    assert_true(kerb_tyre_force_long(t, 0.01, load, 1.0) > 0.1 * best);  /* nearly linear start */
+    assert_true(kerb_tyre_force_long(t, 0.01, load, 1.0) > 0.1 * best); /* nearly linear start */
     /* Odd: braking slip mirrors driving slip. */
     assert_near(kerb_tyre_force_long(t, -0.05, load, 1.0), -kerb_tyre_force_long(t, 0.05, load, 1.0), 1e-9);
     /* Lateral: peak near peak_angle, opposes the slip. */
@@ -45,7 +49,10 @@ static void check_curve_shape(const kerb_tyre_def *t, double peak_ratio, double 
     for (double a = 0.0; a <= 0.5; a += 0.0002) {
         const double f = -kerb_tyre_force_lat(t, a, load, 1.0);
         assert_true(f >= -1e-9);
-        if (f > best_y) { best_y = f; best_a = a; }
+        if (f > best_y) {
+            best_y = f;
+            best_a = a;
+        }
     }
     assert_near(best_a, peak_angle, 0.005);
     assert_true(best_y > 0.9 * mu_n && best_y <= mu_n * 1.06);

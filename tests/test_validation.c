@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Validation of car defs and of API misuse: errors name the field, and a
  * failed call leaves the car untouched. */
 #include "kerb_test.h"

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Writes kerb_ring.ini and kerb_ring_centreline.csv (run from this folder).
 
 The Kerb Ring is a belt around two circles: a long start/finish straight

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb - car physics for top-down racing games.
  *
@@ -56,12 +57,12 @@ KERB_API const char *kerb_version_string(void);
 
 typedef enum kerb_result {
     KERB_OK = 0,
-    KERB_ERROR_NULL_ARGUMENT,  /**< a required pointer was NULL */
-    KERB_ERROR_INVALID_DEF,    /**< a car def field is out of range or NaN */
-    KERB_ERROR_INVALID_INPUT,  /**< a control input is NaN or infinite */
-    KERB_ERROR_INVALID_DT,     /**< time step not finite, <= 0, or > KERB_MAX_DT */
-    KERB_ERROR_INVALID_STATE,  /**< a body state holds NaN or infinity */
-    KERB_ERROR_UNINITIALIZED   /**< a model or car that was never initialised */
+    KERB_ERROR_NULL_ARGUMENT, /**< a required pointer was NULL */
+    KERB_ERROR_INVALID_DEF,   /**< a car def field is out of range or NaN */
+    KERB_ERROR_INVALID_INPUT, /**< a control input is NaN or infinite */
+    KERB_ERROR_INVALID_DT,    /**< time step not finite, <= 0, or > KERB_MAX_DT */
+    KERB_ERROR_INVALID_STATE, /**< a body state holds NaN or infinity */
+    KERB_ERROR_UNINITIALIZED  /**< a model or car that was never initialised */
 } kerb_result;
 
 /** A short English name of a result, e.g. "invalid time step". Never NULL. */
@@ -103,12 +104,7 @@ typedef struct kerb_vec2 {
 #define KERB_MAX_GEARS 10
 #define KERB_WHEEL_COUNT 4
 
-enum {
-    KERB_WHEEL_FRONT_LEFT = 0,
-    KERB_WHEEL_FRONT_RIGHT = 1,
-    KERB_WHEEL_REAR_LEFT = 2,
-    KERB_WHEEL_REAR_RIGHT = 3
-};
+enum { KERB_WHEEL_FRONT_LEFT = 0, KERB_WHEEL_FRONT_RIGHT = 1, KERB_WHEEL_REAR_LEFT = 2, KERB_WHEEL_REAR_RIGHT = 3 };
 
 /** Engine (seed 1.1, 2.1). */
 typedef struct kerb_engine_def {
@@ -161,23 +157,19 @@ typedef struct kerb_gearbox_def {
 } kerb_gearbox_def;
 
 /** Which wheels the engine drives. */
-typedef enum kerb_drive_layout {
-    KERB_DRIVE_REAR = 0,
-    KERB_DRIVE_FRONT = 1,
-    KERB_DRIVE_ALL = 2
-} kerb_drive_layout;
+typedef enum kerb_drive_layout { KERB_DRIVE_REAR = 0, KERB_DRIVE_FRONT = 1, KERB_DRIVE_ALL = 2 } kerb_drive_layout;
 
 /** How a driven axle shares torque between its two wheels. */
 typedef enum kerb_differential_type {
-    KERB_DIFF_OPEN = 0,         /**< equal torque; one spinning wheel limits both */
-    KERB_DIFF_LOCKED = 1,       /**< both wheels turn together */
-    KERB_DIFF_LIMITED_SLIP = 2  /**< locked until the torque it must move exceeds lsd_max_torque_nm */
+    KERB_DIFF_OPEN = 0,        /**< equal torque; one spinning wheel limits both */
+    KERB_DIFF_LOCKED = 1,      /**< both wheels turn together */
+    KERB_DIFF_LIMITED_SLIP = 2 /**< locked until the torque it must move exceeds lsd_max_torque_nm */
 } kerb_differential_type;
 
 /** Driveline layout. */
 typedef struct kerb_driveline_def {
-    kerb_drive_layout layout;             /**< which axles the engine drives */
-    kerb_differential_type differential;  /**< on each driven axle */
+    kerb_drive_layout layout;            /**< which axles the engine drives */
+    kerb_differential_type differential; /**< on each driven axle */
     /** Limited slip: the axle turns as one while the torque the differential
      *  moves between its wheels (what keeps them turning together: half the
      *  difference of the tyre, drive and brake torques on them) stays within
@@ -381,8 +373,7 @@ typedef struct kerb_car_model {
 } kerb_car_model;
 
 /** Validates *def and builds *model. On failure *model is left untouched. */
-KERB_API kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def,
-                                         kerb_error *error);
+KERB_API kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, kerb_error *error);
 
 /* ------------------------------------------------------------------------ */
 /* Input                                                                    */
@@ -436,47 +427,46 @@ typedef struct kerb_body_state {
 
 /** What one wheel did during the last step (telemetry). */
 typedef struct kerb_wheel_state {
-    double spin;          /**< angular velocity (rad/s), positive rolls forward */
-    double rotation;      /**< accumulated rotation angle, wrapped to [0, 2pi) (rad), for drawing */
-    double steer_angle;   /**< road-wheel angle (rad), positive left */
-    double load;          /**< vertical load (N) */
-    double slip_ratio;    /**< (w*R - v_long) / |v_long| (seed 2.2), bounded at standstill */
-    double slip_angle;    /**< atan(v_lat / |v_long|) (rad) */
-    double force_long;    /**< tyre force along the wheel (N) */
-    double force_lat;     /**< tyre force across the wheel, positive left (N) */
-    double drive_torque;  /**< from the engine (N*m) */
-    double brake_torque;  /**< applied by brake and handbrake (N*m, >= 0) */
-    double surface_grip;  /**< grip factor of the surface under it (1 = asphalt) */
+    double spin;            /**< angular velocity (rad/s), positive rolls forward */
+    double rotation;        /**< accumulated rotation angle, wrapped to [0, 2pi) (rad), for drawing */
+    double steer_angle;     /**< road-wheel angle (rad), positive left */
+    double load;            /**< vertical load (N) */
+    double slip_ratio;      /**< (w*R - v_long) / |v_long| (seed 2.2), bounded at standstill */
+    double slip_angle;      /**< atan(v_lat / |v_long|) (rad) */
+    double force_long;      /**< tyre force along the wheel (N) */
+    double force_lat;       /**< tyre force across the wheel, positive left (N) */
+    double drive_torque;    /**< from the engine (N*m) */
+    double brake_torque;    /**< applied by brake and handbrake (N*m, >= 0) */
+    double surface_grip;    /**< grip factor of the surface under it (1 = asphalt) */
     double surface_rolling; /**< rolling-resistance factor of the surface under it */
-    int locked;           /**< the brake held the wheel still */
+    int locked;             /**< the brake held the wheel still */
 } kerb_wheel_state;
 
 /** One car. Caller-owned; initialise with kerb_car_init(). */
 struct kerb_car {
-    const kerb_car_model *model;                /**< shared, must outlive the car */
-    kerb_body_state body;                       /**< pose and velocities */
-    kerb_wheel_state wheels[KERB_WHEEL_COUNT];  /**< per wheel, with telemetry */
-    double engine_rpm;      /**< engine speed (rpm) */
-    double engine_torque;   /**< net engine torque last step (N*m) */
-    double clutch_slip;     /**< 1 = clutch fully slipping, 0 = locked */
-    int gear;               /**< current gear: -1, 0, 1..gear_count */
-    int target_gear;        /**< gear being shifted into */
-    double shift_timer;     /**< time left in the current shift (s) */
-    double steer_angle;     /**< steering's road-wheel angle (rad), before Ackermann */
-    kerb_vec2 acceleration_local; /**< filtered body acceleration, car axes (m/s^2) */
+    const kerb_car_model *model;               /**< shared, must outlive the car */
+    kerb_body_state body;                      /**< pose and velocities */
+    kerb_wheel_state wheels[KERB_WHEEL_COUNT]; /**< per wheel, with telemetry */
+    double engine_rpm;                         /**< engine speed (rpm) */
+    double engine_torque;                      /**< net engine torque last step (N*m) */
+    double clutch_slip;                        /**< 1 = clutch fully slipping, 0 = locked */
+    int gear;                                  /**< current gear: -1, 0, 1..gear_count */
+    int target_gear;                           /**< gear being shifted into */
+    double shift_timer;                        /**< time left in the current shift (s) */
+    double steer_angle;                        /**< steering's road-wheel angle (rad), before Ackermann */
+    kerb_vec2 acceleration_local;              /**< filtered body acceleration, car axes (m/s^2) */
     /** Limited-slip differential of the front [0] and rear [1] axle, as the
      *  last step left it: 0 held together, +1 slipping with the right wheel
      *  turning faster (its limit torque moved to the left wheel), -1 the
      *  other way. The next step starts from it. */
     int differential_slip[2];
-    double time;            /**< simulated time (s) */
-    uint32_t magic;         /**< set by kerb_car_init() */
+    double time;    /**< simulated time (s) */
+    uint32_t magic; /**< set by kerb_car_init() */
 };
 
 /** Places a car at rest with the given pose, in first gear, engine idling.
  *  The model must outlive the car. */
-KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model,
-                                   kerb_vec2 position, double heading);
+KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position, double heading);
 
 /** Sets an initialised car rolling straight ahead at `speed` (m/s, may be
  *  negative for reversing): body velocity along its heading, no yaw, every
@@ -521,14 +511,12 @@ typedef struct kerb_car_forces {
  *  by dt and writes the forces to apply during that step. Use one call per
  *  physics step with the same dt as the step. surfaces may be NULL (asphalt).
  *  Sets car->body = *body. On error nothing in *car or *out changes. */
-KERB_API kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body,
-                                             const kerb_car_input *input,
-                                             const kerb_surface_contact *surfaces, double dt,
-                                             kerb_car_forces *out);
+KERB_API kerb_result kerb_car_compute_forces(kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
+                                             const kerb_surface_contact *surfaces, double dt, kerb_car_forces *out);
 
 /** Like kerb_car_step() with surfaces (may be NULL). */
-KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input,
-                                      const kerb_surface_contact *surfaces, double dt);
+KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input, const kerb_surface_contact *surfaces,
+                                      double dt);
 
 /* ------------------------------------------------------------------------ */
 /* Many cars at once                                                        */
@@ -553,8 +541,7 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
  *  cars[i] fails that car alone). A car whose step fails is left
  *  unchanged; the others still step. */
 KERB_API kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
-                                    const kerb_surface_contact surfaces[], int count, double dt,
-                                    kerb_result results[]);
+                                    const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]);
 
 /** How many cars the batch functions step at once on this CPU: 8 (AVX-512),
  *  4 (AVX2), or 1 when they step the cars one by one. */
@@ -568,9 +555,8 @@ KERB_API int kerb_cars_lane_width(void);
  *  KERB_ERROR_NULL_ARGUMENT also for NULL bodies or out; a car whose call
  *  fails keeps its state and its out[i]. */
 KERB_API kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
-                                              const kerb_car_input inputs[],
-                                              const kerb_surface_contact surfaces[], int count, double dt,
-                                              kerb_car_forces out[], kerb_result results[]);
+                                              const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
+                                              int count, double dt, kerb_car_forces out[], kerb_result results[]);
 
 /** Contact-patch position of wheel `wheel` in world coordinates (m).
  *  The accessors from here to kerb_car_checksum() answer 0 for a NULL or
@@ -615,12 +601,10 @@ KERB_API double kerb_power_kw(double torque_nm, double rpm);
 KERB_API double kerb_nm_to_lbft(double torque_nm);
 
 /** Engine rpm for a wheel spin: rpm = w * gear * diff * 60/(2 pi) (seed 2.1). */
-KERB_API double kerb_rpm_from_wheel_spin(double wheel_spin, double gear_ratio,
-                                         double final_drive_ratio);
+KERB_API double kerb_rpm_from_wheel_spin(double wheel_spin, double gear_ratio, double final_drive_ratio);
 
 /** Drive force at the contact patch: T * x_g * x_d * n / R_w (seed 1.1) (N). */
-KERB_API double kerb_drive_force(double engine_torque, double gear_ratio,
-                                 double final_drive_ratio, double efficiency,
+KERB_API double kerb_drive_force(double engine_torque, double gear_ratio, double final_drive_ratio, double efficiency,
                                  double wheel_radius);
 
 /** Signed ratio of gear (-1..gear_count) without final drive; 0 in neutral. */
@@ -630,8 +614,7 @@ KERB_API double kerb_gearbox_ratio(const kerb_gearbox_def *gearbox, int gear);
 KERB_API int kerb_gearbox_automatic_gear(const kerb_gearbox_def *gearbox, int gear, double rpm);
 
 /** Drag constant 0.5 * Cd * A * rho (seed 1.2) (kg/m). */
-KERB_API double kerb_drag_constant(double drag_coefficient, double frontal_area,
-                                   double air_density);
+KERB_API double kerb_drag_constant(double drag_coefficient, double frontal_area, double air_density);
 
 /** Drag force -C_drag * |v| * v (seed 1.2) (N). */
 KERB_API kerb_vec2 kerb_drag_force(double drag_constant, kerb_vec2 velocity);
@@ -645,12 +628,11 @@ KERB_API kerb_vec2 kerb_rolling_constant_force(double coefficient, double weight
 
 /** Static axle loads (seed 1.9): front = b/L * m * g, rear = a/L * m * g where
  *  a, b are the CG's distances to the front and rear axle (N). */
-KERB_API void kerb_load_static_axles(double mass, double gravity, double cg_to_front,
-                                     double cg_to_rear, double *front, double *rear);
+KERB_API void kerb_load_static_axles(double mass, double gravity, double cg_to_front, double cg_to_rear, double *front,
+                                     double *rear);
 
 /** Longitudinal load transfer to the rear axle: m * a * h / L (seed 1.9) (N). */
-KERB_API double kerb_load_longitudinal_transfer(double mass, double acceleration,
-                                                double cg_height, double wheelbase);
+KERB_API double kerb_load_longitudinal_transfer(double mass, double acceleration, double cg_height, double wheelbase);
 
 /** Slip ratio (w*R - v)/|v| (seed 2.2), with |v| floored at a small speed so
  *  it stays finite at standstill. */
@@ -663,18 +645,15 @@ KERB_API double kerb_tyre_slip_angle(double v_long, double v_lat);
  *  friction factor (tyre friction * surface * grip assist). Signs follow the
  *  slip: positive slip ratio drives forward; positive slip angle (the patch
  *  moving left) gives a force to the right (negative). */
-KERB_API double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load,
-                                     double friction_scale);
-KERB_API double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load,
-                                    double friction_scale);
+KERB_API double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double load, double friction_scale);
+KERB_API double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load, double friction_scale);
 
 /** Combined slip. Both slips are normalised by their peaks and added as a
  *  vector; its length picks the force on the curve and its direction shares
  *  it out (an ellipse in slip, a friction circle in force): a locked or
  *  spinning wheel loses lateral grip. Returns both forces (N). */
-KERB_API kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio,
-                                            double slip_angle, double load,
-                                            double friction_scale);
+KERB_API kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle,
+                                            double load, double friction_scale);
 
 /** Low-speed kinematic turning radius R = L / sin(delta) (seed 2.4) (m);
  *  infinite for delta = 0. */
@@ -687,8 +666,8 @@ KERB_API double kerb_cornering_yaw_rate(double speed, double wheelbase, double s
 KERB_API double kerb_steering_lock(const kerb_steering_def *steering, double speed);
 
 /** Ackermann split of a mid-axle angle into left and right road-wheel angles. */
-KERB_API void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase,
-                                      double track, double angle, double *left, double *right);
+KERB_API void kerb_steering_ackermann(const kerb_steering_def *steering, double wheelbase, double track, double angle,
+                                      double *left, double *right);
 
 #ifdef __cplusplus
 }

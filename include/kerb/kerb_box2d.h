@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb_box2d - kerb cars as Box2D 2.4 rigid bodies.
  *
@@ -197,8 +198,7 @@ KERB_API kerb_body_state kerb_b2_car_state(const kerb_b2_car *car);
 KERB_API kerb_car_forces kerb_b2_car_last_forces(const kerb_b2_car *car);
 
 /** Surface under each wheel during the last sub-step. */
-KERB_API void kerb_b2_car_surfaces(const kerb_b2_car *car,
-                                   kerb_surface_type types[KERB_WHEEL_COUNT]);
+KERB_API void kerb_b2_car_surfaces(const kerb_b2_car *car, kerb_surface_type types[KERB_WHEEL_COUNT]);
 
 /** Advances the world by dt (s) in `substeps` equal sub-steps
  *  (1..KERB_B2_MAX_SUBSTEPS, or KERB_B2_WORLD_SUBSTEPS for the def's rule);
@@ -211,8 +211,7 @@ KERB_API void kerb_b2_car_surfaces(const kerb_b2_car *car,
  *  KERB_ERROR_INVALID_INPUT (an input holds NaN or infinity, or substeps is
  *  out of range). KERB_ERROR_INVALID_STATE if a body's state became
  *  non-finite (that car gets no forces; the others step on). */
-KERB_API kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *inputs,
-                                        double dt, int substeps);
+KERB_API kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *inputs, double dt, int substeps);
 
 /** Sub-steps the last kerb_b2_world_step() actually ran. */
 KERB_API int kerb_b2_world_last_substeps(const kerb_b2_world *world);
@@ -230,16 +229,16 @@ KERB_API double kerb_b2_max_speed(double h);
  *  car-versus-car contact gives one hit for each car. A contact that stays
  *  touching is reported once, when it begins. */
 typedef struct kerb_b2_hit {
-    int car;              /**< index of the car that was hit */
-    int other_car;        /**< index of the other car, or -1 for a wall */
-    kerb_vec2 point;      /**< contact point, world (m) */
-    kerb_vec2 normal;     /**< unit normal, world, pointing into this car
+    int car;               /**< index of the car that was hit */
+    int other_car;         /**< index of the other car, or -1 for a wall */
+    kerb_vec2 point;       /**< contact point, world (m) */
+    kerb_vec2 normal;      /**< unit normal, world, pointing into this car
                                (the direction the contact pushes it) */
     double approach_speed; /**< closing speed along the normal just before
                                 contact (m/s, >= 0) */
     double normal_impulse; /**< normal impulse the contact gave this car from
                                 its start to the end of the step (N*s, >= 0) */
-    double time;          /**< time since the start of the step at the
+    double time;           /**< time since the start of the step at the
                                sub-step in which it began (s) */
 } kerb_b2_hit;
 
@@ -275,9 +274,7 @@ KERB_API void *kerb_b2_car_b2body(const kerb_b2_car *car);
 inline b2World *kerb_b2_world_get_b2world(const kerb_b2_world *world) {
     return static_cast<b2World *>(kerb_b2_world_b2world(world));
 }
-inline b2Body *kerb_b2_car_get_b2body(const kerb_b2_car *car) {
-    return static_cast<b2Body *>(kerb_b2_car_b2body(car));
-}
+inline b2Body *kerb_b2_car_get_b2body(const kerb_b2_car *car) { return static_cast<b2Body *>(kerb_b2_car_b2body(car)); }
 #endif
 
 #endif /* KERB_KERB_BOX2D_H */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb_io - car files, input scripts and track files.
  *
@@ -130,13 +131,12 @@ typedef struct kerb_io_published {
  *  *def, and *published if not NULL; the def has passed
  *  kerb_car_def_validate() (whose complaints are reported at the line of the
  *  offending key). On failure neither is touched. error may be NULL. */
-KERB_API kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *name,
-                                          kerb_car_def *def, kerb_io_published *published,
-                                          kerb_io_error *error);
+KERB_API kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *name, kerb_car_def *def,
+                                          kerb_io_published *published, kerb_io_error *error);
 
 /** Reads a car file from disk; as kerb_io_car_parse(). */
-KERB_API kerb_io_result kerb_io_car_load(const char *path, kerb_car_def *def,
-                                         kerb_io_published *published, kerb_io_error *error);
+KERB_API kerb_io_result kerb_io_car_load(const char *path, kerb_car_def *def, kerb_io_published *published,
+                                         kerb_io_error *error);
 
 /* ------------------------------------------------------------------------ */
 /* Input scripts                                                            */
@@ -153,8 +153,8 @@ typedef struct kerb_input_row {
 typedef struct kerb_input_script {
     kerb_input_row *rows; /**< sorted by t, strictly increasing */
     size_t row_count;
-    int has_handbrake;    /**< the header named a handbrake column */
-    int has_gear;         /**< the header named a gear column */
+    int has_handbrake; /**< the header named a handbrake column */
+    int has_gear;      /**< the header named a gear column */
 } kerb_input_script;
 
 /** Reads a script from memory (see the format above). On success *script
@@ -165,8 +165,7 @@ KERB_API kerb_io_result kerb_input_script_parse(const char *text, size_t length,
                                                 kerb_input_script *script, kerb_io_error *error);
 
 /** Reads a script from disk; as kerb_input_script_parse(). */
-KERB_API kerb_io_result kerb_input_script_load(const char *path, kerb_input_script *script,
-                                               kerb_io_error *error);
+KERB_API kerb_io_result kerb_input_script_load(const char *path, kerb_input_script *script, kerb_io_error *error);
 
 /** Frees the rows and zeroes the struct. NULL is ignored. */
 KERB_API void kerb_input_script_free(kerb_input_script *script);
@@ -174,8 +173,7 @@ KERB_API void kerb_input_script_free(kerb_input_script *script);
 /** The controls at time t (s): the row with the largest row t <= t + 1e-9,
  *  or kerb_default_input() before the first row (or for an empty script).
  *  Binary search, O(log rows). Returns the index of the row used, or -1. */
-KERB_API long kerb_input_script_sample(const kerb_input_script *script, double t,
-                                       kerb_car_input *out);
+KERB_API long kerb_input_script_sample(const kerb_input_script *script, double t, kerb_car_input *out);
 
 /** Time of the last row (s); 0 for an empty script. */
 KERB_API double kerb_input_script_end_time(const kerb_input_script *script);
@@ -186,12 +184,11 @@ KERB_API double kerb_input_script_end_time(const kerb_input_script *script);
 
 /** Reads a track file held in memory into *track (see the format above).
  *  On failure *track is untouched. */
-KERB_API kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name,
-                                            kerb_track *track, kerb_io_error *error);
+KERB_API kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name, kerb_track *track,
+                                            kerb_io_error *error);
 
 /** Reads a track file from disk; as kerb_io_track_parse(). */
-KERB_API kerb_io_result kerb_io_track_load(const char *path, kerb_track *track,
-                                           kerb_io_error *error);
+KERB_API kerb_io_result kerb_io_track_load(const char *path, kerb_track *track, kerb_io_error *error);
 
 #ifdef __cplusplus
 }

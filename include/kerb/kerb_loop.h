@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb_loop - the pieces of a game loop around kerb's fixed step.
  *
@@ -163,13 +164,11 @@ KERB_API void kerb_stepper_reset(kerb_stepper *stepper);
  *  rejected_frames and still fills *frame (0 steps, the current alpha) so
  *  the game can draw and carry on. Returns KERB_ERROR_NULL_ARGUMENT if
  *  stepper or frame is NULL. */
-KERB_API kerb_result kerb_stepper_advance(kerb_stepper *stepper, double frame_seconds,
-                                          kerb_stepper_frame *frame);
+KERB_API kerb_result kerb_stepper_advance(kerb_stepper *stepper, double frame_seconds, kerb_stepper_frame *frame);
 
 /** As kerb_stepper_advance() with the frame time in integer nanoseconds
  *  (>= 0; negative is rejected the same way). Exact for any split. */
-KERB_API kerb_result kerb_stepper_advance_ns(kerb_stepper *stepper, int64_t frame_ns,
-                                             kerb_stepper_frame *frame);
+KERB_API kerb_result kerb_stepper_advance_ns(kerb_stepper *stepper, int64_t frame_ns, kerb_stepper_frame *frame);
 
 /** Current interpolation factor: accumulator / step_units, in [0, 1). */
 KERB_API double kerb_stepper_alpha(const kerb_stepper *stepper);
@@ -203,19 +202,18 @@ KERB_API double kerb_lerp_angle(double a, double b, double alpha);
  *  the whole number of revolutions that brings it closest to the trapezoid
  *  estimate (spin_a + spin_b) / 2 * dt. Falls back to the short way when dt
  *  is not positive and finite. Result wrapped to [0, 2 pi). */
-KERB_API double kerb_lerp_wheel_rotation(double rotation_a, double spin_a, double rotation_b,
-                                         double spin_b, double dt, double alpha);
+KERB_API double kerb_lerp_wheel_rotation(double rotation_a, double spin_a, double rotation_b, double spin_b, double dt,
+                                         double alpha);
 
 /** Interpolates a body state: position, velocity and yaw rate linearly,
  *  heading the short way (kerb_lerp_angle, then wrapped to (-pi, pi]).
  *  alpha is clamped to [0, 1]; NULL arguments give a zero state. */
-KERB_API kerb_body_state kerb_body_state_lerp(const kerb_body_state *a,
-                                              const kerb_body_state *b, double alpha);
+KERB_API kerb_body_state kerb_body_state_lerp(const kerb_body_state *a, const kerb_body_state *b, double alpha);
 
 /** What is needed to draw a car. */
 typedef struct kerb_car_pose {
-    kerb_vec2 position;   /**< centre of mass, world (m) */
-    double heading;       /**< car's x axis from world +x (rad), in (-pi, pi] */
+    kerb_vec2 position; /**< centre of mass, world (m) */
+    double heading;     /**< car's x axis from world +x (rad), in (-pi, pi] */
     /** Each wheel's road-wheel steer angle (rad), positive left. */
     double wheel_steer[KERB_WHEEL_COUNT];
     /** Each wheel's rotation angle for drawing the tread (rad), [0, 2 pi). */
@@ -236,8 +234,7 @@ KERB_API kerb_result kerb_car_pose_get(const kerb_car *car, kerb_car_pose *pose)
  *  Wheel positions come from the interpolated pose and a's model.
  *  Returns KERB_ERROR_NULL_ARGUMENT or KERB_ERROR_UNINITIALIZED (a car that
  *  was never initialised); *pose is untouched then. */
-KERB_API kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alpha,
-                                        kerb_car_pose *pose);
+KERB_API kerb_result kerb_car_pose_lerp(const kerb_car *a, const kerb_car *b, double alpha, kerb_car_pose *pose);
 
 /* ------------------------------------------------------------------------ */
 /* Input recording                                                          */
@@ -284,15 +281,15 @@ KERB_API const char *kerb_record_result_string(kerb_record_result result);
  * script of the first `steps` steps. Caller-owned; treat fields as read-only.
  */
 typedef struct kerb_input_recorder {
-    double hz;             /**< steps per second (> 0) */
-    char *buffer;          /**< caller's buffer, or NULL */
-    size_t capacity;       /**< size of buffer (bytes, including the NUL) */
-    size_t length;         /**< bytes of text in buffer, excluding the NUL */
-    FILE *file;            /**< caller's stream, or NULL; never closed here */
-    int compact;           /**< skip rows equal to the previous one */
-    int64_t steps;         /**< steps recorded (index of the next step) */
-    int64_t rows;          /**< data rows written */
-    kerb_car_input last;   /**< the last row written (clamped) */
+    double hz;                 /**< steps per second (> 0) */
+    char *buffer;              /**< caller's buffer, or NULL */
+    size_t capacity;           /**< size of buffer (bytes, including the NUL) */
+    size_t length;             /**< bytes of text in buffer, excluding the NUL */
+    FILE *file;                /**< caller's stream, or NULL; never closed here */
+    int compact;               /**< skip rows equal to the previous one */
+    int64_t steps;             /**< steps recorded (index of the next step) */
+    int64_t rows;              /**< data rows written */
+    kerb_car_input last;       /**< the last row written (clamped) */
     kerb_record_result status; /**< KERB_RECORD_OK until something failed */
 } kerb_input_recorder;
 
@@ -301,16 +298,14 @@ typedef struct kerb_input_recorder {
  *  writes the comment lines and the header. At least one of buffer and file
  *  must be given. On an error other than BUFFER_FULL/FILE_ERROR, *recorder
  *  is untouched; on those two it is set up in the failed state. */
-KERB_API kerb_record_result kerb_input_recorder_init(kerb_input_recorder *recorder, double hz,
-                                                     char *buffer, size_t capacity, FILE *file,
-                                                     int compact);
+KERB_API kerb_record_result kerb_input_recorder_init(kerb_input_recorder *recorder, double hz, char *buffer,
+                                                     size_t capacity, FILE *file, int compact);
 
 /** Records the input of the next step (call once per successful
  *  kerb_car_step(), with the same input). A NaN or infinite value returns
  *  KERB_RECORD_INVALID_INPUT and records nothing (kerb_car_step() rejects
  *  such input too, so the step did not happen either). */
-KERB_API kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder,
-                                                       const kerb_car_input *input);
+KERB_API kerb_record_result kerb_input_recorder_record(kerb_input_recorder *recorder, const kerb_car_input *input);
 
 /** Writes a closing comment "# steps = N, duration = S" (S = N / hz, %.17g),
  *  and flushes the file. Replay the script with --duration S (kerb-replay

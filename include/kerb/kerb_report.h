@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb spec sheet: the standard road-test manoeuvres, run on kerb's own
  * integrator, so that a car def can be compared with published figures.
@@ -18,15 +19,15 @@ extern "C" {
 typedef struct kerb_spec_sheet {
     /* The standing-start figures are timed as road tests and drag strips
      * time them: the clock starts after one foot (0.3048 m) of roll-out. */
-    double zero_to_60mph;       /**< 0-60 mph (26.8224 m/s) (s) */
-    double zero_to_100kmh;      /**< 0-100 km/h (s) */
-    double quarter_mile_time;   /**< standing 402.336 m (s) */
-    double quarter_mile_speed;  /**< trap speed at 402.336 m (m/s) */
-    double top_speed;           /**< settled full-throttle speed (m/s) */
-    int top_speed_gear;         /**< gear it is reached in */
-    double braking_100kmh;      /**< 100-0 km/h stopping distance (m) */
-    double braking_60mph;       /**< 60-0 mph stopping distance (m) */
-    double skidpad_g;           /**< steady lateral acceleration on a 300 ft (91.4 m) circle (g) */
+    double zero_to_60mph;      /**< 0-60 mph (26.8224 m/s) (s) */
+    double zero_to_100kmh;     /**< 0-100 km/h (s) */
+    double quarter_mile_time;  /**< standing 402.336 m (s) */
+    double quarter_mile_speed; /**< trap speed at 402.336 m (m/s) */
+    double top_speed;          /**< settled full-throttle speed (m/s) */
+    int top_speed_gear;        /**< gear it is reached in */
+    double braking_100kmh;     /**< 100-0 km/h stopping distance (m) */
+    double braking_60mph;      /**< 60-0 mph stopping distance (m) */
+    double skidpad_g;          /**< steady lateral acceleration on a 300 ft (91.4 m) circle (g) */
     /** Torque and power at the driven wheels per forward gear, sampled at
      *  rpm[k] evenly from idle to the limiter (N*m and kW). */
     double rpm[KERB_SPEC_RPM_SAMPLES];

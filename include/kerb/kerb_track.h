@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /*
  * kerb tracks: walls, surface zones and a start grid, as plain data.
  *
@@ -110,8 +111,7 @@ KERB_API void kerb_track_update_bounds(kerb_track *track);
 KERB_API kerb_surface_type kerb_track_surface_at(const kerb_track *track, kerb_vec2 point);
 
 /** Fills the surface factors under each of the car's four wheels. */
-KERB_API void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car,
-                                         kerb_surface_contact *contact,
+KERB_API void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car, kerb_surface_contact *contact,
                                          kerb_surface_type types[KERB_WHEEL_COUNT]);
 
 #ifdef __cplusplus

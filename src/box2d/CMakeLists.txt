@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb_box2d: the Box2D 2.4 adapter. One C++ translation unit behind a C99
 # header; C programs link it like any C library.
 enable_language(CXX)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 // kerb_box2d: kerb cars as Box2D 2.4 bodies. The one translation unit that
 // talks to Box2D; everything it exports is the C API of kerb_box2d.h.
 #include "kerb/kerb_box2d.h"
@@ -30,8 +31,10 @@ kerb_vec2 to_kerb(const b2Vec2 &v) {
 double wrap_angle(double a) {
     if (a > kPi || a <= -kPi) {
         a = std::fmod(a, 2.0 * kPi);
-        if (a > kPi) a -= 2.0 * kPi;
-        else if (a <= -kPi) a += 2.0 * kPi;
+        if (a > kPi)
+            a -= 2.0 * kPi;
+        else if (a <= -kPi)
+            a += 2.0 * kPi;
     }
     return a;
 }
@@ -41,17 +44,17 @@ bool input_ok(const kerb_car_input &in) {
 }
 
 bool state_ok(const kerb_body_state &s) {
-    return is_finite(s.position.x) && is_finite(s.position.y) && is_finite(s.heading) &&
-           is_finite(s.velocity.x) && is_finite(s.velocity.y) && is_finite(s.yaw_rate);
+    return is_finite(s.position.x) && is_finite(s.position.y) && is_finite(s.heading) && is_finite(s.velocity.x) &&
+           is_finite(s.velocity.y) && is_finite(s.yaw_rate);
 }
 
 class HitListener : public b2ContactListener {
-public:
+  public:
     explicit HitListener(kerb_b2_world *world) : world_(world) {}
     void PreSolve(b2Contact *contact, const b2Manifold *old_manifold) override;
     void PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) override;
 
-private:
+  private:
     kerb_b2_world *world_;
 };
 
@@ -68,8 +71,8 @@ struct kerb_b2_car {
 
 struct kerb_b2_world {
     explicit kerb_b2_world(const kerb_b2_world_def &d)
-        : def(d), world(b2Vec2(0.0f, 0.0f)), listener(this), track_body(NULL), track(NULL),
-          dropped(0), last_substeps(0), substep_time(0.0) {}
+        : def(d), world(b2Vec2(0.0f, 0.0f)), listener(this), track_body(NULL), track(NULL), dropped(0),
+          last_substeps(0), substep_time(0.0) {}
 
     kerb_b2_world_def def;
     b2World world;
@@ -182,9 +185,8 @@ bool def_ok(const kerb_b2_world_def &d) {
            d.substeps <= KERB_B2_MAX_SUBSTEPS && is_finite(d.car_friction) && d.car_friction >= 0.0 &&
            is_finite(d.car_restitution) && d.car_restitution >= 0.0 && d.car_restitution <= 1.0 &&
            is_finite(d.wall_friction) && d.wall_friction >= 0.0 && is_finite(d.wall_restitution) &&
-           d.wall_restitution >= 0.0 && d.wall_restitution <= 1.0 &&
-           is_finite(d.restitution_threshold) && d.restitution_threshold >= 0.0 &&
-           (d.bullet_cars == 0 || d.bullet_cars == 1) && d.max_hits >= 1 &&
+           d.wall_restitution >= 0.0 && d.wall_restitution <= 1.0 && is_finite(d.restitution_threshold) &&
+           d.restitution_threshold >= 0.0 && (d.bullet_cars == 0 || d.bullet_cars == 1) && d.max_hits >= 1 &&
            is_finite(d.min_hit_speed) && d.min_hit_speed >= 0.0;
 }
 
@@ -199,14 +201,13 @@ bool wall_points(const kerb_track *track, const kerb_track_wall &wall, std::vect
         if (!out->empty() && distance(p, out->back()) < kMinWallEdge) continue;
         out->push_back(p);
     }
-    if (wall.closed && out->size() > 1 && distance(out->front(), out->back()) < kMinWallEdge)
-        out->pop_back();
+    if (wall.closed && out->size() > 1 && distance(out->front(), out->back()) < kMinWallEdge) out->pop_back();
     return true;
 }
 
 // One chain through v[0..n-1] in order (reversed: v[n-1] first).
-void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, bool closed,
-               const kerb_b2_world_def &d, b2Vec2 *v) {
+void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, bool closed, const kerb_b2_world_def &d,
+               b2Vec2 *v) {
     const int n = static_cast<int>(pts.size());
     for (int i = 0; i < n; ++i) v[i] = to_b2(pts[static_cast<size_t>(reversed ? n - 1 - i : i)]);
     b2ChainShape chain;
@@ -246,7 +247,8 @@ int substeps_for(const kerb_b2_world *w, double dt, int requested) {
         const double turn = std::fabs(static_cast<double>(b->GetAngularVelocity())) * dt;
         // Clamped before the cast: a double beyond int's range would be undefined.
         const double cap = 1.0 + KERB_B2_MAX_SUBSTEPS;
-        const int k1 = static_cast<int>(std::min(std::ceil(travel / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_TRANSLATION)), cap));
+        const int k1 =
+            static_cast<int>(std::min(std::ceil(travel / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_TRANSLATION)), cap));
         const int k2 = static_cast<int>(std::min(std::ceil(turn / (KERB_B2_SPEED_MARGIN * KERB_B2_MAX_ROTATION)), cap));
         if (k1 > n) n = k1;
         if (k2 > n) n = k2;
@@ -304,17 +306,16 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
     if (!world) return KERB_ERROR_NULL_ARGUMENT;
     b2Body *body = NULL;
     if (track) {
-        if (track->point_count < 0 || track->point_count > KERB_TRACK_MAX_POINTS ||
-            track->wall_count < 0 || track->wall_count > KERB_TRACK_MAX_WALLS)
+        if (track->point_count < 0 || track->point_count > KERB_TRACK_MAX_POINTS || track->wall_count < 0 ||
+            track->wall_count > KERB_TRACK_MAX_WALLS)
             return KERB_ERROR_INVALID_INPUT;
         for (int i = 0; i < track->wall_count; ++i) {
             const kerb_track_span s = track->walls[i].span;
-            if (s.first < 0 || s.count < 0 || s.first + s.count > track->point_count)
-                return KERB_ERROR_INVALID_INPUT;
+            if (s.first < 0 || s.count < 0 || s.first + s.count > track->point_count) return KERB_ERROR_INVALID_INPUT;
         }
         b2Vec2 *scratch = NULL;
         try {
-            std::vector<std::vector<kerb_vec2> > walls(static_cast<size_t>(track->wall_count));
+            std::vector<std::vector<kerb_vec2>> walls(static_cast<size_t>(track->wall_count));
             size_t longest = 0;
             for (int i = 0; i < track->wall_count; ++i) {
                 std::vector<kerb_vec2> &v = walls[static_cast<size_t>(i)];
@@ -347,9 +348,7 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
     return KERB_OK;
 }
 
-const kerb_track *kerb_b2_world_track(const kerb_b2_world *world) {
-    return world ? world->track : NULL;
-}
+const kerb_track *kerb_b2_world_track(const kerb_b2_world *world) { return world ? world->track : NULL; }
 
 kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car) {
     if (!world || !car || !car->model) return NULL;
@@ -360,8 +359,7 @@ kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car) {
         kerb_car probe = *car;
         const kerb_car_input in = kerb_default_input();
         kerb_car_forces f;
-        if (kerb_car_compute_forces(&probe, &car->body, &in, NULL, 1.0 / 60.0, &f) != KERB_OK)
-            return NULL;
+        if (kerb_car_compute_forces(&probe, &car->body, &in, NULL, 1.0 / 60.0, &f) != KERB_OK) return NULL;
     }
     kerb_b2_car *c = NULL;
     try {
@@ -426,9 +424,7 @@ kerb_result kerb_b2_car_remove(kerb_b2_world *world, kerb_b2_car *car) {
     return KERB_OK;
 }
 
-int kerb_b2_world_car_count(const kerb_b2_world *world) {
-    return world ? static_cast<int>(world->cars.size()) : 0;
-}
+int kerb_b2_world_car_count(const kerb_b2_world *world) { return world ? static_cast<int>(world->cars.size()) : 0; }
 
 kerb_b2_car *kerb_b2_world_car(const kerb_b2_world *world, int index) {
     if (!world || index < 0 || static_cast<size_t>(index) >= world->cars.size()) return NULL;
@@ -482,8 +478,7 @@ void kerb_b2_car_surfaces(const kerb_b2_car *car, kerb_surface_type types[KERB_W
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) types[i] = car ? car->surfaces[i] : KERB_SURFACE_ASPHALT;
 }
 
-kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *inputs, double dt,
-                               int substeps) {
+kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *inputs, double dt, int substeps) {
     if (!world) return KERB_ERROR_NULL_ARGUMENT;
     const size_t count = world->cars.size();
     if (count > 0 && !inputs) return KERB_ERROR_NULL_ARGUMENT;
@@ -536,8 +531,7 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
             c->body->ApplyForceToCenter(to_b2(f.resistance_force), true);
             c->body->ApplyTorque(static_cast<float>(f.yaw_torque), true);
         }
-        world->world.Step(static_cast<float>(h), world->def.velocity_iterations,
-                          world->def.position_iterations);
+        world->world.Step(static_cast<float>(h), world->def.velocity_iterations, world->def.position_iterations);
         for (size_t i = 0; i < count; ++i) {
             kerb_b2_car *c = world->cars[i];
             c->car->body = read_state(c->body);
@@ -547,15 +541,11 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
     return result;
 }
 
-int kerb_b2_world_last_substeps(const kerb_b2_world *world) {
-    return world ? world->last_substeps : 0;
-}
+int kerb_b2_world_last_substeps(const kerb_b2_world *world) { return world ? world->last_substeps : 0; }
 
 double kerb_b2_max_speed(double h) { return KERB_B2_MAX_TRANSLATION / h; }
 
-int kerb_b2_world_hit_count(const kerb_b2_world *world) {
-    return world ? static_cast<int>(world->hits.size()) : 0;
-}
+int kerb_b2_world_hit_count(const kerb_b2_world *world) { return world ? static_cast<int>(world->hits.size()) : 0; }
 
 kerb_b2_hit kerb_b2_world_hit(const kerb_b2_world *world, int i) {
     if (!world || i < 0 || static_cast<size_t>(i) >= world->hits.size()) {
@@ -574,9 +564,7 @@ kerb_b2_hit kerb_b2_world_hit(const kerb_b2_world *world, int i) {
 
 int kerb_b2_world_hits_dropped(const kerb_b2_world *world) { return world ? world->dropped : 0; }
 
-void *kerb_b2_world_b2world(const kerb_b2_world *world) {
-    return world ? const_cast<b2World *>(&world->world) : NULL;
-}
+void *kerb_b2_world_b2world(const kerb_b2_world *world) { return world ? const_cast<b2World *>(&world->world) : NULL; }
 
 void *kerb_b2_car_b2body(const kerb_b2_car *car) { return car ? car->body : NULL; }
 

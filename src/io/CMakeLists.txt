@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # kerb_io: car files, input scripts and track files. inih comes from Debian's
 # libinih-dev through pkg-config.
 find_package(PkgConfig REQUIRED)

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Car files: an INI file whose keys are kerb_car_def's field names. */
 #include <stddef.h>
 #include <stdio.h>
@@ -7,13 +8,13 @@
 #include "io_internal.h"
 
 typedef enum field_kind {
-    F_DOUBLE,     /* plain number */
-    F_ANGLE,      /* radians, or degrees with the _deg suffix */
-    F_CURVE,      /* rpm:Nm list */
-    F_GEARS,      /* ratio list */
-    F_LAYOUT,     /* rear | front | all */
-    F_DIFF,       /* open | locked | limited_slip */
-    F_TYRE_MODEL  /* simple | pacejka */
+    F_DOUBLE,    /* plain number */
+    F_ANGLE,     /* radians, or degrees with the _deg suffix */
+    F_CURVE,     /* rpm:Nm list */
+    F_GEARS,     /* ratio list */
+    F_LAYOUT,    /* rear | front | all */
+    F_DIFF,      /* open | locked | limited_slip */
+    F_TYRE_MODEL /* simple | pacejka */
 } field_kind;
 
 /* When a key must be present. Keys of an option not chosen are optional so
@@ -21,42 +22,42 @@ typedef enum field_kind {
 typedef enum field_need {
     NEED_ALWAYS,
     NEED_OPTIONAL,
-    NEED_IF_PACEJKA,  /* this tyre's model = pacejka */
-    NEED_IF_SIMPLE,   /* this tyre's model = simple */
-    NEED_IF_LSD,      /* differential = limited_slip */
-    NEED_IF_AWD       /* layout = all */
+    NEED_IF_PACEJKA, /* this tyre's model = pacejka */
+    NEED_IF_SIMPLE,  /* this tyre's model = simple */
+    NEED_IF_LSD,     /* differential = limited_slip */
+    NEED_IF_AWD      /* layout = all */
 } field_need;
 
 typedef struct car_field {
     const char *section;
     const char *key;
     field_kind kind;
-    size_t offset;       /* into kerb_car_def */
+    size_t offset; /* into kerb_car_def */
     field_need need;
-    const char *vname;   /* kerb_car_def_validate()'s name, without "[i]" */
-    const char *vname2;  /* a second validator name mapping to this key */
+    const char *vname;  /* kerb_car_def_validate()'s name, without "[i]" */
+    const char *vname2; /* a second validator name mapping to this key */
     const char *vname3;
 } car_field;
 
 #define OFF(member) offsetof(kerb_car_def, member)
-#define D(sec, key, member, need) {sec, key, F_DOUBLE, OFF(member), need, #member, NULL, NULL}
-#define A(sec, key, member, need) {sec, key, F_ANGLE, OFF(member), need, #member, NULL, NULL}
-#define TYRE(sec, t)                                                                     \
-    {sec, "model", F_TYRE_MODEL, OFF(t.model), NEED_ALWAYS, #t ".model", NULL, NULL},    \
-    D(sec, "friction", t.friction, NEED_ALWAYS),                                         \
-    D(sec, "peak_slip_ratio", t.peak_slip_ratio, NEED_IF_SIMPLE),                        \
-    A(sec, "peak_slip_angle", t.peak_slip_angle, NEED_IF_SIMPLE),                        \
-    D(sec, "slide_friction_ratio", t.slide_friction_ratio, NEED_IF_SIMPLE),              \
-    D(sec, "pacejka_longitudinal_b", t.pacejka_longitudinal.b, NEED_IF_PACEJKA),         \
-    D(sec, "pacejka_longitudinal_c", t.pacejka_longitudinal.c, NEED_IF_PACEJKA),         \
-    D(sec, "pacejka_longitudinal_e", t.pacejka_longitudinal.e, NEED_IF_PACEJKA),         \
-    D(sec, "pacejka_lateral_b", t.pacejka_lateral.b, NEED_IF_PACEJKA),                   \
-    D(sec, "pacejka_lateral_c", t.pacejka_lateral.c, NEED_IF_PACEJKA),                   \
-    D(sec, "pacejka_lateral_e", t.pacejka_lateral.e, NEED_IF_PACEJKA),                   \
-    D(sec, "load_sensitivity", t.load_sensitivity, NEED_ALWAYS),                         \
-    D(sec, "nominal_load", t.nominal_load, NEED_ALWAYS),                                 \
-    D(sec, "radius", t.radius, NEED_ALWAYS),                                             \
-    D(sec, "wheel_inertia", t.wheel_inertia, NEED_ALWAYS)
+#define D(sec, key, member, need)                                                                                      \
+    { sec, key, F_DOUBLE, OFF(member), need, #member, NULL, NULL }
+#define A(sec, key, member, need)                                                                                      \
+    { sec, key, F_ANGLE, OFF(member), need, #member, NULL, NULL }
+#define TYRE(sec, t)                                                                                                   \
+    {sec, "model", F_TYRE_MODEL, OFF(t.model), NEED_ALWAYS, #t ".model", NULL, NULL},                                  \
+        D(sec, "friction", t.friction, NEED_ALWAYS), D(sec, "peak_slip_ratio", t.peak_slip_ratio, NEED_IF_SIMPLE),     \
+        A(sec, "peak_slip_angle", t.peak_slip_angle, NEED_IF_SIMPLE),                                                  \
+        D(sec, "slide_friction_ratio", t.slide_friction_ratio, NEED_IF_SIMPLE),                                        \
+        D(sec, "pacejka_longitudinal_b", t.pacejka_longitudinal.b, NEED_IF_PACEJKA),                                   \
+        D(sec, "pacejka_longitudinal_c", t.pacejka_longitudinal.c, NEED_IF_PACEJKA),                                   \
+        D(sec, "pacejka_longitudinal_e", t.pacejka_longitudinal.e, NEED_IF_PACEJKA),                                   \
+        D(sec, "pacejka_lateral_b", t.pacejka_lateral.b, NEED_IF_PACEJKA),                                             \
+        D(sec, "pacejka_lateral_c", t.pacejka_lateral.c, NEED_IF_PACEJKA),                                             \
+        D(sec, "pacejka_lateral_e", t.pacejka_lateral.e, NEED_IF_PACEJKA),                                             \
+        D(sec, "load_sensitivity", t.load_sensitivity, NEED_ALWAYS),                                                   \
+        D(sec, "nominal_load", t.nominal_load, NEED_ALWAYS), D(sec, "radius", t.radius, NEED_ALWAYS),                  \
+        D(sec, "wheel_inertia", t.wheel_inertia, NEED_ALWAYS)
 
 static const car_field fields[] = {
     D("body", "mass", body.mass, NEED_ALWAYS),
@@ -78,8 +79,8 @@ static const car_field fields[] = {
     D("resistance", "rolling_resistance", resistance.rolling_resistance, NEED_ALWAYS),
     D("resistance", "rolling_coefficient", resistance.rolling_coefficient, NEED_ALWAYS),
 
-    {"engine", "torque_curve", F_CURVE, OFF(engine), NEED_ALWAYS, "engine.torque_curve_rpm",
-     "engine.torque_curve_nm", "engine.torque_point_count"},
+    {"engine", "torque_curve", F_CURVE, OFF(engine), NEED_ALWAYS, "engine.torque_curve_rpm", "engine.torque_curve_nm",
+     "engine.torque_point_count"},
     D("engine", "idle_rpm", engine.idle_rpm, NEED_ALWAYS),
     D("engine", "limiter_rpm", engine.limiter_rpm, NEED_ALWAYS),
     D("engine", "limiter_band_rpm", engine.limiter_band_rpm, NEED_ALWAYS),
@@ -87,8 +88,7 @@ static const car_field fields[] = {
     D("engine", "inertia", engine.inertia, NEED_ALWAYS),
     D("engine", "launch_rpm", engine.launch_rpm, NEED_ALWAYS),
 
-    {"gearbox", "gear_ratios", F_GEARS, OFF(gearbox), NEED_ALWAYS, "gearbox.gear_ratios",
-     "gearbox.gear_count", NULL},
+    {"gearbox", "gear_ratios", F_GEARS, OFF(gearbox), NEED_ALWAYS, "gearbox.gear_ratios", "gearbox.gear_count", NULL},
     D("gearbox", "reverse_ratio", gearbox.reverse_ratio, NEED_ALWAYS),
     D("gearbox", "final_drive_ratio", gearbox.final_drive_ratio, NEED_ALWAYS),
     D("gearbox", "efficiency", gearbox.efficiency, NEED_ALWAYS),
@@ -97,10 +97,9 @@ static const car_field fields[] = {
     D("gearbox", "downshift_rpm", gearbox.downshift_rpm, NEED_ALWAYS),
     D("gearbox", "auto_hysteresis_rpm", gearbox.auto_hysteresis_rpm, NEED_ALWAYS),
 
-    {"driveline", "layout", F_LAYOUT, OFF(driveline.layout), NEED_ALWAYS, "driveline.layout",
-     NULL, NULL},
-    {"driveline", "differential", F_DIFF, OFF(driveline.differential), NEED_ALWAYS,
-     "driveline.differential", NULL, NULL},
+    {"driveline", "layout", F_LAYOUT, OFF(driveline.layout), NEED_ALWAYS, "driveline.layout", NULL, NULL},
+    {"driveline", "differential", F_DIFF, OFF(driveline.differential), NEED_ALWAYS, "driveline.differential", NULL,
+     NULL},
     D("driveline", "lsd_max_torque_nm", driveline.lsd_max_torque_nm, NEED_IF_LSD),
     D("driveline", "lsd_preload_nm", driveline.lsd_preload_nm, NEED_OPTIONAL),
     D("driveline", "lsd_locking", driveline.lsd_locking, NEED_OPTIONAL),
@@ -128,9 +127,8 @@ static const car_field fields[] = {
 };
 #define FIELD_COUNT (sizeof fields / sizeof fields[0])
 
-static const char *const sections[] = {"body",      "resistance", "engine",    "gearbox",
-                                       "driveline", "front_tyre", "rear_tyre", "brakes",
-                                       "steering",  "assists",    "simulation", "published"};
+static const char *const sections[] = {"body",      "resistance", "engine",   "gearbox", "driveline",  "front_tyre",
+                                       "rear_tyre", "brakes",     "steering", "assists", "simulation", "published"};
 #define SECTION_COUNT (sizeof sections / sizeof sections[0])
 
 typedef struct published_key {
@@ -153,10 +151,10 @@ static const published_key published_keys[] = {
 typedef struct car_parse {
     kerb_car_def def;
     kerb_io_published published;
-    int field_line[FIELD_COUNT];         /* line that set each field, 0 = not yet */
-    int section_line[SECTION_COUNT];     /* first header line of each section */
+    int field_line[FIELD_COUNT];             /* line that set each field, 0 = not yet */
+    int section_line[SECTION_COUNT];         /* first header line of each section */
     int published_line[PUBLISHED_COUNT + 1]; /* + source */
-    int last_field;                      /* field of the previous key line, -1 none */
+    int last_field;                          /* field of the previous key line, -1 none */
 } car_parse;
 
 static int find_section(const char *name) {
@@ -172,7 +170,8 @@ static int on_section(kerb_io_ini *ini, const char *name) {
         kerb_io_fail(ini->error, ini->file, ini->line, name,
                      "unknown section [%s] (expected body, resistance, engine, gearbox, "
                      "driveline, front_tyre, rear_tyre, brakes, steering, assists, simulation "
-                     "or published)", name);
+                     "or published)",
+                     name);
         return 0;
     }
     if (!p->section_line[s]) p->section_line[s] = ini->line;
@@ -191,8 +190,7 @@ static int curve_item(kerb_io_ini *ini, const char *qkey, const char *text, void
     kerb_engine_def *e = ctx;
     const char *colon = strchr(text, ':');
     if (!colon) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                     "'%s' is not an rpm:Nm pair", text);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not an rpm:Nm pair", text);
         return 0;
     }
     char a[64], b[64];
@@ -200,13 +198,11 @@ static int curve_item(kerb_io_ini *ini, const char *qkey, const char *text, void
     kerb_io_trim_copy(b, sizeof b, colon + 1, strlen(colon + 1));
     double rpm, nm;
     if (!kerb_io_parse_double(a, &rpm) || !kerb_io_parse_double(b, &nm)) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                     "'%s' is not an rpm:Nm pair of numbers", text);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not an rpm:Nm pair of numbers", text);
         return 0;
     }
     if (e->torque_point_count >= KERB_MAX_TORQUE_POINTS) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d points",
-                     KERB_MAX_TORQUE_POINTS);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d points", KERB_MAX_TORQUE_POINTS);
         return 0;
     }
     e->torque_curve_rpm[e->torque_point_count] = rpm;
@@ -223,8 +219,7 @@ static int gear_item(kerb_io_ini *ini, const char *qkey, const char *text, void 
         return 0;
     }
     if (g->gear_count >= KERB_MAX_GEARS) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d gears",
-                     KERB_MAX_GEARS);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d gears", KERB_MAX_GEARS);
         return 0;
     }
     g->gear_ratios[g->gear_count++] = r;
@@ -236,8 +231,8 @@ typedef struct word {
     int value;
 } word;
 
-static int parse_word(kerb_io_ini *ini, const char *qkey, const char *value, const word *words,
-                      size_t count, int *out) {
+static int parse_word(kerb_io_ini *ini, const char *qkey, const char *value, const word *words, size_t count,
+                      int *out) {
     for (size_t i = 0; i < count; ++i)
         if (strcmp(value, words[i].name) == 0) {
             *out = words[i].value;
@@ -264,8 +259,7 @@ static int on_published(kerb_io_ini *ini, car_parse *p, const char *key, const c
         return 0;
     }
     if (p->published_line[slot]) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "given twice (first on line %d)",
-                     p->published_line[slot]);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "given twice (first on line %d)", p->published_line[slot]);
         return 0;
     }
     p->published_line[slot] = ini->line;
@@ -292,8 +286,7 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     snprintf(qkey, sizeof qkey, "%s%s%s", section, section[0] ? "." : "", key);
 
     if (kerb_io_ini_is_continuation(ini, key)) {
-        if (p->last_field >= 0 &&
-            (fields[p->last_field].kind == F_CURVE || fields[p->last_field].kind == F_GEARS)) {
+        if (p->last_field >= 0 && (fields[p->last_field].kind == F_CURVE || fields[p->last_field].kind == F_GEARS)) {
             const car_field *f = &fields[p->last_field];
             if (f->kind == F_CURVE) return kerb_io_parse_list(ini, qkey, value, curve_item, &p->def.engine);
             return kerb_io_parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
@@ -334,8 +327,8 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     }
     const car_field *f = &fields[index];
     if (p->field_line[index]) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "%s.%s given twice (first on line %d)",
-                     f->section, f->key, p->field_line[index]);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "%s.%s given twice (first on line %d)", f->section, f->key,
+                     p->field_line[index]);
         return 0;
     }
     p->field_line[index] = ini->line;
@@ -365,16 +358,15 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
         memset(p->def.gearbox.gear_ratios, 0, sizeof p->def.gearbox.gear_ratios);
         return kerb_io_parse_list(ini, qkey, value, gear_item, &p->def.gearbox);
     case F_LAYOUT: {
-        static const word w[] = {{"rear", KERB_DRIVE_REAR}, {"front", KERB_DRIVE_FRONT},
-                                 {"all", KERB_DRIVE_ALL}};
+        static const word w[] = {{"rear", KERB_DRIVE_REAR}, {"front", KERB_DRIVE_FRONT}, {"all", KERB_DRIVE_ALL}};
         int v;
         if (!parse_word(ini, qkey, value, w, 3, &v)) return 0;
         p->def.driveline.layout = (kerb_drive_layout)v;
         return 1;
     }
     case F_DIFF: {
-        static const word w[] = {{"open", KERB_DIFF_OPEN}, {"locked", KERB_DIFF_LOCKED},
-                                 {"limited_slip", KERB_DIFF_LIMITED_SLIP}};
+        static const word w[] = {
+            {"open", KERB_DIFF_OPEN}, {"locked", KERB_DIFF_LOCKED}, {"limited_slip", KERB_DIFF_LIMITED_SLIP}};
         int v;
         if (!parse_word(ini, qkey, value, w, 3, &v)) return 0;
         p->def.driveline.differential = (kerb_differential_type)v;
@@ -392,15 +384,20 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
 }
 
 static int field_needed(const car_parse *p, const car_field *f) {
-    const kerb_tyre_def *tyre =
-        strcmp(f->section, "front_tyre") == 0 ? &p->def.front_tyre : &p->def.rear_tyre;
+    const kerb_tyre_def *tyre = strcmp(f->section, "front_tyre") == 0 ? &p->def.front_tyre : &p->def.rear_tyre;
     switch (f->need) {
-    case NEED_ALWAYS: return 1;
-    case NEED_OPTIONAL: return 0;
-    case NEED_IF_PACEJKA: return tyre->model == KERB_TYRE_PACEJKA;
-    case NEED_IF_SIMPLE: return tyre->model == KERB_TYRE_SIMPLE;
-    case NEED_IF_LSD: return p->def.driveline.differential == KERB_DIFF_LIMITED_SLIP;
-    case NEED_IF_AWD: return p->def.driveline.layout == KERB_DRIVE_ALL;
+    case NEED_ALWAYS:
+        return 1;
+    case NEED_OPTIONAL:
+        return 0;
+    case NEED_IF_PACEJKA:
+        return tyre->model == KERB_TYRE_PACEJKA;
+    case NEED_IF_SIMPLE:
+        return tyre->model == KERB_TYRE_SIMPLE;
+    case NEED_IF_LSD:
+        return p->def.driveline.differential == KERB_DIFF_LIMITED_SLIP;
+    case NEED_IF_AWD:
+        return p->def.driveline.layout == KERB_DRIVE_ALL;
     }
     return 1;
 }
@@ -420,9 +417,8 @@ static int field_for_vname(const char *vname) {
     return -1;
 }
 
-kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *name,
-                                 kerb_car_def *def, kerb_io_published *published,
-                                 kerb_io_error *error) {
+kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *name, kerb_car_def *def,
+                                 kerb_io_published *published, kerb_io_error *error) {
     kerb_io_error err;
     const char *file = NULL;
     void *state = NULL;
@@ -436,8 +432,7 @@ kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *na
     const kerb_car_def defaults = kerb_default_car_def();
     for (size_t i = 0; i < FIELD_COUNT; ++i)
         if (fields[i].need != NEED_ALWAYS && (fields[i].kind == F_DOUBLE || fields[i].kind == F_ANGLE))
-            memcpy((char *)&p->def + fields[i].offset, (const char *)&defaults + fields[i].offset,
-                   sizeof(double));
+            memcpy((char *)&p->def + fields[i].offset, (const char *)&defaults + fields[i].offset, sizeof(double));
     p->def.assists.abs = 0.0;
     p->def.assists.traction_control = 0.0;
     p->def.assists.stability = 0.0;
@@ -461,8 +456,7 @@ kerb_io_result kerb_io_car_parse(const char *text, size_t length, const char *na
         if (p->section_line[s])
             res = kerb_io_fail(&err, file, p->section_line[s], qkey, "required key is missing");
         else
-            res = kerb_io_fail(&err, file, 0, qkey, "required key is missing (no [%s] section)",
-                               f->section);
+            res = kerb_io_fail(&err, file, 0, qkey, "required key is missing (no [%s] section)", f->section);
     }
     if (res == KERB_IO_OK) {
         kerb_error verr;

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Input scripts: CSV rows of driver controls over time. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -6,8 +7,7 @@
 #include "io_internal.h"
 
 enum { COL_T, COL_THROTTLE, COL_BRAKE, COL_STEER, COL_HANDBRAKE, COL_GEAR, COL_COUNT };
-static const char *const column_names[COL_COUNT] = {"t", "throttle", "brake", "steer",
-                                                    "handbrake", "gear"};
+static const char *const column_names[COL_COUNT] = {"t", "throttle", "brake", "steer", "handbrake", "gear"};
 #define MAX_CELLS 16
 
 /* Splits one line (without its line break) at commas into trimmed cells. */
@@ -43,8 +43,8 @@ static int blank_or_comment(const char *line, size_t n) {
     return i == n || line[i] == '#';
 }
 
-kerb_io_result kerb_input_script_parse(const char *text, size_t length, const char *name,
-                                       kerb_input_script *script, kerb_io_error *error) {
+kerb_io_result kerb_input_script_parse(const char *text, size_t length, const char *name, kerb_input_script *script,
+                                       kerb_io_error *error) {
     kerb_io_error local;
     kerb_io_error *err = error ? error : &local;
     const char *file = name ? name : "(memory)";
@@ -79,8 +79,7 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
         const int split = split_cells(line, n, cells, &got);
         if (split <= 0) {
             res = kerb_io_fail(err, file, line_no, "",
-                               split < 0 ? "a cell longer than 63 characters" : "more than %d cells",
-                               MAX_CELLS);
+                               split < 0 ? "a cell longer than 63 characters" : "more than %d cells", MAX_CELLS);
             break;
         }
         if (!header_done) {
@@ -91,7 +90,8 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                 if (col < 0)
                     res = kerb_io_fail(err, file, line_no, cells[c],
                                        "unknown column '%s' (expected t, throttle, brake, steer, "
-                                       "handbrake, gear)", cells[c]);
+                                       "handbrake, gear)",
+                                       cells[c]);
                 else if (have[col])
                     res = kerb_io_fail(err, file, line_no, cells[c], "column named twice");
                 else {
@@ -102,15 +102,13 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
             for (int k = 0; k < COL_HANDBRAKE && res == KERB_IO_OK; ++k)
                 if (!have[k])
                     res = kerb_io_fail(err, file, line_no, column_names[k],
-                                       "required column '%s' missing from the header",
-                                       column_names[k]);
+                                       "required column '%s' missing from the header", column_names[k]);
             cell_count = got;
             header_done = 1;
             continue;
         }
         if (got != cell_count) {
-            res = kerb_io_fail(err, file, line_no, "", "%d cells, the header has %d", got,
-                               cell_count);
+            res = kerb_io_fail(err, file, line_no, "", "%d cells, the header has %d", got, cell_count);
             break;
         }
         kerb_input_row row;
@@ -126,11 +124,10 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                     row.input.gear = KERB_GEAR_AUTOMATIC;
                 else if (!kerb_io_parse_int(cells[c], &g))
                     res = kerb_io_fail(err, file, line_no, cname,
-                                       "'%s' is not a gear (-1, 0, 1..%d or empty for automatic)",
-                                       cells[c], KERB_MAX_GEARS);
+                                       "'%s' is not a gear (-1, 0, 1..%d or empty for automatic)", cells[c],
+                                       KERB_MAX_GEARS);
                 else if (g < KERB_GEAR_REVERSE || g > KERB_MAX_GEARS)
-                    res = kerb_io_fail(err, file, line_no, cname,
-                                       "gear %d out of range (-1..%d)", g, KERB_MAX_GEARS);
+                    res = kerb_io_fail(err, file, line_no, cname, "gear %d out of range (-1..%d)", g, KERB_MAX_GEARS);
                 else
                     row.input.gear = g;
                 continue;
@@ -150,18 +147,28 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                 break;
             }
             switch (col) {
-            case COL_T: row.t = v; break;
-            case COL_THROTTLE: row.input.throttle = v; break;
-            case COL_BRAKE: row.input.brake = v; break;
-            case COL_STEER: row.input.steer = v; break;
-            case COL_HANDBRAKE: row.input.handbrake = v; break;
-            default: break;
+            case COL_T:
+                row.t = v;
+                break;
+            case COL_THROTTLE:
+                row.input.throttle = v;
+                break;
+            case COL_BRAKE:
+                row.input.brake = v;
+                break;
+            case COL_STEER:
+                row.input.steer = v;
+                break;
+            case COL_HANDBRAKE:
+                row.input.handbrake = v;
+                break;
+            default:
+                break;
             }
         }
         if (res != KERB_IO_OK) break;
         if (count > 0 && !(row.t > rows[count - 1].t)) {
-            res = kerb_io_fail(err, file, line_no, "t",
-                               "time %.9g does not increase (previous row %.9g)", row.t,
+            res = kerb_io_fail(err, file, line_no, "t", "time %.9g does not increase (previous row %.9g)", row.t,
                                rows[count - 1].t);
             break;
         }
@@ -191,8 +198,7 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
     return KERB_IO_OK;
 }
 
-kerb_io_result kerb_input_script_load(const char *path, kerb_input_script *script,
-                                      kerb_io_error *error) {
+kerb_io_result kerb_input_script_load(const char *path, kerb_input_script *script, kerb_io_error *error) {
     char *text = NULL;
     size_t length = 0;
     kerb_io_result res = kerb_io_read_file(path, &text, &length, error);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Shared by the readers: errors, whole-file reads, numbers, and inih driven
  * through a line-counting reader so every callback knows its line. */
 #include <ctype.h>
@@ -14,11 +15,16 @@
 
 const char *kerb_io_result_string(kerb_io_result result) {
     switch (result) {
-    case KERB_IO_OK: return "ok";
-    case KERB_IO_ERROR_ARGUMENT: return "null argument";
-    case KERB_IO_ERROR_OPEN: return "cannot read file";
-    case KERB_IO_ERROR_PARSE: return "invalid file contents";
-    case KERB_IO_ERROR_MEMORY: return "out of memory";
+    case KERB_IO_OK:
+        return "ok";
+    case KERB_IO_ERROR_ARGUMENT:
+        return "null argument";
+    case KERB_IO_ERROR_OPEN:
+        return "cannot read file";
+    case KERB_IO_ERROR_PARSE:
+        return "invalid file contents";
+    case KERB_IO_ERROR_MEMORY:
+        return "out of memory";
     }
     return "unknown result";
 }
@@ -35,8 +41,8 @@ char *kerb_io_error_format(const kerb_io_error *error, char *buf, size_t size) {
     return buf;
 }
 
-static void fill_error(kerb_io_error *error, const char *file, int line, const char *key,
-                       const char *fmt, va_list args) {
+static void fill_error(kerb_io_error *error, const char *file, int line, const char *key, const char *fmt,
+                       va_list args) {
     if (!error) return;
     snprintf(error->file, sizeof error->file, "%s", file ? file : "(memory)");
     error->line = line;
@@ -44,8 +50,7 @@ static void fill_error(kerb_io_error *error, const char *file, int line, const c
     vsnprintf(error->message, sizeof error->message, fmt, args);
 }
 
-kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key,
-                            const char *fmt, ...) {
+kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key, const char *fmt, ...) {
     va_list args;
     va_start(args, fmt);
     fill_error(error, file, line, key, fmt, args);
@@ -53,8 +58,7 @@ kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, co
     return KERB_IO_ERROR_PARSE;
 }
 
-kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
-                                 kerb_io_error *error) {
+kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length, kerb_io_error *error) {
     if (!path) {
         kerb_io_fail(error, "(null)", 0, "", "null path");
         return KERB_IO_ERROR_ARGUMENT;
@@ -76,8 +80,7 @@ kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
             if (cap >= (size_t)KERB_IO_MAX_FILE_SIZE) {
                 free(buf);
                 fclose(f);
-                kerb_io_fail(error, path, 0, "", "file larger than %ld bytes",
-                             (long)KERB_IO_MAX_FILE_SIZE);
+                kerb_io_fail(error, path, 0, "", "file larger than %ld bytes", (long)KERB_IO_MAX_FILE_SIZE);
                 return KERB_IO_ERROR_OPEN;
             }
             char *bigger = realloc(buf, cap * 2);
@@ -114,9 +117,7 @@ int kerb_io_parse_double(const char *s, double *out) {
     if (!*s) return 0;
     /* strtod also takes "nan", "inf" and hex floats: only plain decimals are numbers here. */
     for (const char *p = s; *p && !is_blank(*p); ++p)
-        if (!(isdigit((unsigned char)*p) || *p == '.' || *p == '-' || *p == '+' || *p == 'e' ||
-              *p == 'E'))
-            return 0;
+        if (!(isdigit((unsigned char)*p) || *p == '.' || *p == '-' || *p == '+' || *p == 'e' || *p == 'E')) return 0;
     char *end = NULL;
     errno = 0;
     const double v = strtod(s, &end);
@@ -202,8 +203,10 @@ static char *line_reader(char *str, int num, void *stream) {
         return NULL;
     }
     if (content > KERB_IO_MAX_LINE || (int)content + 2 > num) {
-        ini_record(ini, ini->line, "", "line longer than %d characters (continue a list on "
-                   "indented lines)", KERB_IO_MAX_LINE);
+        ini_record(ini, ini->line, "",
+                   "line longer than %d characters (continue a list on "
+                   "indented lines)",
+                   KERB_IO_MAX_LINE);
         return NULL;
     }
     memcpy(str, start, content);
@@ -217,7 +220,8 @@ static char *line_reader(char *str, int num, void *stream) {
     while (i < content && (start[i] == ' ' || start[i] == '\t')) ++i;
     if (i < content && start[i] == '[') {
         if (ini->continuation) {
-            ini_record(ini, ini->line, "", "a [section] header must start at the beginning of "
+            ini_record(ini, ini->line, "",
+                       "a [section] header must start at the beginning of "
                        "the line");
             return NULL;
         }
@@ -292,8 +296,10 @@ kerb_io_result kerb_io_parse_begin(const char *name, int args_ok, size_t state_s
     *file = name ? name : "(memory)";
     *state = NULL;
     kerb_io_result res = KERB_IO_OK;
-    if (!args_ok) res = KERB_IO_ERROR_ARGUMENT;
-    else if (!(*state = calloc(1, state_size))) res = KERB_IO_ERROR_MEMORY;
+    if (!args_ok)
+        res = KERB_IO_ERROR_ARGUMENT;
+    else if (!(*state = calloc(1, state_size)))
+        res = KERB_IO_ERROR_MEMORY;
     if (res != KERB_IO_OK) {
         kerb_io_fail(err, *file, 0, "", res == KERB_IO_ERROR_ARGUMENT ? "null argument" : "out of memory");
         if (error) *error = *err;

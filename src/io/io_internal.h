@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Private helpers shared by kerb_io's readers. Not installed. */
 #ifndef KERB_IO_INTERNAL_H
 #define KERB_IO_INTERNAL_H
@@ -9,13 +10,11 @@
 #define KERB_IO_PI 3.14159265358979323846
 
 /* Fills *error (if not NULL) and returns KERB_IO_ERROR_PARSE. */
-kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key,
-                            const char *fmt, ...);
+kerb_io_result kerb_io_fail(kerb_io_error *error, const char *file, int line, const char *key, const char *fmt, ...);
 
 /* Reads a whole file into a malloc'd buffer (NUL-terminated; *length
  * excludes the NUL). Fills *error on failure, a NULL path included. */
-kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length,
-                                 kerb_io_error *error);
+kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length, kerb_io_error *error);
 
 /* The start every reader shares: clears *err, names the file ("(memory)"
  * if name is NULL), refuses missing arguments (args_ok == 0) and allocates
@@ -45,13 +44,12 @@ typedef struct kerb_io_ini {
     int continuation; /* the line being parsed started with blanks */
     const char *raw;  /* the line being parsed, as in the text */
     size_t raw_length;
-    int failed;       /* a callback or the reader recorded an error */
+    int failed; /* a callback or the reader recorded an error */
     const char *file;
     kerb_io_error *error;
     void *user;
     int (*on_section)(struct kerb_io_ini *ini, const char *section);
-    int (*on_value)(struct kerb_io_ini *ini, const char *section, const char *key,
-                    const char *value);
+    int (*on_value)(struct kerb_io_ini *ini, const char *section, const char *key, const char *value);
 } kerb_io_ini;
 
 /* Whether the current callback comes from an indented line continuing the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Track files: an INI file of walls, surface zones and start slots. */
 #include <stdio.h>
 #include <stdlib.h>
@@ -44,15 +45,14 @@ static int finish_section(kerb_io_ini *ini, track_parse *p) {
         const int n = t->point_count - p->points_first;
         const int need = p->section == SEC_WALL ? 2 : 3;
         if (n < need) {
-            kerb_io_fail(ini->error, ini->file, p->points_line, key,
-                         "a %s needs at least %d points, this one has %d", what, need, n);
+            kerb_io_fail(ini->error, ini->file, p->points_line, key, "a %s needs at least %d points, this one has %d",
+                         what, need, n);
             return 0;
         }
     }
     if (p->section == SEC_WALL) {
         if (!p->closed_line) {
-            kerb_io_fail(ini->error, ini->file, p->section_line, "wall.closed",
-                         "required key is missing");
+            kerb_io_fail(ini->error, ini->file, p->section_line, "wall.closed", "required key is missing");
             return 0;
         }
         kerb_track_wall *w = &t->walls[t->wall_count - 1];
@@ -61,8 +61,7 @@ static int finish_section(kerb_io_ini *ini, track_parse *p) {
     }
     if (p->section == SEC_ZONE) {
         if (!p->surface_line) {
-            kerb_io_fail(ini->error, ini->file, p->section_line, "zone.surface",
-                         "required key is missing");
+            kerb_io_fail(ini->error, ini->file, p->section_line, "zone.surface", "required key is missing");
             return 0;
         }
         kerb_track_zone *z = &t->zones[t->zone_count - 1];
@@ -82,24 +81,22 @@ static int on_section(kerb_io_ini *ini, const char *name) {
     p->section_line = ini->line;
     if (strcmp(name, "track") == 0) {
         if (p->track_line) {
-            kerb_io_fail(ini->error, ini->file, ini->line, name,
-                         "[track] given twice (first on line %d)", p->track_line);
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "[track] given twice (first on line %d)",
+                         p->track_line);
             return 0;
         }
         p->track_line = ini->line;
         p->section = SEC_TRACK;
     } else if (strcmp(name, "wall") == 0) {
         if (t->wall_count >= KERB_TRACK_MAX_WALLS) {
-            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d walls",
-                         KERB_TRACK_MAX_WALLS);
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d walls", KERB_TRACK_MAX_WALLS);
             return 0;
         }
         memset(&t->walls[t->wall_count++], 0, sizeof t->walls[0]);
         p->section = SEC_WALL;
     } else if (strcmp(name, "zone") == 0) {
         if (t->zone_count >= KERB_TRACK_MAX_ZONES) {
-            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d zones",
-                         KERB_TRACK_MAX_ZONES);
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "more than %d zones", KERB_TRACK_MAX_ZONES);
             return 0;
         }
         memset(&t->zones[t->zone_count++], 0, sizeof t->zones[0]);
@@ -183,8 +180,7 @@ static int parse_tuples(kerb_io_ini *ini, track_parse *p, const char *qkey, cons
 
 static int once(kerb_io_ini *ini, int *line_slot, const char *qkey) {
     if (*line_slot) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "given twice (first on line %d)",
-                     *line_slot);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "given twice (first on line %d)", *line_slot);
         return 0;
     }
     *line_slot = ini->line;
@@ -231,8 +227,7 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
             int closed;
             if (strcmp(value, "yes") == 0 || strcmp(value, "true") == 0 || strcmp(value, "1") == 0)
                 closed = 1;
-            else if (strcmp(value, "no") == 0 || strcmp(value, "false") == 0 ||
-                     strcmp(value, "0") == 0)
+            else if (strcmp(value, "no") == 0 || strcmp(value, "false") == 0 || strcmp(value, "0") == 0)
                 closed = 0;
             else {
                 kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not yes or no", value);
@@ -272,12 +267,13 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     return 0;
 }
 
-kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name,
-                                   kerb_track *track, kerb_io_error *error) {
+kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *name, kerb_track *track,
+                                   kerb_io_error *error) {
     kerb_io_error err;
     const char *file = NULL;
     void *state = NULL;
-    const kerb_io_result begun = kerb_io_parse_begin(name, text && track, sizeof(track_parse), &err, &file, &state, error);
+    const kerb_io_result begun =
+        kerb_io_parse_begin(name, text && track, sizeof(track_parse), &err, &file, &state, error);
     if (begun != KERB_IO_OK) return begun;
     track_parse *p = state;
     kerb_io_ini ini;
@@ -293,8 +289,7 @@ kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *
         else if (!p->name_line)
             res = kerb_io_fail(&err, file, p->track_line, "track.name", "required key is missing");
         else if (!p->default_line)
-            res = kerb_io_fail(&err, file, p->track_line, "track.default_surface",
-                               "required key is missing");
+            res = kerb_io_fail(&err, file, p->track_line, "track.default_surface", "required key is missing");
     }
     if (res == KERB_IO_OK) {
         kerb_track_update_bounds(&p->track);

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Parser fuzzing. Included by tests/bench.cmake.
 #
 # Always (with kerb_io): fuzz_<parser>_replay runs a fuzz target's checks on

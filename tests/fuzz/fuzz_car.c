@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Fuzz target: the car-file parser (kerb_io_car_parse). A def it accepts
  * must validate, build a model and drive a few steps; a file it rejects must
  * leave the outputs untouched. */

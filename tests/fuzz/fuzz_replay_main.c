@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Runs a fuzz target's entry point on each file named on the command line:
  * the regression test for inputs the fuzzers found (tests/data/fuzz/), and
  * a way to reproduce a crash without libFuzzer. */

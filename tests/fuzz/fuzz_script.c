@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Fuzz target: the input-script parser (kerb_input_script_parse). A script
  * it accepts has strictly increasing, finite times and in-range controls; a
  * rejected one leaves the script untouched and nothing allocated. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # One bounded libFuzzer session on a fresh copy of the seed corpus.
 #   cmake -DFUZZER=... -DSEEDS=dir -DWORK_DIR=dir -DSECONDS=20 -P fuzz_session.cmake
 # Fails if the fuzzer reports a crash, leak, timeout or failed check; the

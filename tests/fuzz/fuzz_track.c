@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Fuzz target: the track-file parser (kerb_io_track_parse). A track it
  * accepts has every span inside its points and finite coordinates, and the
  * surface lookup works on it; a rejected file leaves the track untouched. */
@@ -25,8 +26,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     FUZZ_CHECK(track.grid_count >= 0 && track.grid_count <= KERB_TRACK_MAX_GRID);
     FUZZ_CHECK((int)track.default_surface >= 0 && track.default_surface < KERB_SURFACE_COUNT);
     FUZZ_CHECK(memchr(track.name, '\0', sizeof track.name) != NULL);
-    for (int i = 0; i < track.point_count; ++i)
-        FUZZ_CHECK(isfinite(track.points[i].x) && isfinite(track.points[i].y));
+    for (int i = 0; i < track.point_count; ++i) FUZZ_CHECK(isfinite(track.points[i].x) && isfinite(track.points[i].y));
     for (int i = 0; i < track.wall_count; ++i) {
         const kerb_track_span s = track.walls[i].span;
         FUZZ_CHECK(s.first >= 0 && s.count >= 2 && s.first + s.count <= track.point_count);

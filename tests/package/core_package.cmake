@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Proves the three ways a game picks kerb up:
 #   MODE=find_package  install the build tree, find_package(kerb CONFIG)
 #   MODE=box2d         the same for a C program linking kerb::box2d

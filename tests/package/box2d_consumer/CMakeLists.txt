@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A plain C program that uses kerb::box2d from an installed kerb.
 cmake_minimum_required(VERSION 3.25)
 project(kerb_box2d_consumer LANGUAGES C)

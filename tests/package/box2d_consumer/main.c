@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Drives a car for two seconds in a Box2D world, through the C API only. */
 #include <stdio.h>
 
@@ -22,7 +23,7 @@ int main(void) {
         if (kerb_b2_world_step(world, &in, 1.0 / 60.0, KERB_B2_WORLD_SUBSTEPS) != KERB_OK) return 1;
     kerb_b2_world_destroy(world);
 
-    printf("kerb %s: after 2 s at full throttle x = %.2f m, speed = %.2f m/s\n",
-           kerb_version_string(), car.body.position.x, kerb_car_speed(&car));
+    printf("kerb %s: after 2 s at full throttle x = %.2f m, speed = %.2f m/s\n", kerb_version_string(),
+           car.body.position.x, kerb_car_speed(&car));
     return car.body.position.x > 5.0 ? 0 : 1;
 }

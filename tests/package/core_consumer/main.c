@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A C program that uses the installed kerb: drives the C5 for a second. */
 #include <stdio.h>
 

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A C program that uses the installed kerb_io: reads a car file (the path
  * is its argument) and drives that car for a second. */
 #include <stdio.h>

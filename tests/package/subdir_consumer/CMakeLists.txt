@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A game that vendors kerb as a subfolder: add_subdirectory(kerb).
 cmake_minimum_required(VERSION 3.25)
 project(kerb_subdir_consumer LANGUAGES C)

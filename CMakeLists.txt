@@ -40,22 +40,26 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
     -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     # Bit-identical results across builds: no fused multiply-add contraction.
     -ffp-contract=off
-    # sqrt without errno (never set by kerb's arguments): it then inlines and
-    # vectorises in the batch step's lanes. The results are the same bits.
+    # sqrt without errno (never set by kerb's arguments): it then inlines.
+    # The results are the same bits.
     -fno-math-errno
+    # GCC's vectorizers fuse multiplies and adds into FMA where the target
+    # has it (-march=native), whatever -ffp-contract says: without them every
+    # build, FMA or not, gives the same bits.
+    $<$<C_COMPILER_ID:GNU>:-fno-tree-slp-vectorize -fno-tree-loop-vectorize>
     $<$<BOOL:${KERB_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
 include(cmake/kerb_library.cmake)
 add_subdirectory(src)
 
-if(KERB_BUILD_IO AND EXISTS ${PROJECT_SOURCE_DIR}/src/io/CMakeLists.txt)
+if(KERB_BUILD_IO)
   add_subdirectory(src/io)
 endif()
-if(KERB_BUILD_BOX2D AND EXISTS ${PROJECT_SOURCE_DIR}/src/box2d/CMakeLists.txt)
+if(KERB_BUILD_BOX2D)
   add_subdirectory(src/box2d)
 endif()
-if(KERB_BUILD_DEMO AND EXISTS ${PROJECT_SOURCE_DIR}/demo/CMakeLists.txt)
+if(KERB_BUILD_DEMO)
   add_subdirectory(demo)
 endif()
 

@@ -32,5 +32,5 @@ if(TARGET kerb_io)
   endif()
 endif()
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)

@@ -9,8 +9,8 @@
  * drives its own phase-shifted throttle / brake / steer / handbrake pattern
  * through kerb_car_step() at 60 Hz: with the preset's max_substep, with
  * 1/240 s (four sub-steps per 60 Hz step) and with 1/60 s (one sub-step);
- * then the same fleets through kerb_cars_step() (mode "batch"), which steps
- * them several at a time in SIMD lanes. Only the stepping loop is timed; the
+ * then the same fleets through kerb_cars_step() (mode "batch"), one call per
+ * step for the whole fleet. Only the stepping loop is timed; the
  * inputs for a step are computed before its clock starts.
  *
  * Box2D (when built with the adapter): N cars (1; 100; 1,000) spread along
@@ -443,7 +443,7 @@ int main(int argc, char **argv) {
         printf("state per car: %zu bytes (sizeof(kerb_car)); shared model: %zu bytes "
                "(sizeof(kerb_car_model), once)\n",
                state_bytes, model_bytes);
-        printf("batch mode: %d car(s) per SIMD step (kerb_cars_lane_width())\n\n", kerb_cars_lane_width());
+        printf("\n");
         printf("%-10s %8s %7s %4s  %-6s %12s %14s %11s\n", "mode", "cars", "steps", "sub", "max_h", "ns/car-step",
                "car-steps/s", "ns/substep");
     } else if (fmt == OUT_CSV) {

@@ -15,9 +15,9 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   steering.c
   assists.c
   car.c
+  car_state.c
+  differential.c
   batch.c
-  lanes_avx512.c
-  lanes_avx2.c
   body.c
   track.c
   report.c

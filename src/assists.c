@@ -30,3 +30,55 @@ double kerb_assist_stability_torque(const kerb_car_model *model, double strength
     const double rate = kerb_min(strength / 0.15, 1.0 / h);
     return -model->def.body.yaw_inertia * rate * (yaw_rate - target);
 }
+
+double kerb_assist_peak_force(double mu_n, double force_lat) {
+    /* Never below a tenth of the circle's area, so that a wheel at the
+     * limit in a corner is not left without a target. */
+    return sqrt(kerb_max(mu_n * mu_n - force_lat * force_lat, 0.1 * mu_n * mu_n));
+}
+
+double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupling *eng,
+                                const double peak[KERB_WHEEL_COUNT], double driven_peak,
+                                const double slip_ratio[KERB_WHEEL_COUNT]) {
+    const kerb_car_def *d = &m->def;
+    if (!(d->assists.traction_control > 0.0 && eng->axle_torque != 0.0)) return 1.0;
+    /* Trims engine torque to what each driven axle can pass on: with an
+     * open differential, twice its weaker tyre (equal torque); locked, both
+     * tyres together; limited-slip, the weaker tyre plus what the
+     * differential can move to the stronger one. */
+    double cut = 1.0;
+    for (int axle = 0; axle < 2; ++axle) {
+        const double share = m->axle_drive_share[axle];
+        if (share <= 0.0) continue;
+        const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+        const double inertia = tyre->wheel_inertia + eng->reflected_inertia * 0.5 * share;
+        const double axle_torque = fabs(eng->axle_torque) * share;
+        double grip[2];
+        for (int j = 0; j < 2; ++j) {
+            const int i = 2 * axle + j;
+            const int past = fabs(slip_ratio[i]) > 1.5 * m->peak_slip_ratio[axle];
+            grip[j] = kerb_assist_grip_torque(peak[i], tyre->radius, inertia, driven_peak / d->body.mass, past);
+        }
+        const double weaker = kerb_min(grip[0], grip[1]);
+        double axle_grip = 2.0 * weaker;
+        if (d->driveline.differential == KERB_DIFF_LOCKED)
+            axle_grip = grip[0] + grip[1];
+        else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP)
+            axle_grip =
+                kerb_min(grip[0] + grip[1], 2.0 * (weaker + kerb_differential_lsd_limit(&d->driveline, axle_torque)));
+        cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control, axle_torque, axle_grip));
+    }
+    return cut;
+}
+
+double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double brake, double peak, double inertia,
+                             double all_peak, double slip_ratio) {
+    const kerb_car_def *d = &m->def;
+    if (!(d->assists.abs > 0.0 && brake > 0.0)) return brake;
+    /* Holds the wheel's brake to what its tyre can take. */
+    const int axle = wheel / 2;
+    const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
+    const int past = slip_ratio < -1.5 * m->peak_slip_ratio[axle];
+    const double grip = kerb_assist_grip_torque(peak, tyre->radius, inertia, all_peak / d->body.mass, past);
+    return brake * kerb_assist_torque_factor(d->assists.abs, brake, grip);
+}

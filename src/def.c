@@ -194,7 +194,7 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
     m.wheelbase = def->body.cg_to_front_axle + def->body.cg_to_rear_axle;
     const kerb_tyre_def *tyres[2] = {&def->front_tyre, &def->rear_tyre};
     for (int a = 0; a < 2; ++a) kerb_tyre_peaks(tyres[a], &m.peak_slip_ratio[a], &m.peak_slip_angle[a]);
-    for (int a = 0; a < 2; ++a) m.tan_peak_slip_angle[a] = kerb_tan(m.peak_slip_angle[a]);
+    for (int a = 0; a < 2; ++a) m.internal.tan_peak_slip_angle[a] = kerb_tan(m.peak_slip_angle[a]);
     switch (def->driveline.layout) {
     case KERB_DRIVE_FRONT:
         m.axle_drive_share[0] = 1.0;
@@ -210,12 +210,14 @@ kerb_result kerb_car_model_init(kerb_car_model *model, const kerb_car_def *def, 
         m.axle_drive_share[1] = 1.0;
         break;
     }
-    m.magic = KERB_MODEL_MAGIC;
+    m.internal.magic = KERB_MODEL_MAGIC;
+    m.internal.drive_radius =
+        m.axle_drive_share[0] * def->front_tyre.radius + m.axle_drive_share[1] * def->rear_tyre.radius;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) m.wheel_offset[i] = kerb_model_wheel_offset(&m, i);
     for (int a = 0; a < 2; ++a) {
-        m.inv_peak_slip_ratio[a] = 1.0 / m.peak_slip_ratio[a];
-        m.inv_tan_peak_slip_angle[a] = 1.0 / m.tan_peak_slip_angle[a];
-        kerb_tyre_peak_scales(tyres[a], m.peak_slip_ratio[a], m.peak_slip_angle[a], m.tyre_peak_scale[a]);
+        m.internal.inv_peak_slip_ratio[a] = 1.0 / m.peak_slip_ratio[a];
+        m.internal.inv_tan_peak_slip_angle[a] = 1.0 / m.internal.tan_peak_slip_angle[a];
+        kerb_tyre_peak_scales(tyres[a], m.peak_slip_ratio[a], m.peak_slip_angle[a], m.internal.tyre_peak_scale[a]);
     }
     *model = m;
     return KERB_OK;

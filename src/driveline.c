@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* Driveline: clutch and engine coupling, drive torque at the wheels, wheel
- * spin against the tyre's reaction and the brakes, differential (seed 2.1-2.3). */
+/* Driveline: clutch and engine coupling, drive torque at the wheels, and
+ * the implicit solve of the four wheels' spins against their tyres and
+ * brakes (seed 2.1-2.3). The differentials' own logic is differential.c. */
 #include "kerb_internal.h"
 
 void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
@@ -45,6 +46,27 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
     }
     out->engine_torque = torque;
     out->axle_torque = torque * ratio * g->efficiency;
+}
+
+void kerb_driveline_couple(const kerb_car_model *m, kerb_gear_state gear, const double spin[KERB_WHEEL_COUNT],
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
+    const int engaged = gear.shift_timer <= 0.0 && gear.gear != KERB_GEAR_NEUTRAL;
+    const double driven_spin =
+        m->axle_drive_share[0] * 0.5 * (spin[0] + spin[1]) + m->axle_drive_share[1] * 0.5 * (spin[2] + spin[3]);
+    kerb_driveline_engine(m, gear.gear, engaged, driven_spin, throttle, engine_rpm, h, out);
+}
+
+void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m, int axle) {
+    const kerb_tyre_def *tyre = axle == 0 ? &m->def.front_tyre : &m->def.rear_tyre;
+    wn->tyre = tyre;
+    wn->peak_ratio = m->peak_slip_ratio[axle];
+    wn->peak_angle = m->peak_slip_angle[axle];
+    wn->tan_peak_angle = m->internal.tan_peak_slip_angle[axle];
+    wn->inv_peak_ratio = m->internal.inv_peak_slip_ratio[axle];
+    wn->inv_tan_peak_angle = m->internal.inv_tan_peak_slip_angle[axle];
+    wn->peak_scale = m->internal.tyre_peak_scale[axle];
+    wn->inertia = tyre->wheel_inertia;
+    wn->drive_weight = 0.5 * m->axle_drive_share[axle];
 }
 
 /* What one wheel brings to the solve: its tyre's stiffness at the slip it
@@ -156,11 +178,7 @@ static void solve_small(int r, double c[MAX_RANK][MAX_RANK], double b[MAX_RANK],
  * if it is a limited-slip one) turns as one, with the first wheel's slot,
  * and the second's is empty. A spin held by its brake keeps its slot but
  * drops out of the solve. An empty or held slot has zero inverse inertia,
- * so no torque moves it and the engine does not turn it. The layout so
- * depends only on the car's structure (which axles can lock, which wheels
- * are driven), not on its state: cars of one structure can share the solve
- * in SIMD lanes (driveline_lanes.c), whatever their differentials, clutches
- * and brakes are doing.
+ * so no torque moves it and the engine does not turn it.
  * The engine (through a closed clutch) turns with a weighted mean of the
  * free spins, so its reflected inertia couples them: the spins' inertia
  * matrix is M = D + I_e c c^T (D their own inertias, c the drive weights),
@@ -389,12 +407,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
     }
     w[0] = w[1] = h / par->mass;
     w[2] = h / par->yaw_inertia;
-    /* A row the state leaves out (an axle turning apart or held, the engine
-     * with fewer than two free driven spins to couple) is skipped here. The
-     * lanes keep it, inert: all zeros with a weight of +-1, which adds
-     * exact zeros to the other rows' sums and whose own unknown is 0. The
-     * two can differ only in the sign of a zero, which the forces below
-     * shed. */
+    /* Rows the state leaves out (an axle turning apart or held, the engine
+     * with fewer than two free driven spins to couple) are skipped. */
     for (int a = 0; a < 2; ++a) {
         const int i0 = 2 * a, i1 = 2 * a + 1, k = dofs.of_wheel[i0];
         if (!dofs.locked[a] || dofs.held[k]) continue;

@@ -3,19 +3,6 @@
 #ifndef KERB_INTERNAL_H
 #define KERB_INTERNAL_H
 
-/* kerb is built without contraction so that every build gives the same
- * bits. Given FMA (-mfma, -march=native), GCC 12's vectorizers still fuse
- * pairs such as a*b - c*d, a*c + b*d into one fmaddsub, whatever
- * -ffp-contract says: that changed the replay's checksum, and made the
- * batch step differ from the single-car step. Without FMA they have nothing
- * to fuse with, so only builds that enable it go without them. The lane
- * files keep them: they are built for FMA in every build (x86-64-v3 and
- * v4), test_batch holds them to the scalar code's bits there, and their
- * loops over lanes rely on the vectorizers. */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__FMA__) && !defined(KERB_LANES_FILE)
-#pragma GCC optimize("no-tree-slp-vectorize", "no-tree-loop-vectorize")
-#endif
-
 #include <math.h>
 
 #include "kerb/kerb.h"
@@ -37,12 +24,17 @@ static inline double kerb_max(double a, double b) { return a > b ? a : b; }
 static inline double kerb_sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : 0.0); }
 static inline int kerb_is_finite(double x) { return isfinite(x) != 0; }
 
-/* kerb_gearbox_ratio(), inline: the lanes (built for a wider instruction
- * set) must not call out to it. */
+/* kerb_gearbox_ratio(), inline for the step. */
 static inline double kerb_gear_ratio(const kerb_gearbox_def *g, int gear) {
     if (gear == KERB_GEAR_REVERSE) return -g->reverse_ratio;
     if (gear >= 1 && gear <= g->gear_count) return g->gear_ratios[gear - 1];
     return 0.0;
+}
+
+/* A car and a model that kerb_car_init() and kerb_car_model_init() made. */
+static inline int kerb_model_ok(const kerb_car_model *m) { return m && m->internal.magic == KERB_MODEL_MAGIC; }
+static inline int kerb_car_ok(const kerb_car *c) {
+    return c && c->internal.magic == KERB_CAR_MAGIC && kerb_model_ok(c->model);
 }
 
 static inline kerb_vec2 kerb_v2(double x, double y) {
@@ -98,9 +90,60 @@ void kerb_tyre_peak_scales(const kerb_tyre_def *tyre, double peak_ratio, double 
 void kerb_tyre_secant(const kerb_tyre_def *tyre, double sx, double sy, double peak_ratio, double peak_angle,
                       const double scale[2], double *gx, double *gy);
 
-/* Integrates the rigid body over h with semi-implicit Euler (body.c). */
-void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia, kerb_vec2 force, double torque,
-                         double h);
+/* ---- The parts of one sub-step, in the order car.c calls them ---------- */
+
+/* Steering (steering.c): the mid-axle angle after h, rate-limited toward
+ * the speed-dependent lock for the driver's steer (-1..1), and the four road
+ * wheels' angles (Ackermann on the front, rear straight). front_now holds
+ * the front wheels' angles now: kept when the angle does not move. */
+double kerb_steering_step(const kerb_car_model *m, double angle_now, const double front_now[2], double steer,
+                          double speed, double h, double wheel_angle[KERB_WHEEL_COUNT]);
+
+/* Resistance (resistance.c): drag and rolling resistance on the car, in car
+ * axes, for its velocity in car axes and the mean rolling factor of the
+ * surfaces under it; limited so that over h it can stop the car but never
+ * push it backwards (N). */
+kerb_vec2 kerb_resistance_on_car(const kerb_car_model *m, kerb_vec2 v_local, double rolling_scale, double h);
+
+/* Load (load.c): each wheel's load from the static axle loads and the
+ * longitudinal and lateral transfer of the filtered acceleration (car axes,
+ * m/s^2); never below zero, always adding up to the car's weight (N). */
+void kerb_load_wheels(const kerb_car_model *m, kerb_vec2 acceleration, double load[KERB_WHEEL_COUNT]);
+/* The filtered acceleration after h, toward the body's acceleration now: the
+ * lag of the suspension's pitch and roll (m/s^2). */
+kerb_vec2 kerb_load_filter_acceleration(const kerb_car_model *m, kerb_vec2 filtered, kerb_vec2 acceleration, double h);
+
+/* Gearbox (gearbox.c): the gear, the gear being shifted into and the time
+ * left in the shift. */
+typedef struct kerb_gear_state {
+    int gear, target_gear;
+    double shift_timer; /* s */
+} kerb_gear_state;
+/* The gearbox after h: the shift timer, the automatic's choice or the
+ * driver's request (refused while the road speed forbids it). v_forward and
+ * accel_forward are the car's along its axis (m/s, m/s^2); engine_rpm and
+ * clutch_slip as the last step left them. */
+kerb_gear_state kerb_gearbox_step(const kerb_car_model *m, kerb_gear_state now, int request, double v_forward,
+                                  double accel_forward, double engine_rpm, double clutch_slip, double h);
+/* The forward gear the automatic holds at a steady road speed (m/s), or
+ * reverse for a negative one. */
+int kerb_gearbox_rolling_gear(const kerb_car_model *m, double speed);
+
+/* Driveline (driveline.c): the engine through the clutch. */
+typedef struct kerb_engine_coupling {
+    double rpm;               /* engine speed after this step (rpm) */
+    double engine_torque;     /* net engine torque (N*m) */
+    double axle_torque;       /* total torque at the driven wheels (N*m), signed */
+    double clutch_slip;       /* 1 slipping, 0 locked */
+    double reflected_inertia; /* engine inertia seen at the driven wheels (kg*m^2), 0 if slipping */
+} kerb_engine_coupling;
+
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
+                           double engine_rpm, double h, kerb_engine_coupling *out);
+/* The same for a car's wheels (rad/s) and gearbox: engaged outside a shift
+ * and neutral, turned by the driven wheels' mean spin. */
+void kerb_driveline_couple(const kerb_car_model *m, kerb_gear_state gear, const double spin[KERB_WHEEL_COUNT],
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
 
 /* Brakes (brakes.c): torque on each wheel from pedal and handbrake (N*m). */
 void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, double handbrake,
@@ -114,18 +157,26 @@ double kerb_assist_grip_torque(double peak_force, double radius, double inertia,
 double kerb_assist_torque_factor(double strength, double torque, double grip_torque);
 double kerb_assist_stability_torque(const kerb_car_model *model, double strength, double v_long, double yaw_rate,
                                     double steer_angle, double friction, double h);
+/* What the friction circle leaves each tyre for driving or braking once the
+ * last step's cornering force is served (N), from its mu*N (N). */
+double kerb_assist_peak_force(double mu_n, double force_lat);
+/* The share traction control leaves of the engine's torque (1 when off),
+ * from each tyre's peak force (kerb_assist_peak_force), their sum over the
+ * driven wheels, and each wheel's slip ratio of the last step. */
+double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupling *eng,
+                                const double peak[KERB_WHEEL_COUNT], double driven_peak,
+                                const double slip_ratio[KERB_WHEEL_COUNT]);
+/* The brake torque ABS leaves on wheel i (N*m), from its brake torque, its
+ * peak force, its inertia with its share of the engine (kg*m^2), the sum of
+ * every tyre's peak force (N) and its slip ratio of the last step. */
+double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double brake, double peak, double inertia,
+                             double all_peak, double slip_ratio);
 
-/* Driveline (driveline.c). */
-typedef struct kerb_engine_coupling {
-    double rpm;               /* engine speed after this step (rpm) */
-    double engine_torque;     /* net engine torque (N*m) */
-    double axle_torque;       /* total torque at the driven wheels (N*m), signed */
-    double clutch_slip;       /* 1 slipping, 0 locked */
-    double reflected_inertia; /* engine inertia seen at the driven wheels (kg*m^2), 0 if slipping */
-} kerb_engine_coupling;
+/* Body (body.c): kerb's integrator over h, semi-implicit Euler. */
+void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia, kerb_vec2 force, double torque,
+                         double h);
 
-void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
-                           double engine_rpm, double h, kerb_engine_coupling *out);
+/* ---- The wheel solve (driveline.c) ------------------------------------- */
 
 typedef struct kerb_wheel_solve_in {
     const kerb_tyre_def *tyre;
@@ -147,18 +198,7 @@ typedef struct kerb_wheel_solve_in {
 } kerb_wheel_solve_in;
 
 /* The fields of a wheel's solve input that come from its axle in the model. */
-static inline void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m, int axle) {
-    const kerb_tyre_def *tyre = axle == 0 ? &m->def.front_tyre : &m->def.rear_tyre;
-    wn->tyre = tyre;
-    wn->peak_ratio = m->peak_slip_ratio[axle];
-    wn->peak_angle = m->peak_slip_angle[axle];
-    wn->tan_peak_angle = m->tan_peak_slip_angle[axle];
-    wn->inv_peak_ratio = m->inv_peak_slip_ratio[axle];
-    wn->inv_tan_peak_angle = m->inv_tan_peak_slip_angle[axle];
-    wn->peak_scale = m->tyre_peak_scale[axle];
-    wn->inertia = tyre->wheel_inertia;
-    wn->drive_weight = 0.5 * m->axle_drive_share[axle];
-}
+void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m, int axle);
 
 typedef struct kerb_wheel_solve_out {
     double spin, force_long, force_lat, slip_ratio, slip_angle;
@@ -169,122 +209,86 @@ typedef struct kerb_wheels_params {
     double mass, yaw_inertia; /* the body (kg, kg*m^2) */
     double h;                 /* step (s) */
     int axle_locked[2];       /* front, rear: both wheels share one spin */
-    int axle_lockable[2];     /* front, rear: the differential can lock (locked or limited-slip, driven) */
     double engine_inertia;    /* engine inertia seen at the wheels, I * ratio^2 (kg*m^2); 0 if the clutch is open */
 } kerb_wheels_params;
 
 /* All four wheels' spin and tyre forces over one step, solved together and
- * implicitly (see driveline.c). transfer[a] is the torque a locked axle's
- * differential moves to its left wheel (N*m), 0 otherwise. */
+ * implicitly. transfer[a] is the torque a locked axle's differential moves
+ * to its left wheel (N*m), 0 otherwise. */
 void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const kerb_wheels_params *par,
                        kerb_wheel_solve_out out[KERB_WHEEL_COUNT], double transfer[2]);
 
-/* The widest lanes of the batch step (batch.c): a chunk of cars. */
-#define KERB_LANES_MAX 8
+/* ---- The differentials (differential.c) -------------------------------- */
 
-/* The wheel solve's inputs that change every sub-step, for the cars of a
- * chunk that set up in SIMD lanes (car_lanes.c): a row of lanes per field,
- * so that the set-up stores and the lane solve loads whole vectors. A
- * sub-step whose lanes_in points here keeps these fields here instead of
- * in its wi, until kerb_substep_take_inputs() moves them there. */
-typedef struct kerb_lanes_inputs {
-    double mu_n[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double spin[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double drive_torque[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double brake_torque[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double v_long0[KERB_WHEEL_COUNT][KERB_LANES_MAX], v_lat0[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double v_long[KERB_WHEEL_COUNT][KERB_LANES_MAX], v_lat[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double load[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-    double cos_steer[KERB_WHEEL_COUNT][KERB_LANES_MAX], sin_steer[KERB_WHEEL_COUNT][KERB_LANES_MAX];
-} kerb_lanes_inputs;
+/* A limited-slip axle's clutch over one sub-step: held (slip_dir 0) or
+ * slipping one way (+1: the right wheel turns faster, and the limit's torque
+ * goes to the left one; -1 the other way). */
+typedef struct kerb_differential_step {
+    int limited_slip;  /* the car's differentials are limited-slip */
+    double limit[2];   /* each axle's torque limit (N*m) */
+    int slip_dir[2];   /* each axle's state for the next solve */
+    int lockable[2];   /* a driven limited-slip axle */
+    int held_tried[2]; /* held was tried this sub-step */
+    int solves_left;   /* solves its checks may still ask for: each axle changes state twice at most */
+} kerb_differential_step;
 
-/* One sub-step of a car, in three phases so that many cars can share the
- * middle one (batch.c): kerb_substep_begin() runs the model up to the wheel
- * solve (steering, resistance, loads, gearbox, engine, assists, brakes) and
- * fills st; the caller then solves st->wi / st->par into st->wo and
- * st->transfer (kerb_wheels_solve, or several cars at once) and settles
- * the limited-slip differential, solving again if it slips or holds after
- * all (kerb_substep_settle_differential, or several cars at once); and
- * kerb_substep_end() stores the wheels' states and writes the forces for
- * the body. */
+/* The torque a limited-slip differential holds for an axle's drive torque (N*m). */
+double kerb_differential_lsd_limit(const kerb_driveline_def *d, double axle_drive_torque);
+/* Sets up the solve's differentials: which axles turn as one (locked, or
+ * limited-slip held), and a limited-slip axle's first trial from the state
+ * the last step left (last_slip) and how far its wheels turn apart. Adjusts
+ * the drive torques in wi for an axle that starts slipping. */
+void kerb_differential_begin(const kerb_car_model *m, const int last_slip[2], double axle_torque, double h,
+                             kerb_wheel_solve_in wi[KERB_WHEEL_COUNT], kerb_wheels_params *par,
+                             kerb_differential_step *ds);
+/* Solves the wheels, then checks each limited-slip axle's state against the
+ * result and solves again with the state it points to (a held axle past its
+ * limit slips; a slipping one whose wheels crossed is held, once): two
+ * solves more at most per axle. */
+void kerb_differential_solve(kerb_differential_step *ds, kerb_wheel_solve_in wi[KERB_WHEEL_COUNT],
+                             kerb_wheels_params *par, kerb_wheel_solve_out wo[KERB_WHEEL_COUNT], double transfer[2]);
+
+/* ---- One sub-step of the whole car (car.c) ------------------------------ */
+
+/* Everything a sub-step computes, before it is committed to the car: a
+ * step reads the car and writes only this, so a refused step leaves the
+ * car as it was. */
 typedef struct kerb_substep {
-    double h;                                                    /* the sub-step (s) */
-    int telemetry;                                               /* fill the telemetry fields */
-    double heading_c, heading_s;                                 /* cos and sin of the heading at the start */
-    kerb_vec2 v_local;                                           /* velocity in car axes at the start (m/s) */
-    kerb_vec2 res_local;                                         /* drag and rolling resistance, car axes (N) */
-    double steer[KERB_WHEEL_COUNT];                              /* each wheel's steer angle (rad) */
+    double h;                       /* the sub-step (s) */
+    int telemetry;                  /* fill the telemetry fields */
+    kerb_body_state body;           /* the body the step starts from (and, integrated, ends with) */
+    double heading_c, heading_s;    /* cos and sin of the heading at the start */
+    kerb_vec2 v_local;              /* velocity in car axes at the start (m/s) */
+    double steer_angle;             /* the steering's new mid-axle angle (rad) */
+    double steer[KERB_WHEEL_COUNT]; /* each wheel's steer angle (rad) */
     double wheel_c[KERB_WHEEL_COUNT], wheel_s[KERB_WHEEL_COUNT]; /* its cos and sin */
-    double load[KERB_WHEEL_COUNT];                               /* N */
-    double friction_avg, surface_grip_avg;                       /* for the stability assist */
+    double surface_grip[KERB_WHEEL_COUNT], surface_rolling[KERB_WHEEL_COUNT];
+    kerb_vec2 resistance;          /* drag and rolling resistance, car axes (N) */
+    double load[KERB_WHEEL_COUNT]; /* N */
+    kerb_gear_state gear;
+    kerb_engine_coupling engine;
     kerb_wheel_solve_in wi[KERB_WHEEL_COUNT];
-    const kerb_car_model *wi_model; /* the model whose constants wi holds (the batch keeps them) */
-    kerb_lanes_inputs *lanes_in;    /* NULL, or where wi's per-sub-step fields are, in lane `lane` */
-    int lane;
     kerb_wheels_params par;
+    kerb_differential_step differential;
     kerb_wheel_solve_out wo[KERB_WHEEL_COUNT];
     double transfer[2];
-    int lsd;               /* the differential is limited-slip */
-    double lsd_limit[2];   /* its torque limit per axle (N*m) */
-    int slip_dir[2];       /* each limited-slip axle: held (0), slipping with the right
-                                              wheel faster (+1) or the left (-1) */
-    int lsd_axle[2];       /* a limited-slip axle that can lock (driven) */
-    int lsd_held_tried[2]; /* held was tried this sub-step */
-    int lsd_solves_left;   /* solves its checks may still ask for: a guard, as each
-                                              axle changes state twice at most */
+    kerb_car_forces forces; /* for the body */
+    /* The rest of the car's state after the step, which kerb_substep_commit() writes. */
+    kerb_wheel_state wheels[KERB_WHEEL_COUNT];
+    kerb_vec2 acceleration; /* the filtered acceleration (m/s^2) */
+    double time;            /* s */
 } kerb_substep;
 
-void kerb_substep_begin(kerb_car *car, const kerb_car_input *raw, const kerb_surface_contact *surf, double h,
-                        int telemetry, kerb_substep *st);
-/* A per-sub-step field of a wheel's solve input, wherever it is (wi, or
- * the lanes' rows), as an lvalue. */
-#define KERB_SUBSTEP_INPUT(st, field, wheel)                                                                           \
-    (*((st)->lanes_in ? &(st)->lanes_in->field[wheel][(st)->lane] : &(st)->wi[wheel].field))
-/* Moves the fields kept in the lanes' rows into st->wi (nothing if they
- * are there already), for code that reads wi whole. */
-void kerb_substep_take_inputs(kerb_substep *st);
-void kerb_substep_end(kerb_car *car, kerb_substep *st, kerb_car_forces *out);
-
-/* Pieces of the sub-step that both kerb_substep_begin()/_end() and the
- * lanes (car_lanes.c) run, car by car:
- * - the input with every control clamped to its range;
- * - the gearbox's update (alone, or with the engine's coupling to the
- *   wheels);
- * - traction control's cut of the engine's torque (from each tyre's peak
- *   force left after cornering, and the driven ones' sum), and the engine's
- *   new state stored in the car;
- * - the solve's parameters in st (h, telemetry, the stability assist's
- *   friction) and the limited-slip differential's first trial;
- * - the wheels' and the differential's new states stored in the car. */
+/* The sub-step's set-up, up to the wheel solve's inputs (st->wi, st->par,
+ * st->differential), from the car and the body state it starts from. The
+ * input must be clamped (kerb_input_clamped). */
+void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
+                          const kerb_surface_contact *surfaces, double h, int telemetry, kerb_substep *st);
 kerb_car_input kerb_input_clamped(const kerb_car_input *raw);
-void kerb_car_update_gearbox(kerb_car *car, const kerb_car_input *in, double v_forward, double h);
-void kerb_car_couple_engine(kerb_car *car, const kerb_car_input *in, double v_forward, double h,
-                            kerb_engine_coupling *eng);
-void kerb_car_engine_settle(kerb_car *car, kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
-                            double driven_peak);
-void kerb_substep_set_solve(const kerb_car *car, double h, int telemetry, const kerb_engine_coupling *eng,
-                            kerb_substep *st);
-/* After a solve, the limited-slip differentials' check: returns 1 if an
- * axle's clutch state did not fit the result and st is set up to solve
- * again with the state the result points to (a held axle past its limit
- * slips, even the way it slipped before; a slipping one whose wheels
- * crossed is held, unless holding was tried already this sub-step). kerb_substep_settle_differential() runs
- * the checks and the solves car by car: two more at most per axle. */
-int kerb_substep_differential_retry(kerb_substep *st);
-void kerb_substep_settle_differential(kerb_substep *st);
-void kerb_substep_store_wheels(kerb_car *car, const kerb_substep *st);
 
-/* The parts of kerb_car_step_on() that the batch step shares: the checks
- * of its arguments (KERB_OK or the error), the number of sub-steps dt
- * splits into, and whether the state a step left is valid. */
-kerb_result kerb_car_step_check(const kerb_car *car, const kerb_car_input *input, const kerb_surface_contact *surfaces,
-                                double dt);
-int kerb_car_substeps(const kerb_car *car, double dt);
-kerb_result kerb_car_step_outcome(const kerb_car *car);
-/* The same for kerb_car_compute_forces(): its arguments, and whether the
- * forces and the state it left are valid. */
-kerb_result kerb_car_forces_check(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *input,
-                                  const kerb_surface_contact *surfaces, double dt, const kerb_car_forces *out);
-kerb_result kerb_car_forces_outcome(const kerb_car *car, const kerb_car_forces *f);
+/* Argument checks shared by the step functions (car_state.c). */
+kerb_result kerb_check_input(const kerb_car_input *in);
+kerb_result kerb_check_body(const kerb_body_state *b);
+kerb_result kerb_check_surfaces(const kerb_surface_contact *s);
 
 #endif

@@ -193,9 +193,7 @@ static void pose_wheel_positions(const kerb_car_model *model, kerb_car_pose *pos
     }
 }
 
-static int car_ready(const kerb_car *car) {
-    return car->magic == KERB_CAR_MAGIC && car->model && car->model->magic == KERB_MODEL_MAGIC;
-}
+static int car_ready(const kerb_car *car) { return kerb_car_ok(car); }
 
 kerb_result kerb_car_pose_get(const kerb_car *car, kerb_car_pose *pose) {
     if (!car || !pose) return KERB_ERROR_NULL_ARGUMENT;

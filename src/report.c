@@ -33,7 +33,7 @@ static double stopping_distance(const kerb_car_model *m, double speed) {
 }
 
 double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
-    if (!model || model->magic != KERB_MODEL_MAGIC || !(radius > 0.0)) return -1.0;
+    if (!model || !kerb_model_ok(model) || !(radius > 0.0)) return -1.0;
     const double L = model->wheelbase, g = model->def.body.gravity;
     kerb_car car;
     rolling_start(&car, model, sqrt(0.4 * g * radius));
@@ -81,7 +81,7 @@ double kerb_spec_skidpad_g(const kerb_car_model *model, double radius) {
 
 kerb_result kerb_spec_sheet_measure(const kerb_car_model *model, kerb_spec_sheet *sheet) {
     if (!model || !sheet) return KERB_ERROR_NULL_ARGUMENT;
-    if (model->magic != KERB_MODEL_MAGIC) return KERB_ERROR_UNINITIALIZED;
+    if (!kerb_model_ok(model)) return KERB_ERROR_UNINITIALIZED;
     kerb_spec_sheet s;
     memset(&s, 0, sizeof s);
     s.zero_to_60mph = s.zero_to_100kmh = s.quarter_mile_time = s.quarter_mile_speed = -1.0;

@@ -43,3 +43,21 @@ double kerb_cornering_yaw_rate(double speed, double wheelbase, double steer_angl
     kerb_sincos(steer_angle, &s, &c);
     return speed * s / wheelbase;
 }
+
+double kerb_steering_step(const kerb_car_model *m, double angle_now, const double front_now[2], double steer,
+                          double speed, double h, double wheel_angle[KERB_WHEEL_COUNT]) {
+    const kerb_steering_def *s = &m->def.steering;
+    /* Rate-limited toward the speed-dependent lock (seed 2.4). */
+    const double target = steer * kerb_steering_lock(s, speed);
+    const double max_change = s->rate * h;
+    const double angle = angle_now + kerb_clamp(target - angle_now, -max_change, max_change);
+    wheel_angle[KERB_WHEEL_FRONT_LEFT] = front_now[0];
+    wheel_angle[KERB_WHEEL_FRONT_RIGHT] = front_now[1];
+    wheel_angle[KERB_WHEEL_REAR_LEFT] = wheel_angle[KERB_WHEEL_REAR_RIGHT] = 0.0;
+    /* The Ackermann split costs three trigonometric calls: only redo it when
+     * the steering moved (a new car's wheels start straight, as its angle). */
+    if (angle != angle_now)
+        kerb_steering_ackermann(s, m->wheelbase, m->def.body.track_front, angle, &wheel_angle[KERB_WHEEL_FRONT_LEFT],
+                                &wheel_angle[KERB_WHEEL_FRONT_RIGHT]);
+    return angle;
+}

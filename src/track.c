@@ -135,7 +135,7 @@ void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car, ke
     /* The wheels' world positions, as kerb_car_wheel_position() gives them,
      * with the heading's sine and cosine taken once. */
     double c = 1.0, sn = 0.0;
-    const int valid = car && car->magic == KERB_CAR_MAGIC && car->model && car->model->magic == KERB_MODEL_MAGIC;
+    const int valid = kerb_car_ok(car);
     if (valid) kerb_sincos(car->body.heading, &sn, &c);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const kerb_vec2 p = valid ? kerb_v2_add(car->body.position, kerb_v2_rotate(car->model->wheel_offset[i], c, sn))

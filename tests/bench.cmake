@@ -1,11 +1,9 @@
 # SPDX-License-Identifier: MIT
 # Speed, determinism and robustness checks. Included by tests/CMakeLists.txt.
 #
-#   test_batch                     kerb_cars_step() bit-identical to car-by-car steps
+#   test_batch                     the batch calls as the single-car calls in order
 #   test_driveline_solve           a locked axle's transfer holds its wheels together
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
-#   bench_parts_quick              bench_parts (the batch step against its wheel solve
-#                                  alone) runs
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
 #   determinism_builds             the core at -O0, at -O2, with FMA, as built and by
@@ -66,17 +64,19 @@ function(kerb_core_program name)
   target_link_options(${name} PRIVATE ${P_LINK_OPTIONS})
 endfunction()
 
-# ---- the batch step ----------------------------------------------------------
-# Against the car-by-car step, and inside its lane solve, which is internal:
-# the test compiles the core in, so it reaches private functions in any build.
-kerb_add_test(test_batch SOURCES test_batch.c ${KERB_CORE_SOURCES} LIBS m)
-target_include_directories(test_batch PRIVATE ${_kerb_core_dir})
-target_compile_definitions(test_batch PRIVATE KERB_BUILDING)
-# The wheel solve's locked axle, also internal (the driveline's, kept here
-# beside the other test that compiles the core in).
-kerb_add_test(test_driveline_solve SOURCES test_driveline_solve.c ${KERB_CORE_SOURCES} LIBS m)
-target_include_directories(test_driveline_solve PRIVATE ${_kerb_core_dir})
-target_compile_definitions(test_driveline_solve PRIVATE KERB_BUILDING)
+# ---- the core compiled in -------------------------------------------------
+# Tests that reach the core's private functions link its objects, compiled
+# once here with kerb's own flags.
+add_library(kerb_core_objects OBJECT ${KERB_CORE_SOURCES})
+target_include_directories(kerb_core_objects PUBLIC ${PROJECT_SOURCE_DIR}/include ${_kerb_core_dir})
+target_compile_definitions(kerb_core_objects PUBLIC KERB_BUILDING)
+target_link_libraries(kerb_core_objects PRIVATE kerb_build_flags)
+set_target_properties(kerb_core_objects PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+
+# The batch calls against the single-car calls, through the public API.
+kerb_add_test(test_batch SOURCES test_batch.c LIBS m)
+# The wheel solve's locked axle, which is internal.
+kerb_add_test(test_driveline_solve SOURCES test_driveline_solve.c LIBS kerb_core_objects m)
 
 # ---- benchmark ---------------------------------------------------------------
 if(TARGET kerb-bench)
@@ -100,8 +100,9 @@ endif()
 
 # ---- no allocation while stepping --------------------------------------------
 if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  kerb_core_program(test_determinism_noalloc SOURCES test_determinism_noalloc.c
-    LINK_OPTIONS "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=aligned_alloc,--wrap=posix_memalign")
+  kerb_bench_program(test_determinism_noalloc SOURCES test_determinism_noalloc.c LIBS kerb_core_objects)
+  target_link_options(test_determinism_noalloc PRIVATE
+    "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc,--wrap=free,--wrap=aligned_alloc,--wrap=posix_memalign")
   add_test(NAME determinism_noalloc COMMAND test_determinism_noalloc)
   set_tests_properties(determinism_noalloc PROPERTIES LABELS determinism
     PASS_REGULAR_EXPRESSION "no allocation: ok")
@@ -124,12 +125,6 @@ if(TARGET kerb-replay)
     set_tests_properties(determinism_replay_${integrator} PROPERTIES LABELS determinism)
   endforeach()
 endif()
-
-# Where the batch step's time goes: its wheel solve alone, which is internal.
-kerb_core_program(bench_parts SOURCES bench_parts.c ${PROJECT_SOURCE_DIR}/demo/bench_fleet.c)
-target_include_directories(bench_parts PRIVATE ${PROJECT_SOURCE_DIR}/demo)
-add_test(NAME bench_parts_quick COMMAND bench_parts --quick)
-set_tests_properties(bench_parts_quick PROPERTIES LABELS bench PASS_REGULAR_EXPRESSION "result ok")
 
 # The same source built three ways: core at -O0, core at -O2, and linked to
 # kerb as configured. -ffp-contract=off comes from kerb_build_flags.
@@ -187,18 +182,15 @@ if(TARGET kerb_io)
 endif()
 
 # ---- property and misuse tests -----------------------------------------------
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_property.c)
-  if(TARGET kerb_io)
+if(TARGET kerb_io)
     kerb_add_test(test_property SOURCES test_property.c LIBS kerb::io m LABELS property)
     target_compile_definitions(test_property PRIVATE KERB_PROPERTY_WITH_IO
       KERB_PROPERTY_CARS="${KERB_ASSETS}/cars")
   else()
     kerb_add_test(test_property SOURCES test_property.c LIBS m LABELS property)
-  endif()
-  set_tests_properties(test_property PROPERTIES TIMEOUT 600)
 endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_misuse.c)
-  set(_misuse_libs m)
+set_tests_properties(test_property PROPERTIES TIMEOUT 600)
+set(_misuse_libs m)
   set(_misuse_defs "")
   if(TARGET kerb_io)
     list(APPEND _misuse_libs kerb::io)
@@ -208,9 +200,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test_misuse.c)
     list(APPEND _misuse_libs kerb::box2d)
     list(APPEND _misuse_defs KERB_MISUSE_WITH_BOX2D)
   endif()
-  kerb_add_test(test_misuse SOURCES test_misuse.c LIBS ${_misuse_libs} LABELS misuse)
-  target_compile_definitions(test_misuse PRIVATE ${_misuse_defs})
-endif()
+kerb_add_test(test_misuse SOURCES test_misuse.c LIBS ${_misuse_libs} LABELS misuse)
+target_compile_definitions(test_misuse PRIVATE ${_misuse_defs})
 
 # ---- valgrind ----------------------------------------------------------------
 find_program(KERB_VALGRIND valgrind)
@@ -230,4 +221,4 @@ if(KERB_VALGRIND AND TARGET kerb-replay)
 endif()
 
 # ---- fuzzing -----------------------------------------------------------------
-include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)

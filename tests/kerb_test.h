@@ -32,6 +32,34 @@
 /* Asserts a relative difference of at most rel. */
 #define assert_rel(a, b, rel) assert_near((a), (b), fabs(rel) * fabs(b))
 
+/* One fixed-seed generator for every test (xorshift64*), so a failure
+ * reproduces; kt_rng_seed() restarts it. */
+static inline uint64_t *kt_rng_state(void) {
+    static uint64_t state = 0x9e3779b97f4a7c15ull;
+    return &state;
+}
+static inline void kt_rng_seed(uint64_t seed) { *kt_rng_state() = seed ? seed : 0x9e3779b97f4a7c15ull; }
+static inline uint64_t kt_rng_next(void) {
+    uint64_t *s = kt_rng_state();
+    *s ^= *s >> 12;
+    *s ^= *s << 25;
+    *s ^= *s >> 27;
+    return *s * 0x2545f4914f6cdd1dull;
+}
+/* Uniform in [0, 1). */
+static inline double kt_rng_unit(void) { return (double)(kt_rng_next() >> 11) * (1.0 / 9007199254740992.0); }
+/* Uniform in [lo, hi). */
+static inline double kt_rng_range(double lo, double hi) { return lo + (hi - lo) * kt_rng_unit(); }
+/* Uniform integer in [0, n). */
+static inline int kt_rng_int(int n) { return (int)(kt_rng_next() % (uint64_t)n); }
+
+static inline kerb_vec2 kt_v2(double x, double y) {
+    kerb_vec2 v;
+    v.x = x;
+    v.y = y;
+    return v;
+}
+
 static inline kerb_car_model kt_model(kerb_car_def def) {
     kerb_car_model m;
     kerb_error e;

@@ -195,10 +195,10 @@ static void limited_slip_memory_changes_nothing(void **state) {
         const double t = k / 60.0;
         const kerb_car_input in =
             kt_input(t < 10.0 ? 0.8 : 0.5 + 0.5 * sin(t), 0.0, t < 10.0 ? 0.5 : 0.8 * sin(1.7 * t));
-        cold.differential_slip[0] = cold.differential_slip[1] = 0;
+        cold.internal.differential_slip[0] = cold.internal.differential_slip[1] = 0;
         assert_int_equal(kerb_car_step(&warm, &in, 1.0 / 60.0), KERB_OK);
         assert_int_equal(kerb_car_step(&cold, &in, 1.0 / 60.0), KERB_OK);
-        const int now = warm.differential_slip[1];
+        const int now = warm.internal.differential_slip[1];
         if (now != 0) ++slipping;
         if (now != last) ++changes;
         last = now;
@@ -252,7 +252,7 @@ static double held_axle_share_of_limit(const kerb_car *c, int axle, double gap_b
     const kerb_driveline_def *dl = &d->driveline;
     const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
     const kerb_wheel_state *l = &c->wheels[2 * axle], *r = &c->wheels[2 * axle + 1];
-    if (c->differential_slip[axle] != 0 || l->locked || r->locked || l->spin != r->spin) return -1.0;
+    if (c->internal.differential_slip[axle] != 0 || l->locked || r->locked || l->spin != r->spin) return -1.0;
     const double axle_torque = fabs(l->drive_torque + r->drive_torque);
     const double limit = fmin(dl->lsd_max_torque_nm, dl->lsd_preload_nm + dl->lsd_locking * axle_torque);
     const double brake_sign = l->spin > 0.0 ? 1.0 : (l->spin < 0.0 ? -1.0 : 0.0);
@@ -292,9 +292,9 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
             const kerb_wheel_state *rl = &c.wheels[KERB_WHEEL_REAR_LEFT], *rr = &c.wheels[KERB_WHEEL_REAR_RIGHT];
             const double gap_before = rr->spin - rl->spin;
             assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
-            if (c.differential_slip[1] != 0) {
+            if (c.internal.differential_slip[1] != 0) {
                 ++slipping;
-                crossed += (rr->spin - rl->spin) * c.differential_slip[1] < 0.0;
+                crossed += (rr->spin - rl->spin) * c.internal.differential_slip[1] < 0.0;
                 continue;
             }
             const double share = held_axle_share_of_limit(&c, 1, gap_before, 1.0 / hz);
@@ -313,14 +313,6 @@ static void limited_slip_never_exceeds_its_limit(void **state) {
         assert_true(crossed * 100 <= slipping);
         assert_true(worst <= 1.0 + 1e-9);
     }
-}
-
-static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
-static double unit_random(void) { /* xorshift64: fixed seed, so a failure reproduces */
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
 }
 
 /* With a limited-slip differential on both axles, the clutch of one axle
@@ -344,11 +336,11 @@ static void limited_slip_on_both_axles_keeps_both_limits(void **state) {
         kerb_car_input in = kt_input(0.0, 0.0, 0.0);
         for (int k = 0; k < 40000; ++k) {
             if (k % 40 == 0) {
-                const double throttle = unit_random(), braking = unit_random(), brake = unit_random();
-                in = kt_input(throttle, braking < 0.3 ? brake : 0.0, 2.0 * unit_random() - 1.0);
-                in.handbrake = unit_random() < 0.1 ? 1.0 : 0.0;
+                const double throttle = kt_rng_unit(), braking = kt_rng_unit(), brake = kt_rng_unit();
+                in = kt_input(throttle, braking < 0.3 ? brake : 0.0, 2.0 * kt_rng_unit() - 1.0);
+                in.handbrake = kt_rng_unit() < 0.1 ? 1.0 : 0.0;
             }
-            if (k % 2000 == 0) kerb_car_set_rolling(&c, 40.0 * unit_random());
+            if (k % 2000 == 0) kerb_car_set_rolling(&c, 40.0 * kt_rng_unit());
             double gap_before[2];
             for (int a = 0; a < 2; ++a) gap_before[a] = c.wheels[2 * a + 1].spin - c.wheels[2 * a].spin;
             assert_int_equal(kerb_car_step(&c, &in, 1.0 / rates[r]), KERB_OK);
@@ -388,7 +380,7 @@ static void limited_slip_state_agrees_with_its_wheels(void **state) {
                                          0.9 * sin(2.0 * KT_PI * t / p2 + 3.0 * n));
             in.handbrake = w1 < -0.97 ? 1.0 : 0.0;
             assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
-            const int dir = c.differential_slip[1];
+            const int dir = c.internal.differential_slip[1];
             if (dir == 0) continue;
             ++slipping;
             braked += in.brake > 0.0 || in.handbrake > 0.0;
@@ -527,8 +519,8 @@ static void grip_multiplier_scales_cornering(void **state) {
     for (int i = 0; i < 120 * 2; ++i) {
         assert_int_equal(kerb_car_step(&a, &in, 1.0 / 120.0), KERB_OK);
         assert_int_equal(kerb_car_step(&b, &in, 1.0 / 120.0), KERB_OK);
-        ay_a = kerb_max_test(ay_a, fabs(a.acceleration_local.y));
-        ay_b = kerb_max_test(ay_b, fabs(b.acceleration_local.y));
+        ay_a = kerb_max_test(ay_a, fabs(a.internal.acceleration_local.y));
+        ay_b = kerb_max_test(ay_b, fabs(b.internal.acceleration_local.y));
     }
     assert_true(ay_b < 0.65 * ay_a);
     assert_true(ay_b < 0.6 * d.rear_tyre.friction * 9.81);

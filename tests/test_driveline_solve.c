@@ -38,8 +38,7 @@ static kerb_substep rear_locked_substep(const kerb_car_model *m, double speed, d
     kerb_car_input in = kt_input(throttle, 0.0, steer);
     in.gear = in_gear ? c.gear : 0;
     kerb_substep st;
-    kerb_substep_begin(&c, &in, NULL, 1.0 / 60.0, 1, &st);
-    kerb_substep_take_inputs(&st);
+    kerb_substep_prepare(&c, &c.body, &in, NULL, 1.0 / 60.0, 1, &st);
     const double drive = st.wi[LEFT].drive_torque + st.wi[RIGHT].drive_torque;
     st.wi[LEFT].drive_torque = st.wi[RIGHT].drive_torque = 0.5 * drive;
     st.par.axle_locked[REAR] = 1;

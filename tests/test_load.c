@@ -39,7 +39,7 @@ static void car_loads_shift_under_acceleration_and_conserve(void **state) {
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     kt_run(&c, &in, 120.0, 3.0);
     /* A step's loads come from the (filtered) acceleration it starts with. */
-    const double accel = c.acceleration_local.x;
+    const double accel = c.internal.acceleration_local.x;
     assert_int_equal(kerb_car_step(&c, &in, 1.0 / 120.0), KERB_OK);
     double sum = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) sum += c.wheels[i].load;
@@ -60,7 +60,7 @@ static void cornering_loads_outside_wheels(void **state) {
     kt_run(&c, &in, 120.0, 4.0);
     in.steer = 0.3; /* turning left: the right-hand wheels are outside */
     kt_run(&c, &in, 120.0, 2.0);
-    assert_true(c.acceleration_local.y > 2.0);
+    assert_true(c.internal.acceleration_local.y > 2.0);
     assert_true(c.wheels[KERB_WHEEL_FRONT_RIGHT].load > c.wheels[KERB_WHEEL_FRONT_LEFT].load + 500.0);
     assert_true(c.wheels[KERB_WHEEL_REAR_RIGHT].load > c.wheels[KERB_WHEEL_REAR_LEFT].load + 300.0);
 }

@@ -13,6 +13,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 
+#include "kerb_test.h"
 #include "kerb/kerb.h"
 #include "kerb/kerb_loop.h"
 #ifdef KERB_LOOP_TEST_WITH_IO
@@ -21,17 +22,8 @@
 
 #define PI 3.14159265358979323846
 
-/* Small fixed-seed generator (xorshift64*), so every run splits time the
- * same way. */
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-static uint64_t rng_next(void) {
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    return rng_state * 2685821657736338717ull;
-}
 /* Uniform integer in [lo, hi]. */
-static int64_t rng_range(int64_t lo, int64_t hi) { return lo + (int64_t)(rng_next() % (uint64_t)(hi - lo + 1)); }
+static int64_t rng_range(int64_t lo, int64_t hi) { return lo + (int64_t)(kt_rng_next() % (uint64_t)(hi - lo + 1)); }
 
 /* Feeds total_ns to a fresh stepper in random pieces of [lo, hi] ns. */
 static kerb_stepper run_split_ns(int hz, int64_t total_ns, int64_t lo, int64_t hi) {

@@ -29,6 +29,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "kerb_test.h"
 #include "kerb/kerb.h"
 #ifdef KERB_PROPERTY_WITH_IO
 #include "kerb/kerb_io.h"
@@ -54,16 +55,6 @@ static const char *def_names[MAX_DEFS];
 static int def_count;
 
 /* xorshift64*: fixed seed, so a failure reproduces. */
-static uint64_t rng_state = 0x2545f4914f6cdd1dULL;
-static uint64_t rng_next(void) {
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    return rng_state * 0x2545f4914f6cdd1dULL;
-}
-static double rng_unit(void) { return (double)(rng_next() >> 11) * (1.0 / 9007199254740992.0); }
-static double rng_range(double lo, double hi) { return lo + (hi - lo) * rng_unit(); }
-static int rng_int(int n) { return (int)(rng_next() % (uint64_t)n); }
 
 static void add_def(const kerb_car_def *d, const char *name) {
     if (def_count >= MAX_DEFS) return;
@@ -133,56 +124,56 @@ static void build_defs(void) {
 }
 
 static double random_control(double lo, double hi) {
-    switch (rng_int(10)) {
+    switch (kt_rng_int(10)) {
     case 0:
         return lo;
     case 1:
         return hi;
     case 2:
-        return rng_range(-3.0, 3.0); /* out of range, clamped */
+        return kt_rng_range(-3.0, 3.0); /* out of range, clamped */
     case 3:
-        return rng_int(2) ? 1e300 : -1e300;
+        return kt_rng_int(2) ? 1e300 : -1e300;
     default:
-        return rng_range(lo, hi);
+        return kt_rng_range(lo, hi);
     }
 }
 
 static int random_gear(int gear_count) {
-    switch (rng_int(12)) {
+    switch (kt_rng_int(12)) {
     case 0:
         return INT_MIN;
     case 1:
         return INT_MAX;
     case 2:
-        return rng_int(200) - 100;
+        return kt_rng_int(200) - 100;
     case 3:
         return KERB_GEAR_REVERSE;
     case 4:
         return KERB_GEAR_NEUTRAL;
     case 5:
     case 6:
-        return 1 + rng_int(gear_count);
+        return 1 + kt_rng_int(gear_count);
     default:
         return KERB_GEAR_AUTOMATIC;
     }
 }
 
 static void randomise_state(kerb_car *car, int gear_count) {
-    const double speed = rng_int(8) == 0 ? 0.0 : rng_range(0.0, 90.0);
-    const double dir = rng_range(-3.14159265, 3.14159265);
-    car->body.heading = rng_range(-3.14159265, 3.14159265);
+    const double speed = kt_rng_int(8) == 0 ? 0.0 : kt_rng_range(0.0, 90.0);
+    const double dir = kt_rng_range(-3.14159265, 3.14159265);
+    car->body.heading = kt_rng_range(-3.14159265, 3.14159265);
     car->body.velocity.x = speed * cos(dir);
     car->body.velocity.y = speed * sin(dir);
-    car->body.yaw_rate = rng_int(4) == 0 ? 0.0 : rng_range(-6.0, 6.0);
+    car->body.yaw_rate = kt_rng_int(4) == 0 ? 0.0 : kt_rng_range(-6.0, 6.0);
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w)
-        car->wheels[w].spin = rng_int(3) == 0 ? speed / 0.33 : rng_range(-400.0, 400.0);
+        car->wheels[w].spin = kt_rng_int(3) == 0 ? speed / 0.33 : kt_rng_range(-400.0, 400.0);
     const kerb_car_def *d = &car->model->def;
-    car->engine_rpm = rng_range(d->engine.idle_rpm, d->engine.limiter_rpm);
-    car->gear = rng_int(gear_count + 2) - 1;
+    car->engine_rpm = kt_rng_range(d->engine.idle_rpm, d->engine.limiter_rpm);
+    car->gear = kt_rng_int(gear_count + 2) - 1;
     car->target_gear = car->gear;
-    car->steer_angle = rng_range(-d->steering.max_angle, d->steering.max_angle);
-    car->acceleration_local.x = rng_range(-15.0, 15.0);
-    car->acceleration_local.y = rng_range(-15.0, 15.0);
+    car->steer_angle = kt_rng_range(-d->steering.max_angle, d->steering.max_angle);
+    car->internal.acceleration_local.x = kt_rng_range(-15.0, 15.0);
+    car->internal.acceleration_local.y = kt_rng_range(-15.0, 15.0);
 }
 
 static int state_ok(const kerb_car *car, char *why, size_t size) {
@@ -198,8 +189,8 @@ static int state_ok(const kerb_car *car, char *why, size_t size) {
                         car->clutch_slip,
                         car->shift_timer,
                         car->steer_angle,
-                        car->acceleration_local.x,
-                        car->acceleration_local.y,
+                        car->internal.acceleration_local.x,
+                        car->internal.acceleration_local.y,
                         car->time};
     for (size_t i = 0; i < sizeof v / sizeof v[0]; ++i)
         if (!isfinite(v[i])) {
@@ -249,32 +240,32 @@ static void test_random_states_and_inputs(void **unused) {
     long steps = 0, episodes = 0;
     double top_speed = 0.0, top_yaw = 0.0;
     while (steps < total) {
-        const int which = rng_int(def_count);
+        const int which = kt_rng_int(def_count);
         kerb_car car;
-        const kerb_vec2 pos = {rng_range(-1e4, 1e4), rng_range(-1e4, 1e4)};
+        const kerb_vec2 pos = {kt_rng_range(-1e4, 1e4), kt_rng_range(-1e4, 1e4)};
         assert_int_equal(kerb_car_init(&car, &models[which], pos, 0.0), KERB_OK);
         randomise_state(&car, defs[which].gearbox.gear_count);
         char why[160];
         if (!state_ok(&car, why, sizeof why)) fail_msg("bad start state: %s", why);
         /* Mostly 60 Hz; sometimes a game running at another fixed rate. */
         double dt = 1.0 / 60.0;
-        const int pick = rng_int(10);
+        const int pick = kt_rng_int(10);
         if (pick == 0)
-            dt = rng_range(1e-4, 1.0 / 30.0);
+            dt = kt_rng_range(1e-4, 1.0 / 30.0);
         else if (pick == 1)
             dt = 1.0 / 30.0;
         else if (pick == 2)
             dt = 1.0 / 144.0;
-        const long length = 200 + rng_int(400);
+        const long length = 200 + kt_rng_int(400);
         kerb_car_input in = kerb_default_input();
         int hold = 0;
         for (long k = 0; k < length && steps < total; ++k, ++steps) {
             if (hold-- <= 0) {
-                hold = rng_int(4) == 0 ? 0 : rng_int(90);
+                hold = kt_rng_int(4) == 0 ? 0 : kt_rng_int(90);
                 in.throttle = random_control(0.0, 1.0);
-                in.brake = rng_int(3) == 0 ? random_control(0.0, 1.0) : 0.0;
+                in.brake = kt_rng_int(3) == 0 ? random_control(0.0, 1.0) : 0.0;
                 in.steer = random_control(-1.0, 1.0);
-                in.handbrake = rng_int(6) == 0 ? random_control(0.0, 1.0) : 0.0;
+                in.handbrake = kt_rng_int(6) == 0 ? random_control(0.0, 1.0) : 0.0;
                 in.gear = random_gear(defs[which].gearbox.gear_count);
             }
             const kerb_result r = kerb_car_step(&car, &in, dt);

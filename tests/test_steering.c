@@ -293,15 +293,6 @@ static void slalom_converges_60_vs_1000_hz(void **state) {
     assert_near(a.body.heading, b.body.heading, 0.02 * KT_PI);
 }
 
-/* Small deterministic generator for the random-input runs. */
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-static double rnd(void) {
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return (double)(rng_state >> 11) / 9007199254740992.0;
-}
-
 static void random_inputs_never_blow_up(void **state) {
     (void)state;
     kerb_car_def defs[3] = {kerb_corvette_c5_def(), kerb_corvette_c5_def(), kerb_corvette_c5_def()};
@@ -317,11 +308,11 @@ static void random_inputs_never_blow_up(void **state) {
         kerb_car_input in = kerb_default_input();
         for (int i = 0; i < 60 * 600; ++i) {
             if (i % 20 == 0) {
-                in.throttle = rnd() < 0.2 ? 1.0 : rnd();
-                in.brake = rnd() < 0.7 ? 0.0 : rnd();
-                in.steer = rnd() < 0.2 ? (rnd() < 0.5 ? -1.0 : 1.0) : 2.0 * rnd() - 1.0;
-                in.handbrake = rnd() < 0.1 ? 1.0 : 0.0;
-                in.gear = rnd() < 0.9 ? KERB_GEAR_AUTOMATIC : (int)(rnd() * 8.0) - 1;
+                in.throttle = kt_rng_unit() < 0.2 ? 1.0 : kt_rng_unit();
+                in.brake = kt_rng_unit() < 0.7 ? 0.0 : kt_rng_unit();
+                in.steer = kt_rng_unit() < 0.2 ? (kt_rng_unit() < 0.5 ? -1.0 : 1.0) : 2.0 * kt_rng_unit() - 1.0;
+                in.handbrake = kt_rng_unit() < 0.1 ? 1.0 : 0.0;
+                in.gear = kt_rng_unit() < 0.9 ? KERB_GEAR_AUTOMATIC : (int)(kt_rng_unit() * 8.0) - 1;
             }
             assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
             assert_true(kt_body_finite(&c.body));

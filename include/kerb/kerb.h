@@ -344,6 +344,18 @@ KERB_API kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *
 /* Model: a validated def plus derived constants, shared by many cars       */
 /* ------------------------------------------------------------------------ */
 
+/** Not part of the API: the step's derived constants and kerb's own
+ *  bookkeeping. Its layout may change in any release; never read or write
+ *  it. It is public only so that models stay caller-allocated. */
+typedef struct kerb_car_model_internal {
+    double tan_peak_slip_angle[2];     /* tan(peak slip angle), front and rear */
+    double inv_peak_slip_ratio[2];     /* 1 / peak slip ratio */
+    double inv_tan_peak_slip_angle[2]; /* 1 / tan(peak slip angle) */
+    double tyre_peak_scale[2][2];      /* Pacejka: 1 / the pure curves' peak values, along and across */
+    double drive_radius;               /* the driven wheels' radius, weighted by their torque share (m) */
+    uint32_t magic;                    /* set by kerb_car_model_init() */
+} kerb_car_model_internal;
+
 /** Immutable after kerb_car_model_init(). Treat the fields as read-only. */
 typedef struct kerb_car_model {
     kerb_car_def def; /**< the validated def, copied */
@@ -355,21 +367,12 @@ typedef struct kerb_car_model {
     double wheelbase;
     /** Peak slip of each axle's pure curves (slip ratio, and slip angle in rad). */
     double peak_slip_ratio[2], peak_slip_angle[2];
-    /** tan(peak_slip_angle), front and rear. */
-    double tan_peak_slip_angle[2];
     /** Driven axles: torque share of front [0] and rear [1]. */
     double axle_drive_share[2];
     /** Each wheel's contact patch from the centre of mass, car axes (m);
      *  the same as kerb_model_wheel_offset(). */
     kerb_vec2 wheel_offset[KERB_WHEEL_COUNT];
-    /** 1 / peak_slip_ratio and 1 / tan_peak_slip_angle, front and rear: the
-     *  step normalises slips with them. */
-    double inv_peak_slip_ratio[2], inv_tan_peak_slip_angle[2];
-    /** Pacejka tyres: 1 / the pure curve's value at its peak, along [a][0]
-     *  and across [a][1] the wheel, so that the peak is exactly mu * N (1 for
-     *  the simple curve). */
-    double tyre_peak_scale[2][2];
-    uint32_t magic; /**< set by kerb_car_model_init() */
+    kerb_car_model_internal internal; /**< not part of the API: see kerb_car_model_internal */
 } kerb_car_model;
 
 /** Validates *def and builds *model. On failure *model is left untouched. */
@@ -442,7 +445,17 @@ typedef struct kerb_wheel_state {
     int locked;             /**< the brake held the wheel still */
 } kerb_wheel_state;
 
-/** One car. Caller-owned; initialise with kerb_car_init(). */
+/** Not part of the API: what the next step needs that a user never reads.
+ *  Its layout may change in any release; never read or write it. It is
+ *  public only so that cars stay caller-allocated. */
+typedef struct kerb_car_internal {
+    kerb_vec2 acceleration_local; /* filtered body acceleration, car axes (m/s^2): the load transfer's lag */
+    int differential_slip[2];     /* limited slip, front and rear: 0 held, +1 right wheel faster, -1 left */
+    uint32_t magic;               /* set by kerb_car_init() */
+} kerb_car_internal;
+
+/** One car. Caller-owned; initialise with kerb_car_init(). Read the fields
+ *  freely; change them only through the functions below. */
 struct kerb_car {
     const kerb_car_model *model;               /**< shared, must outlive the car */
     kerb_body_state body;                      /**< pose and velocities */
@@ -454,14 +467,8 @@ struct kerb_car {
     int target_gear;                           /**< gear being shifted into */
     double shift_timer;                        /**< time left in the current shift (s) */
     double steer_angle;                        /**< steering's road-wheel angle (rad), before Ackermann */
-    kerb_vec2 acceleration_local;              /**< filtered body acceleration, car axes (m/s^2) */
-    /** Limited-slip differential of the front [0] and rear [1] axle, as the
-     *  last step left it: 0 held together, +1 slipping with the right wheel
-     *  turning faster (its limit torque moved to the left wheel), -1 the
-     *  other way. The next step starts from it. */
-    int differential_slip[2];
-    double time;    /**< simulated time (s) */
-    uint32_t magic; /**< set by kerb_car_init() */
+    double time;                               /**< simulated time (s) */
+    kerb_car_internal internal;                /**< not part of the API: see kerb_car_internal */
 };
 
 /** Places a car at rest with the given pose, in first gear, engine idling.
@@ -523,16 +530,9 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
 /* ------------------------------------------------------------------------ */
 
 /** Steps *cars[0..count-1] by dt each, car i with inputs[i] on surfaces[i]
- *  (surfaces may be NULL: asphalt under every car): the same as calling
- *  kerb_car_step_on() for each in order, with bit-identical results, but
- *  faster for many cars: cars that share a model run eight at a time in
- *  SIMD lanes on CPUs with AVX-512, four at a time with AVX2 (kerb built by
- *  GCC 12 or Clang 14 or later for x86-64; the CPU is asked at each call), their
- *  four-wheel solve included unless they use the Pacejka tyre. Elsewhere
- *  the cars are stepped one by one. Cars of one model placed next to each other in
- *  cars[] share lanes best; cars may use different models, in any order,
- *  and a car listed twice steps twice. Allocates nothing; uses about 50 KB
- *  of stack (about 80 KB built without optimisation).
+ *  (surfaces may be NULL: asphalt under every car), exactly as calling
+ *  kerb_car_step_on() for each in order: cars may use different models, and
+ *  a car listed twice steps twice. Allocates nothing.
  *
  *  results may be NULL; else results[i] receives car i's own result.
  *  Returns KERB_OK if every car stepped, else the first failing car's error
@@ -543,17 +543,12 @@ KERB_API kerb_result kerb_car_step_on(kerb_car *car, const kerb_car_input *input
 KERB_API kerb_result kerb_cars_step(kerb_car *const cars[], const kerb_car_input inputs[],
                                     const kerb_surface_contact surfaces[], int count, double dt, kerb_result results[]);
 
-/** How many cars the batch functions step at once on this CPU: 8 (AVX-512),
- *  4 (AVX2), or 1 when they step the cars one by one. */
-KERB_API int kerb_cars_lane_width(void);
-
 /** kerb_car_compute_forces() for *cars[0..count-1]: car i reads bodies[i],
  *  drives inputs[i] on surfaces[i] (surfaces may be NULL) and writes
- *  out[i], bit-identical to the single-car calls in order, with the lanes
- *  of kerb_cars_step(). For a physics engine that steps many cars: this is
- *  what kerb_b2_world_step() calls. Returns as kerb_cars_step(), with
- *  KERB_ERROR_NULL_ARGUMENT also for NULL bodies or out; a car whose call
- *  fails keeps its state and its out[i]. */
+ *  out[i], exactly as the single-car calls in order. For a physics engine
+ *  that steps many cars: this is what kerb_b2_world_step() calls. Returns
+ *  as kerb_cars_step(), with KERB_ERROR_NULL_ARGUMENT also for NULL bodies
+ *  or out; a car whose call fails keeps its state and its out[i]. */
 KERB_API kerb_result kerb_cars_compute_forces(kerb_car *const cars[], const kerb_body_state bodies[],
                                               const kerb_car_input inputs[], const kerb_surface_contact surfaces[],
                                               int count, double dt, kerb_car_forces out[], kerb_result results[]);

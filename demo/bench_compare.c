@@ -49,6 +49,9 @@ typedef struct build {
                           const kerb_surface_contact[], int, double, kerb_car_forces[], kerb_result[]);
     kerb_result (*step)(kerb_car *const[], const kerb_car_input[], const kerb_surface_contact[], int, double,
                         kerb_result[]);
+    kerb_result (*car_forces)(kerb_car *, const kerb_body_state *, const kerb_car_input *, const kerb_surface_contact *,
+                              double, kerb_car_forces *);
+    kerb_result (*car_step)(kerb_car *, const kerb_car_input *, const kerb_surface_contact *, double);
     uint64_t (*checksum)(const kerb_car *);
     kerb_car_model *model;
     kerb_car *cars;
@@ -83,7 +86,8 @@ static int open_build(build *b, const char *path, long cars) {
     if (!FIND(b, version, "kerb_version_string") || !FIND(b, c5, "kerb_corvette_c5_def") ||
         !FIND(b, model_init, "kerb_car_model_init") || !FIND(b, car_init, "kerb_car_init") ||
         !FIND(b, set_rolling, "kerb_car_set_rolling") || !FIND(b, forces, "kerb_cars_compute_forces") ||
-        !FIND(b, step, "kerb_cars_step") || !FIND(b, checksum, "kerb_car_checksum"))
+        !FIND(b, step, "kerb_cars_step") || !FIND(b, checksum, "kerb_car_checksum") ||
+        !FIND(b, car_forces, "kerb_car_compute_forces") || !FIND(b, car_step, "kerb_car_step_on"))
         return 0;
     if (strcmp(b->version(), kerb_version_string()) != 0) {
         fprintf(stderr, "kerb-bench: %s is kerb %s, this program kerb %s: their structs may differ\n", path,
@@ -128,19 +132,34 @@ static int reset_field(build *b, long cars) {
     return 1;
 }
 
+/* What is timed: the batch calls, or the single-car calls in a loop. */
+enum { MODE_CARS_FORCES, MODE_CARS_STEP, MODE_CAR_FORCES, MODE_CAR_STEP, MODE_COUNT };
+static const char *const mode_name[MODE_COUNT] = {"kerb_cars_compute_forces", "kerb_cars_step",
+                                                  "kerb_car_compute_forces", "kerb_car_step_on"};
+
 /* One frame of build b: forces (then a plain Euler step of the bodies) or
- * a step; only kerb's call is timed. */
-static void frame(build *b, const kerb_car_input *inputs, long cars, int forces, const kerb_car_def *def) {
+ * a step; only kerb's calls are timed. */
+static void frame(build *b, const kerb_car_input *inputs, long cars, int mode, const kerb_car_def *def) {
     const double h = 1.0 / BENCH_HZ;
-    if (!forces) {
+    if (mode == MODE_CARS_STEP || mode == MODE_CAR_STEP) {
         const double t0 = bench_now_seconds();
-        if (b->step(b->ptrs, inputs, NULL, (int)cars, h, NULL) != KERB_OK) ++b->errors;
+        if (mode == MODE_CARS_STEP) {
+            if (b->step(b->ptrs, inputs, NULL, (int)cars, h, NULL) != KERB_OK) ++b->errors;
+        } else {
+            for (long i = 0; i < cars; ++i)
+                if (b->car_step(&b->cars[i], &inputs[i], NULL, h) != KERB_OK) ++b->errors;
+        }
         b->seconds += bench_now_seconds() - t0;
         return;
     }
     for (long i = 0; i < cars; ++i) b->bodies[i] = b->cars[i].body;
     const double t0 = bench_now_seconds();
-    if (b->forces(b->ptrs, b->bodies, inputs, NULL, (int)cars, h, b->out, NULL) != KERB_OK) ++b->errors;
+    if (mode == MODE_CARS_FORCES) {
+        if (b->forces(b->ptrs, b->bodies, inputs, NULL, (int)cars, h, b->out, NULL) != KERB_OK) ++b->errors;
+    } else {
+        for (long i = 0; i < cars; ++i)
+            if (b->car_forces(&b->cars[i], &b->bodies[i], &inputs[i], NULL, h, &b->out[i]) != KERB_OK) ++b->errors;
+    }
     b->seconds += bench_now_seconds() - t0;
     for (long i = 0; i < cars; ++i) {
         kerb_body_state *s = &b->cars[i].body;
@@ -165,19 +184,18 @@ int bench_compare(const char *lib_a, const char *lib_b, long cars, long frames) 
     printf("kerb-bench --compare: A = %s, B = %s (kerb %s); %ld cars, %ld frames at %d Hz\n", lib_a, lib_b,
            kerb_version_string(), cars, frames, BENCH_HZ);
     int same = 1, ok = 1;
-    for (int forces = 1; forces >= 0; --forces) {
+    for (int mode = 0; mode < MODE_COUNT; ++mode) {
         if (!reset_field(&b[0], cars) || !reset_field(&b[1], cars)) goto done;
         for (long k = 0; k < frames; ++k) {
             for (long i = 0; i < cars; ++i) inputs[i] = bench_input_at(&pats[i], (double)k / BENCH_HZ);
             const int first = (int)(k & 1); /* each goes first every other frame */
-            frame(&b[first], inputs, cars, forces, &def);
-            frame(&b[1 - first], inputs, cars, forces, &def);
+            frame(&b[first], inputs, cars, mode, &def);
+            frame(&b[1 - first], inputs, cars, mode, &def);
         }
         for (long i = 0; i < cars; ++i) same &= b[0].checksum(&b[0].cars[i]) == b[1].checksum(&b[1].cars[i]);
         const double per = 1e9 / (double)(cars * frames);
-        printf("%-24s A %8.1f ns/car-step   B %8.1f ns/car-step   B/A %.3f   errors %ld / %ld\n",
-               forces ? "kerb_cars_compute_forces" : "kerb_cars_step", b[0].seconds * per, b[1].seconds * per,
-               b[1].seconds / b[0].seconds, b[0].errors, b[1].errors);
+        printf("%-24s A %8.1f ns/car-step   B %8.1f ns/car-step   B/A %.3f   errors %ld / %ld\n", mode_name[mode],
+               b[0].seconds * per, b[1].seconds * per, b[1].seconds / b[0].seconds, b[0].errors, b[1].errors);
         ok &= b[0].errors == 0 && b[1].errors == 0;
     }
     printf("same bits: %s\n", same ? "yes" : "no");

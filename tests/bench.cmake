@@ -6,6 +6,7 @@
 #   bench_quick                    kerb-bench --quick runs and prints sane figures
 #   determinism_noalloc            the core never allocates while stepping
 #   determinism_replay_*           kerb-replay twice: identical trajectory CSVs
+#   determinism_golden_lap_*       the bundled lap ends on its recorded checksum
 #   determinism_builds             the core at -O0, at -O2, with FMA, as built and by
 #                                  the other compiler (GCC or Clang): same checksum
 #   determinism_convergence        the lap at 60/120/240 Hz against 1000 Hz
@@ -123,6 +124,18 @@ if(TARGET kerb-replay)
         -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/determinism_replay_${integrator}
         -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism_replay.cmake)
     set_tests_properties(determinism_replay_${integrator} PROPERTIES LABELS determinism)
+  endforeach()
+  # The bundled lap's checksum, pinned: a change meant to leave the physics
+  # alone must keep it. A physics change that moves it re-records it here
+  # (README, "Changing the physics").
+  set(KERB_GOLDEN_LAP_standalone 0x9e5bce813b0a183b)
+  set(KERB_GOLDEN_LAP_box2d 0xb42e201d072f048a)
+  foreach(integrator IN LISTS _integrators)
+    add_test(NAME determinism_golden_lap_${integrator}
+      COMMAND kerb-replay --car ${KERB_LAP_CAR} --inputs ${KERB_LAP_INPUTS} --track ${KERB_LAP_TRACK}
+              --integrator ${integrator})
+    set_tests_properties(determinism_golden_lap_${integrator} PROPERTIES LABELS determinism
+      PASS_REGULAR_EXPRESSION "checksum ${KERB_GOLDEN_LAP_${integrator}}")
   endforeach()
 endif()
 

@@ -306,11 +306,9 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
 
     /* 2. Brakes. First all of them sliding, together through the coupled
      *    inertia: two braked wheels on one engine share its inertia, so each
-     *    slows far less than it would alone (weighing them one by one made
-     *    the Golf stop from 20 m/s in gear in 34 m instead of 78 on a light
-     *    brake, the tyres braking with torque that was never there). It
-     *    stands for every spin it does not stop or reverse within the step,
-     *    unless one it does is coupled to the others through the engine. */
+     *    slows far less than it would alone. It stands for every spin it
+     *    does not stop or reverse within the step, unless one it does is
+     *    coupled to the others through the engine. */
     double spin_braked[KERB_WHEEL_COUNT];
     const int weigh_alone = brakes_slide_together(in, &dofs, spin, h, spin_braked);
     /*    Otherwise each free wheel, or a locked axle as a whole, is weighed
@@ -465,9 +463,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
      * spins up or locks) is bounded by the curve itself at the slip the
      * step ends with: its stiffness was taken at the start, where the
      * falling curve is higher, and alone would let it hold nearly its peak
-     * force through a 60 Hz launch instead of sliding (the launch ended
-     * 2.5 m ahead of the 1000 Hz run after 20 s; now 0.03 m). The end slip
-     * comes free from the solve: it is F / K in each direction. */
+     * force through a coarse-step launch. The end slip comes free from the
+     * solve: it is F / K in each direction. */
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         const double fl = f[2 * i], ft = f[2 * i + 1];
         const double mag = sqrt(fl * fl + ft * ft);
@@ -537,10 +534,9 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
          * step: half the difference of the torques on its two wheels (their
          * inertias are equal), tyre, drive and brake, and what bringing
          * together two wheels that turned apart takes, I/2 * gap / h. That
-         * keeps them turning as one. Leaving the brakes out (ABS or the
-         * handbrake brakes one wheel more than the other) made a held axle
-         * slip when it should hold, and then end slipping the wrong way. An
-         * axle its brakes hold moves nothing; one they held and then let go
+         * keeps them turning as one; the brakes count because ABS or the
+         * handbrake may brake one wheel more than the other. An axle its
+         * brakes hold moves nothing; one they held and then let go
          * moves what it takes to turn on as one, so it may slip too, each
          * brake on its own wheel. */
         transfer[a] = dofs.locked[a] && !out[i0].held

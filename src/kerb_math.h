@@ -2,8 +2,8 @@
 /* kerb's own sine, cosine, tangent and arctangent, for the step.
  *
  * Why not libm: the step calls these a dozen times per sub-step, and glibc's
- * versions save and restore the rounding mode on every call, which made them
- * a fifth of the step's time. These are plain double arithmetic with no
+ * versions save and restore the rounding mode on every call, which is slow.
+ * These are plain double arithmetic with no
  * branches on the rounding mode and no tables beyond eighteen constants, so they
  * inline, cost a few tens of cycles, and give the same bits with every C99
  * compiler and C library that follows IEEE 754 double arithmetic (kerb is

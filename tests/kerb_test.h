@@ -69,6 +69,9 @@ static inline kerb_car_model kt_model(kerb_car_def def) {
     return m;
 }
 
+/* The bundled Corvette C5's model. */
+static inline kerb_car_model kt_c5(void) { return kt_model(kerb_corvette_c5_def()); }
+
 static inline kerb_car kt_car(const kerb_car_model *m) {
     kerb_car c;
     kerb_vec2 origin = {0.0, 0.0};

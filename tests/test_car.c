@@ -29,7 +29,7 @@ static double balance_speed(const kerb_car_model *m, int gear) {
 
 static void top_speed_matches_force_balance(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     kt_run(&c, &in, 60.0, 150.0);
@@ -47,7 +47,7 @@ static void top_speed_matches_force_balance(void **state) {
 
 static void parked_car_stays_put(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input none = kerb_default_input();
     kt_run(&c, &none, 60.0, 60.0);
@@ -63,7 +63,7 @@ static void parked_car_stays_put(void **state) {
 
 static void braking_from_30_stops_and_stays(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     c.body.velocity.x = 30.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
@@ -93,7 +93,7 @@ static void braked_wheels_never_outrun_the_road(void **state) {
     /* Light to full braking down to a stop, in neutral and in gear: a brake
      * may hold a wheel or let it turn, but never spin it faster than the
      * road, and the car never gains speed. */
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     const double pedals[] = {0.05, 0.15, 0.4, 1.0};
     const int gears[] = {KERB_GEAR_NEUTRAL, 2};
     for (size_t b = 0; b < sizeof pedals / sizeof pedals[0]; ++b)
@@ -120,7 +120,7 @@ static void braked_wheels_never_outrun_the_road(void **state) {
 
 static void coasting_slows_monotonically(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input go = kt_input(1.0, 0.0, 0.0);
     kt_run(&c, &go, 60.0, 12.0);
@@ -145,7 +145,7 @@ static void coasting_slows_monotonically(void **state) {
 
 static void launch_converges_60_vs_1000_hz(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car a = kt_car(&m), b = kt_car(&m);
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     kt_run(&a, &in, 60.0, 10.0);
@@ -189,7 +189,7 @@ static void steady_turn_converges_60_vs_1000_hz(void **state) {
 
 static void same_run_is_bit_identical(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car a = kt_car(&m), b = kt_car(&m);
     for (int i = 0; i < 60 * 20; ++i) {
         kerb_car_input in = kt_input(0.5 + 0.5 * sin(i * 0.01), i > 900 ? 0.3 : 0.0, 0.6 * sin(i * 0.02));

@@ -187,7 +187,7 @@ static void limited_slip_closes_a_gap_only_as_fast_as_its_limit(void **state) {
  * stretches and also locks again. */
 static void limited_slip_memory_changes_nothing(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car warm = kt_car(&m), cold = kt_car(&m);
     long slipping = 0, changes = 0;
     int last = 0;
@@ -367,7 +367,7 @@ static void limited_slip_on_both_axles_keeps_both_limits(void **state) {
  * near a standstill). */
 static void limited_slip_state_agrees_with_its_wheels(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     long slipping = 0, crossed = 0, braked = 0;
     for (int n = 0; n < 40; ++n) {
         kerb_car c = kt_car(&m);

@@ -70,7 +70,7 @@ static double transfer_holds_wheels_together(kerb_substep st, const char *what) 
 
 static void locked_axle_transfer_is_the_torque_that_holds_it(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
 
     /* Under power in a turn: the tyres' torques differ (uneven loads). */
     const double cornering =

@@ -54,7 +54,7 @@ static void automatic_never_hunts(void **state) {
 
 static void manual_shift_takes_time_without_torque(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     in.gear = 1;
@@ -151,7 +151,7 @@ static void automatic_upshift_is_not_late(void **state) {
 
 static void automatic_shifts_up_through_the_box(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
     int shifts_down = 0, last = c.gear;
@@ -167,7 +167,7 @@ static void automatic_shifts_up_through_the_box(void **state) {
 
 static void sequential_shifting(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     assert_int_equal(kerb_car_sequential_gear(&c, +1), 2);
     assert_int_equal(kerb_car_sequential_gear(&c, -1), KERB_GEAR_NEUTRAL);
@@ -190,7 +190,7 @@ static void sequential_shifting(void **state) {
 
 static void box_refuses_gears_the_speed_forbids(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_set_rolling(&c, 60.0); /* about 5th gear */
     kerb_car_input in = kt_input(0.0, 0.0, 0.0);
@@ -211,7 +211,7 @@ static void box_refuses_gears_the_speed_forbids(void **state) {
 
 static void reverse_drives_backwards(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(0.5, 0.0, 0.0);
     in.gear = KERB_GEAR_REVERSE;

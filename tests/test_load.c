@@ -19,7 +19,7 @@ static void static_load_follows_cg(void **state) {
     assert_near(front + rear, 10000.0, 1e-9);
     assert_near(front, 10000.0 * 2.0 / 3.0, 1e-9);
     /* The C5 preset carries 51 % on the front axle. */
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     const double w = m.def.body.mass * m.def.body.gravity;
     assert_near(m.static_axle_load_front / w, 0.51, 1e-9);
 }
@@ -33,7 +33,7 @@ static void seed_transfer(void **state) {
 
 static void car_loads_shift_under_acceleration_and_conserve(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     const double w = m.def.body.mass * m.def.body.gravity;
     kerb_car_input in = kt_input(1.0, 0.0, 0.0);
@@ -54,7 +54,7 @@ static void car_loads_shift_under_acceleration_and_conserve(void **state) {
 
 static void cornering_loads_outside_wheels(void **state) {
     (void)state;
-    const kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(0.3, 0.0, 0.0);
     kt_run(&c, &in, 120.0, 4.0);

@@ -314,16 +314,9 @@ static void test_wheel_rotation(void **state) {
     }
 }
 
-static kerb_car_model c5_model(void) {
-    kerb_car_model model;
-    const kerb_car_def def = kerb_corvette_c5_def();
-    assert_int_equal(kerb_car_model_init(&model, &def, NULL), KERB_OK);
-    return model;
-}
-
 static void test_car_pose(void **state) {
     (void)state;
-    kerb_car_model model = c5_model();
+    kerb_car_model model = kt_c5();
     kerb_car car;
     kerb_vec2 origin = {0.0, 0.0};
     assert_int_equal(kerb_car_init(&car, &model, origin, PI - 0.01), KERB_OK);
@@ -425,7 +418,7 @@ typedef struct session {
 } session;
 
 static session play_and_record(kerb_input_recorder *rec, int hz) {
-    kerb_car_model model = c5_model();
+    kerb_car_model model = kt_c5();
     kerb_car car;
     kerb_vec2 origin = {0.0, 0.0};
     assert_int_equal(kerb_car_init(&car, &model, origin, 0.0), KERB_OK);
@@ -451,7 +444,7 @@ static session play_and_record(kerb_input_recorder *rec, int hz) {
 /* Replays rows the way kerb-replay does: at step i the row with the largest
  * t <= i / hz + 1e-9. */
 static uint64_t replay(const script_row *rows, size_t count, int hz, int64_t steps) {
-    kerb_car_model model = c5_model();
+    kerb_car_model model = kt_c5();
     kerb_car car;
     kerb_vec2 origin = {0.0, 0.0};
     assert_int_equal(kerb_car_init(&car, &model, origin, 0.0), KERB_OK);
@@ -498,7 +491,7 @@ static void check_session_io(int hz) {
     kerb_io_error err;
     assert_int_equal(kerb_input_script_parse(buffer, rec.length, "recorded", &script, &err), KERB_IO_OK);
     assert_int_equal((int64_t)script.row_count, rec.rows);
-    kerb_car_model model = c5_model();
+    kerb_car_model model = kt_c5();
     kerb_car car;
     kerb_vec2 origin = {0.0, 0.0};
     assert_int_equal(kerb_car_init(&car, &model, origin, 0.0), KERB_OK);

@@ -5,7 +5,6 @@
 #include "kerb_test.h"
 #include "kerb/kerb_report.h"
 
-static kerb_car_model c5(void) { return kt_model(kerb_corvette_c5_def()); }
 
 /* Centre and radius of the circle through three points. */
 static double circle_radius(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c) {
@@ -112,7 +111,7 @@ static void locked_axle_scrubs_wide(void **state) {
 
 static void mirrored_turns_give_mirrored_paths(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     kerb_car a = kt_car(&m), b = kt_car(&m);
     for (int i = 0; i < 60 * 15; ++i) {
         const double steer = 0.7 * sin(i * 0.013) + (i > 300 ? 0.4 : 0.0);
@@ -132,7 +131,7 @@ static void mirrored_turns_give_mirrored_paths(void **state) {
 
 static void skidpad_levels_off_near_mu_g(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     const double g = kerb_spec_skidpad_g(&m, 50.0);
     print_message("skidpad 50 m: %.3f g (tyre mu %.2f)\n", g, m.def.rear_tyre.friction);
     assert_true(g > 0.75 * m.def.rear_tyre.friction);
@@ -186,7 +185,7 @@ static void balance_follows_tyres_and_weight(void **state) {
 
 static void handbrake_turn_rotates_past_90_degrees(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     c.body.velocity.x = 15.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
@@ -213,7 +212,7 @@ static void handbrake_turn_rotates_past_90_degrees(void **state) {
 
 static void parked_full_lock_does_not_move(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     for (int i = 0; i < 60 * 10; ++i) {
         kerb_car_input in = kt_input(0.0, 0.0, (i / 60) % 2 ? 1.0 : -1.0);
@@ -225,7 +224,7 @@ static void parked_full_lock_does_not_move(void **state) {
 
 static void reversing_while_steering_turns_the_right_way(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     kerb_car c = kt_car(&m);
     kerb_car_input in = kt_input(0.4, 0.0, 1.0); /* wheels to the left */
     in.gear = KERB_GEAR_REVERSE;
@@ -280,7 +279,7 @@ static void slalom(kerb_car *c, double hz) {
 
 static void slalom_converges_60_vs_1000_hz(void **state) {
     (void)state;
-    const kerb_car_model m = c5();
+    const kerb_car_model m = kt_c5();
     kerb_car a = kt_car(&m), b = kt_car(&m);
     slalom(&a, 60.0);
     slalom(&b, 1000.0);

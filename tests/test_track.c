@@ -109,7 +109,7 @@ static void bands_change_nothing_but_speed(void **state) {
 
 static void surfaces_under_each_wheel(void **state) {
     (void)state;
-    kerb_car_model m = kt_model(kerb_corvette_c5_def());
+    kerb_car_model m = kt_c5();
     kerb_car c;
     const kerb_vec2 at = {50.0, 3.5}; /* left wheels on ice, right on asphalt */
     assert_int_equal(kerb_car_init(&c, &m, at, 0.0), KERB_OK);

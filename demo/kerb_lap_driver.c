@@ -272,7 +272,7 @@ int main(int argc, char **argv) {
         if (!hairpin_done && finished_step < 0 && cl_r[look] < HAIRPIN_RADIUS && travelled > 0.5 * cl_length &&
             v < 16.0) {
             hairpin_done = 1;
-            handbrake_steps = (int)(0.35 * HZ);
+            handbrake_steps = (int)(0.15 * HZ);
         }
         if (handbrake_steps > 0) {
             --handbrake_steps;

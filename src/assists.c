@@ -71,14 +71,15 @@ double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupl
     return cut;
 }
 
-double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double brake, double peak, double inertia,
-                             double all_peak, double slip_ratio) {
+double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double pedal, double lever, double peak,
+                             double inertia, double all_peak, double slip_ratio) {
     const kerb_car_def *d = &m->def;
-    if (!(d->assists.abs > 0.0 && brake > 0.0)) return brake;
-    /* Holds the wheel's brake to what its tyre can take. */
+    if (!(d->assists.abs > 0.0 && pedal > 0.0)) return pedal;
+    /* Holds the wheel's brakes to what its tyre can take, by releasing the
+     * pedal's share only: what the lever takes is gone from the target. */
     const int axle = wheel / 2;
     const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
     const int past = slip_ratio < -1.5 * m->peak_slip_ratio[axle];
     const double grip = kerb_assist_grip_torque(peak, tyre->radius, inertia, all_peak / d->body.mass, past);
-    return brake * kerb_assist_torque_factor(d->assists.abs, brake, grip);
+    return pedal * kerb_assist_torque_factor(d->assists.abs, pedal, kerb_max(grip - lever, 0.0));
 }

@@ -13,8 +13,12 @@ void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia,
     body->position.y += h * body->velocity.y;
     body->heading += h * body->yaw_rate;
     /* Keep heading in (-pi, pi] so that precision does not decay on long runs. */
-    if (body->heading > KERB_PI)
-        body->heading -= 2.0 * KERB_PI;
-    else if (body->heading <= -KERB_PI)
-        body->heading += 2.0 * KERB_PI;
+    if (body->heading > KERB_PI || body->heading <= -KERB_PI) body->heading = kerb_wrap_angle(body->heading);
+}
+
+double kerb_wrap_angle(double angle) {
+    /* remainder() is exact: the result is angle - 2 pi n, rounded once. */
+    double y = remainder(angle, 2.0 * KERB_PI);
+    if (y <= -KERB_PI) y += 2.0 * KERB_PI;
+    return y;
 }

@@ -40,7 +40,8 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
     st->h = h;
     st->telemetry = telemetry;
     st->body = *body;
-    kerb_sincos(body->heading, &st->heading_s, &st->heading_c);
+    if (!(body->heading > -KERB_PI && body->heading <= KERB_PI)) st->body.heading = kerb_wrap_angle(body->heading);
+    kerb_sincos(st->body.heading, &st->heading_s, &st->heading_c);
     const kerb_vec2 v_local = st->v_local = kerb_v2_unrotate(body->velocity, st->heading_c, st->heading_s);
 
     const double front_now[2] = {car->wheels[0].steer_angle, car->wheels[1].steer_angle};
@@ -81,8 +82,11 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
     }
     eng->axle_torque *= kerb_assist_traction_cut(m, eng, peak, driven_peak, slip_ratio);
 
-    double brake[KERB_WHEEL_COUNT];
-    kerb_brakes_wheel_torques(&d->brakes, in->brake, in->handbrake, brake);
+    /* The pedal's hydraulic brakes, which ABS modulates, and the handbrake's
+     * lever on the rear ones, which it cannot. */
+    double pedal[KERB_WHEEL_COUNT], lever[KERB_WHEEL_COUNT];
+    kerb_brakes_wheel_torques(&d->brakes, in->brake, 0.0, pedal);
+    kerb_brakes_wheel_torques(&d->brakes, 0.0, in->handbrake, lever);
 
     /* Each wheel's inputs to the solve: contact-patch velocity v + omega x r
      * in car axes, then wheel axes, now (the tyre's slip) and predicted for
@@ -107,7 +111,8 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
         wn->drive_torque = eng->axle_torque * 0.5 * share;
         /* The assists' estimate: the wheel with its share of the engine. */
         const double inertia = wn->inertia + eng->reflected_inertia * 0.5 * share;
-        wn->brake_torque = kerb_assist_abs_brake(m, i, brake[i], peak[i], inertia, all_peak, slip_ratio[i]);
+        wn->brake_torque =
+            kerb_assist_abs_brake(m, i, pedal[i], lever[i], peak[i], inertia, all_peak, slip_ratio[i]) + lever[i];
         wn->v_long0 = vw0.x;
         wn->v_lat0 = vw0.y;
         wn->v_long = vw.x;
@@ -149,6 +154,8 @@ static void substep_finish(const kerb_car *car, kerb_substep *st) {
         w->brake_torque = st->wi[i].brake_torque;
         w->surface_grip = st->surface_grip[i];
         w->surface_rolling = st->surface_rolling[i];
+        w->slide_speed = hypot(o->slide_long, o->slide_lat);
+        w->skid = kerb_tyre_skid_intensity(o->combined_slip, w->slide_speed);
         w->rotation = car->wheels[i].rotation + h * w->spin;
         if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {
             /* Back into [0, 2 pi): a turn or two per step at most. */
@@ -223,7 +230,8 @@ static int substep_valid(const kerb_substep *st) {
                  not_finite(st->steer_angle);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i)
         sum += not_finite(st->wheels[i].spin) + not_finite(st->wheels[i].force_long) +
-               not_finite(st->wheels[i].force_lat) + not_finite(st->wheels[i].rotation);
+               not_finite(st->wheels[i].force_lat) + not_finite(st->wheels[i].rotation) +
+               not_finite(st->wheels[i].slide_speed);
     return sum == 0.0;
 }
 

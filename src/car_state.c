@@ -41,7 +41,7 @@ kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 
     memset(car, 0, sizeof *car);
     car->model = model;
     car->body.position = position;
-    car->body.heading = heading;
+    car->body.heading = kerb_wrap_angle(heading);
     car->engine_rpm = model->def.engine.idle_rpm;
     car->gear = 1;
     car->target_gear = 1;

@@ -553,5 +553,12 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
          * wheel's new spin against the patch's velocity after all forces. */
         out[i].slip_ratio = (out[i].spin * in[i].tyre->radius - v_long_after[i]) * p[i].inv_vden;
         out[i].slip_angle = in[i].telemetry ? kerb_atan(p[i].tan_alpha0) : 0.0;
+        /* The patch's sliding velocity after the step, along and across. */
+        const double v_lat_after = in[i].v_lat + u[0][2 * i + 1] * body_response[0] +
+                                   u[1][2 * i + 1] * body_response[1] + u[2][2 * i + 1] * body_response[2];
+        out[i].slide_long = out[i].spin * in[i].tyre->radius - v_long_after[i];
+        out[i].slide_lat = v_lat_after;
+        out[i].combined_slip =
+            hypot(out[i].slip_ratio * in[i].inv_peak_ratio, v_lat_after * p[i].inv_vden * in[i].inv_tan_peak_angle);
     }
 }

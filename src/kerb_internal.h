@@ -166,11 +166,13 @@ double kerb_assist_peak_force(double mu_n, double force_lat);
 double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupling *eng,
                                 const double peak[KERB_WHEEL_COUNT], double driven_peak,
                                 const double slip_ratio[KERB_WHEEL_COUNT]);
-/* The brake torque ABS leaves on wheel i (N*m), from its brake torque, its
- * peak force, its inertia with its share of the engine (kg*m^2), the sum of
- * every tyre's peak force (N) and its slip ratio of the last step. */
-double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double brake, double peak, double inertia,
-                             double all_peak, double slip_ratio);
+/* The pedal's brake torque ABS leaves on wheel i (N*m), from the pedal's
+ * and the handbrake lever's torques on it (ABS modulates the hydraulic
+ * brakes only), its peak force, its inertia with its share of the engine
+ * (kg*m^2), the sum of every tyre's peak force (N) and its slip ratio of
+ * the last step. */
+double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double pedal, double lever, double peak,
+                             double inertia, double all_peak, double slip_ratio);
 
 /* Body (body.c): kerb's integrator over h, semi-implicit Euler. */
 void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia, kerb_vec2 force, double torque,
@@ -202,6 +204,8 @@ void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m,
 
 typedef struct kerb_wheel_solve_out {
     double spin, force_long, force_lat, slip_ratio, slip_angle;
+    double slide_long, slide_lat; /* the patch's sliding velocity after the step, wheel axes (m/s) */
+    double combined_slip;         /* slips after the step, normalised by their peaks, combined (1 at the peak) */
     int held;
 } kerb_wheel_solve_out;
 

@@ -136,13 +136,6 @@ double kerb_lerp(double a, double b, double alpha) { return a + (b - a) * alpha;
 /* x reduced to [-pi, pi]. */
 static double wrap_pi(double x) { return remainder(x, TWO_PI); }
 
-/* x reduced to (-pi, pi], the range kerb keeps headings in. */
-static double wrap_heading(double x) {
-    double y = remainder(x, TWO_PI);
-    if (y <= -KERB_PI) y += TWO_PI;
-    return y;
-}
-
 /* x reduced to [0, 2 pi), the range kerb keeps wheel rotation in. */
 static double wrap_rotation(double x) {
     double y = fmod(x, TWO_PI);
@@ -177,7 +170,7 @@ kerb_body_state kerb_body_state_lerp(const kerb_body_state *a, const kerb_body_s
     const double t = clamp_alpha(alpha);
     out.position.x = kerb_lerp(a->position.x, b->position.x, t);
     out.position.y = kerb_lerp(a->position.y, b->position.y, t);
-    out.heading = wrap_heading(kerb_lerp_angle(a->heading, b->heading, t));
+    out.heading = kerb_wrap_angle(kerb_lerp_angle(a->heading, b->heading, t));
     out.velocity.x = kerb_lerp(a->velocity.x, b->velocity.x, t);
     out.velocity.y = kerb_lerp(a->velocity.y, b->velocity.y, t);
     out.yaw_rate = kerb_lerp(a->yaw_rate, b->yaw_rate, t);
@@ -199,7 +192,7 @@ kerb_result kerb_car_pose_get(const kerb_car *car, kerb_car_pose *pose) {
     if (!car || !pose) return KERB_ERROR_NULL_ARGUMENT;
     if (!car_ready(car)) return KERB_ERROR_UNINITIALIZED;
     pose->position = car->body.position;
-    pose->heading = wrap_heading(car->body.heading);
+    pose->heading = kerb_wrap_angle(car->body.heading);
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         pose->wheel_steer[i] = car->wheels[i].steer_angle;
         pose->wheel_rotation[i] = car->wheels[i].rotation;

@@ -145,3 +145,8 @@ double kerb_tyre_force_long(const kerb_tyre_def *tyre, double slip_ratio, double
 double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle, double load, double friction_scale) {
     return kerb_tyre_force_combined(tyre, 0.0, slip_angle, load, friction_scale).y;
 }
+
+double kerb_tyre_skid_intensity(double combined_slip, double slide_speed) {
+    if (!(combined_slip > 1.0 && slide_speed > 0.0)) return 0.0;
+    return kerb_min(combined_slip - 1.0, 1.0) * kerb_min(slide_speed, 1.0);
+}

@@ -128,8 +128,8 @@ if(TARGET kerb-replay)
   # The bundled lap's checksum, pinned: a change meant to leave the physics
   # alone must keep it. A physics change that moves it re-records it here
   # (README, "Changing the physics").
-  set(KERB_GOLDEN_LAP_standalone 0x9e5bce813b0a183b)
-  set(KERB_GOLDEN_LAP_box2d 0xb42e201d072f048a)
+  set(KERB_GOLDEN_LAP_standalone 0x58fef00aaf371c52)
+  set(KERB_GOLDEN_LAP_box2d 0x85c5c11e61023c8f)
   foreach(integrator IN LISTS _integrators)
     add_test(NAME determinism_golden_lap_${integrator}
       COMMAND kerb-replay --car ${KERB_LAP_CAR} --inputs ${KERB_LAP_INPUTS} --track ${KERB_LAP_TRACK}
@@ -235,3 +235,9 @@ endif()
 
 # ---- fuzzing -----------------------------------------------------------------
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
+
+# ---- handling ------------------------------------------------------------------
+if(TARGET kerb_io)
+  kerb_add_test(test_handling SOURCES test_handling.c LIBS kerb::io m)
+  target_compile_definitions(test_handling PRIVATE KERB_HANDLING_ASSETS="${KERB_ASSETS}")
+endif()

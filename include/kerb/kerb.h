@@ -93,6 +93,10 @@ typedef struct kerb_vec2 {
     double x, y; /**< components along the frame's axes */
 } kerb_vec2;
 
+/** angle (rad) reduced to (-pi, pi], the range kerb keeps every heading in;
+ *  exact for any finite angle, NaN for NaN or infinity. */
+KERB_API double kerb_wrap_angle(double angle);
+
 /** Standard gravity used by the presets (m/s^2). */
 #define KERB_STANDARD_GRAVITY 9.80665
 
@@ -423,7 +427,7 @@ KERB_API int kerb_car_sequential_gear(const kerb_car *car, int direction);
 /** Rigid-body state in the plane. */
 typedef struct kerb_body_state {
     kerb_vec2 position; /**< centre of mass, world (m) */
-    double heading;     /**< angle of the car's x axis from world +x (rad) */
+    double heading;     /**< angle of the car's x axis from world +x (rad), kept in (-pi, pi] */
     kerb_vec2 velocity; /**< of the centre of mass, world (m/s) */
     double yaw_rate;    /**< (rad/s), counter-clockwise positive */
 } kerb_body_state;
@@ -442,7 +446,15 @@ typedef struct kerb_wheel_state {
     double brake_torque;    /**< applied by brake and handbrake (N*m, >= 0) */
     double surface_grip;    /**< grip factor of the surface under it (1 = asphalt) */
     double surface_rolling; /**< rolling-resistance factor of the surface under it */
-    int locked;             /**< the brake held the wheel still */
+    /** Speed at which the contact patch slides over the road after the step
+     *  (m/s, >= 0): the wheel's rim speed against the road along it, and
+     *  the patch's sideways speed. 0 for a wheel held still on a parked car. */
+    double slide_speed;
+    /** Skid intensity for skid marks and tyre squeal (0..1): 0 while the
+     *  tyre is within its peak or barely moving, rising as it slides past it
+     *  (kerb_tyre_skid_intensity()). */
+    double skid;
+    int locked; /**< the brake held the wheel still */
 } kerb_wheel_state;
 
 /** Not part of the API: what the next step needs that a user never reads.
@@ -472,7 +484,8 @@ struct kerb_car {
 };
 
 /** Places a car at rest with the given pose, in first gear, engine idling.
- *  The model must outlive the car. */
+ *  Any finite heading is taken, reduced to (-pi, pi]. The model must
+ *  outlive the car. */
 KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position, double heading);
 
 /** Sets an initialised car rolling straight ahead at `speed` (m/s, may be
@@ -649,6 +662,15 @@ KERB_API double kerb_tyre_force_lat(const kerb_tyre_def *tyre, double slip_angle
  *  spinning wheel loses lateral grip. Returns both forces (N). */
 KERB_API kerb_vec2 kerb_tyre_force_combined(const kerb_tyre_def *tyre, double slip_ratio, double slip_angle,
                                             double load, double friction_scale);
+
+/** Skid intensity (0..1) of a tyre at combined_slip, its slip ratio and
+ *  slip angle each divided by its peak and added as a vector (1 at the
+ *  peak), sliding at slide_speed (m/s): 0 within the peak, rising to 1 at
+ *  twice it, and faded out below 1 m/s of sliding so that a parked car or
+ *  a slow creep leaves no marks. Draw a mark under a wheel while it is
+ *  above about 0.1, with opacity following it; play squeal with its
+ *  volume. */
+KERB_API double kerb_tyre_skid_intensity(double combined_slip, double slide_speed);
 
 /** Low-speed kinematic turning radius R = L / sin(delta) (seed 2.4) (m);
  *  infinite for delta = 0. */

@@ -28,17 +28,6 @@ kerb_vec2 to_kerb(const b2Vec2 &v) {
     return r;
 }
 
-double wrap_angle(double a) {
-    if (a > kPi || a <= -kPi) {
-        a = std::fmod(a, 2.0 * kPi);
-        if (a > kPi)
-            a -= 2.0 * kPi;
-        else if (a <= -kPi)
-            a += 2.0 * kPi;
-    }
-    return a;
-}
-
 bool input_ok(const kerb_car_input &in) {
     return is_finite(in.throttle) && is_finite(in.brake) && is_finite(in.steer) && is_finite(in.handbrake);
 }
@@ -174,7 +163,7 @@ void HitListener::PostSolve(b2Contact *contact, const b2ContactImpulse *impulse)
 kerb_body_state read_state(const b2Body *body) {
     kerb_body_state s;
     s.position = to_kerb(body->GetPosition());
-    s.heading = wrap_angle(static_cast<double>(body->GetAngle()));
+    s.heading = kerb_wrap_angle(static_cast<double>(body->GetAngle()));
     s.velocity = to_kerb(body->GetLinearVelocity());
     s.yaw_rate = static_cast<double>(body->GetAngularVelocity());
     return s;
@@ -373,7 +362,7 @@ kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car) {
     b2BodyDef bd;
     bd.type = b2_dynamicBody;
     bd.position = to_b2(car->body.position);
-    bd.angle = static_cast<float>(car->body.heading);
+    bd.angle = static_cast<float>(kerb_wrap_angle(car->body.heading));
     bd.linearVelocity = to_b2(car->body.velocity);
     bd.angularVelocity = static_cast<float>(car->body.yaw_rate);
     bd.linearDamping = 0.0f;
@@ -438,7 +427,7 @@ kerb_car *kerb_b2_car_kerb(const kerb_b2_car *car) { return car ? car->car : NUL
 kerb_result kerb_b2_car_set_state(kerb_b2_car *car, const kerb_body_state *state) {
     if (!car || !state) return KERB_ERROR_NULL_ARGUMENT;
     if (!state_ok(*state)) return KERB_ERROR_INVALID_STATE;
-    car->body->SetTransform(to_b2(state->position), static_cast<float>(state->heading));
+    car->body->SetTransform(to_b2(state->position), static_cast<float>(kerb_wrap_angle(state->heading)));
     car->body->SetLinearVelocity(to_b2(state->velocity));
     car->body->SetAngularVelocity(static_cast<float>(state->yaw_rate));
     car->car->body = read_state(car->body);

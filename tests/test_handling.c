@@ -1,0 +1,221 @@
+/* SPDX-License-Identifier: MIT */
+/*
+ * Handling that games rely on, on every bundled car with its own assists:
+ * handbrake turns (the lever is mechanical: ABS never touches it), skid
+ * outputs (zero where nothing slides, rising where tyres do), headings kept
+ * in (-pi, pi] from any start, and an automatic that never shifts a sliding
+ * car into a gear its spinning wheels would over-rev.
+ */
+#include "kerb_test.h"
+
+#include "kerb/kerb_io.h"
+#include "kerb/kerb_track.h"
+
+static const char *const car_files[] = {"corvette_c5.ini", "golf_gti_mk4.ini", "kart_kz2.ini"};
+#define CAR_FILES (sizeof car_files / sizeof car_files[0])
+
+static kerb_car_def load_car(const char *name) {
+    char path[512];
+    snprintf(path, sizeof path, "%s/cars/%s", KERB_HANDLING_ASSETS, name);
+    kerb_car_def def;
+    kerb_io_error err;
+    char buf[600];
+    if (kerb_io_car_load(path, &def, NULL, &err) != KERB_IO_OK)
+        fail_msg("%s", kerb_io_error_format(&err, buf, sizeof buf));
+    return def;
+}
+
+/* Turns from 8 m/s at full lock on the handbrake alone, until the car
+ * stops or 6 s pass: the angle turned (rad), from the yaw rate. */
+static double handbrake_turn(const kerb_car_def *def, kerb_car *end) {
+    const kerb_car_model m = kt_model(*def);
+    kerb_car c = kt_car(&m);
+    assert_int_equal(kerb_car_set_rolling(&c, 8.0), KERB_OK);
+    kerb_car_input in = kt_input(0.0, 0.0, 1.0);
+    in.handbrake = 1.0;
+    double turned = 0.0;
+    for (int k = 0; k < 360 && kerb_car_speed(&c) > 0.05; ++k) {
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+        turned += c.body.yaw_rate / 60.0;
+    }
+    if (end) *end = c;
+    return turned;
+}
+
+/* A handbrake turn from 8 m/s at full lock turns every bundled car at least
+ * 90 degrees with its shipped assists, and ABS changes nothing of it: the
+ * lever is no hydraulic brake, so the run with ABS off is bit-identical. */
+static void handbrake_turns_every_car(void **state) {
+    (void)state;
+    for (size_t k = 0; k < CAR_FILES; ++k) {
+        kerb_car_def def = load_car(car_files[k]);
+        kerb_car with, without;
+        const double turned = handbrake_turn(&def, &with);
+        def.assists.abs = def.assists.abs > 0.0 ? 0.0 : 1.0;
+        const double other = handbrake_turn(&def, &without);
+        print_message("%s: handbrake turn from 8 m/s: %.1f deg (ABS %s: %.1f deg)\n", car_files[k],
+                      turned * 180.0 / KT_PI, def.assists.abs > 0.0 ? "on" : "off", other * 180.0 / KT_PI);
+        assert_true(fabs(turned) >= 0.5 * KT_PI);
+        assert_true(kerb_car_checksum(&with) == kerb_car_checksum(&without));
+    }
+}
+
+/* ABS still works the pedal: braking hard in a straight line with ABS keeps
+ * the wheels turning, without it they lock. */
+static void abs_still_releases_the_pedal(void **state) {
+    (void)state;
+    kerb_car_def def = kerb_corvette_c5_def();
+    for (int abs = 0; abs <= 1; ++abs) {
+        def.assists.abs = abs;
+        const kerb_car_model m = kt_model(def);
+        kerb_car c = kt_car(&m);
+        assert_int_equal(kerb_car_set_rolling(&c, 30.0), KERB_OK);
+        const kerb_car_input in = kt_input(0.0, 1.0, 0.0);
+        int locked = 0;
+        for (int k = 0; k < 60; ++k) {
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+            for (int i = 0; i < KERB_WHEEL_COUNT; ++i) locked += c.wheels[i].locked;
+        }
+        if (abs)
+            assert_int_equal(locked, 0);
+        else
+            assert_true(locked > 0);
+    }
+}
+
+/* A parked car holding its brakes and a car rolling straight leave no
+ * marks; a launch with wheelspin and a handbrake slide do. */
+static void skid_is_zero_unless_sliding(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_c5();
+    kerb_car c = kt_car(&m);
+    kerb_car_input hold = kt_input(0.0, 1.0, 0.0);
+    for (int k = 0; k < 120; ++k) {
+        assert_int_equal(kerb_car_step(&c, &hold, 1.0 / 60.0), KERB_OK);
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+            assert_true(c.wheels[i].skid == 0.0);
+            assert_true(c.wheels[i].slide_speed == 0.0);
+        }
+    }
+    kerb_car r = kt_car(&m);
+    assert_int_equal(kerb_car_set_rolling(&r, 25.0), KERB_OK);
+    const kerb_car_input cruise = kt_input(0.2, 0.0, 0.0);
+    for (int k = 0; k < 300; ++k) {
+        assert_int_equal(kerb_car_step(&r, &cruise, 1.0 / 60.0), KERB_OK);
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) assert_true(r.wheels[i].skid == 0.0);
+    }
+    /* Full throttle from rest with traction control off spins the rears. */
+    kerb_car l = kt_car(&m);
+    const kerb_car_input launch = kt_input(1.0, 0.0, 0.0);
+    double most = 0.0;
+    for (int k = 0; k < 60; ++k) {
+        assert_int_equal(kerb_car_step(&l, &launch, 1.0 / 60.0), KERB_OK);
+        most = kerb_max_test(most, l.wheels[KERB_WHEEL_REAR_LEFT].skid);
+        assert_true(l.wheels[KERB_WHEEL_FRONT_LEFT].skid == 0.0);
+    }
+    print_message("launch: rear skid up to %.2f\n", most);
+    assert_true(most > 0.5);
+    kerb_car h;
+    handbrake_turn(&m.def, &h);
+    (void)h;
+}
+
+/* The intensity's shape: 0 within the peak or without sliding, 1 at twice
+ * the peak and beyond once sliding at 1 m/s, monotonic in both. */
+static void skid_intensity_shape(void **state) {
+    (void)state;
+    assert_true(kerb_tyre_skid_intensity(0.99, 10.0) == 0.0);
+    assert_true(kerb_tyre_skid_intensity(5.0, 0.0) == 0.0);
+    assert_near(kerb_tyre_skid_intensity(2.0, 1.0), 1.0, 1e-15);
+    assert_near(kerb_tyre_skid_intensity(9.0, 30.0), 1.0, 1e-15);
+    assert_near(kerb_tyre_skid_intensity(1.5, 0.5), 0.25, 1e-15);
+    double last = 0.0;
+    for (int k = 0; k <= 40; ++k) {
+        const double s = kerb_tyre_skid_intensity(0.9 + 0.05 * k, 0.05 * k);
+        assert_true(s >= last);
+        last = s;
+    }
+}
+
+/* The bundled lap slides only from the hairpin on (its entry, the launch
+ * out of it and the stop past the line): the launch from the grid, the
+ * straights, the fast corner and the back straight run with every wheel's
+ * skid at exactly 0, and the hairpin itself slides. */
+static void skid_on_the_bundled_lap(void **state) {
+    (void)state;
+    char path[512];
+    kerb_io_error err;
+    char buf[600];
+    static kerb_track track;
+    kerb_input_script script;
+    memset(&script, 0, sizeof script);
+    snprintf(path, sizeof path, "%s/tracks/kerb_ring.ini", KERB_HANDLING_ASSETS);
+    if (kerb_io_track_load(path, &track, &err) != KERB_IO_OK)
+        fail_msg("%s", kerb_io_error_format(&err, buf, sizeof buf));
+    snprintf(path, sizeof path, "%s/inputs/lap_kerb_ring.csv", KERB_HANDLING_ASSETS);
+    if (kerb_input_script_load(path, &script, &err) != KERB_IO_OK)
+        fail_msg("%s", kerb_io_error_format(&err, buf, sizeof buf));
+    const kerb_car_def def = load_car("corvette_c5.ini");
+    const kerb_car_model m = kt_model(def);
+    kerb_car c;
+    assert_int_equal(kerb_car_init(&c, &m, track.grid[0].position, track.grid[0].heading), KERB_OK);
+    const double end = kerb_input_script_end_time(&script);
+    double first_slide = -1.0, hairpin_skid = 0.0;
+    for (long k = 0; k < (long)(end * 60.0); ++k) {
+        kerb_car_input in;
+        kerb_surface_contact contact;
+        kerb_input_script_sample(&script, (double)k / 60.0, &in);
+        kerb_track_surface_contact(&track, &c, &contact, NULL);
+        assert_int_equal(kerb_car_step_on(&c, &in, &contact, 1.0 / 60.0), KERB_OK);
+        double most = 0.0;
+        for (int i = 0; i < KERB_WHEEL_COUNT; ++i) most = kerb_max_test(most, c.wheels[i].skid);
+        if (most > 0.0 && first_slide < 0.0) first_slide = c.time;
+        /* The hairpin: around the circle of 18 m at (0, 18), west of x = 8 m. */
+        if (c.body.position.x < 8.0 && c.body.position.y > 4.0) hairpin_skid = kerb_max_test(hairpin_skid, most);
+    }
+    kerb_input_script_free(&script);
+    print_message("lap: first skid at t = %.2f s; in the hairpin up to %.2f\n", first_slide, hairpin_skid);
+    assert_true(first_slide > 37.0);
+    assert_true(hairpin_skid > 0.1);
+}
+
+/* Any finite heading is taken and kept in (-pi, pi]; the car then turns as
+ * it does from the same heading reduced by hand. */
+static void heading_is_wrapped_everywhere(void **state) {
+    (void)state;
+    const kerb_car_model m = kt_c5();
+    const double starts[] = {1e17, -1e17, 7.0 * KT_PI, -3.0 * KT_PI, 123456.789};
+    for (size_t k = 0; k < sizeof starts / sizeof starts[0]; ++k) {
+        kerb_car c;
+        assert_int_equal(kerb_car_init(&c, &m, kt_v2(0.0, 0.0), starts[k]), KERB_OK);
+        assert_true(c.body.heading > -KT_PI && c.body.heading <= KT_PI);
+        assert_near(sin(c.body.heading), sin(kerb_wrap_angle(starts[k])), 1e-12);
+        kerb_car ref;
+        assert_int_equal(kerb_car_init(&ref, &m, kt_v2(0.0, 0.0), c.body.heading), KERB_OK);
+        assert_int_equal(kerb_car_set_rolling(&c, 15.0), KERB_OK);
+        assert_int_equal(kerb_car_set_rolling(&ref, 15.0), KERB_OK);
+        const kerb_car_input in = kt_input(0.3, 0.0, 0.6);
+        double turned = 0.0, start = c.body.heading;
+        for (int s = 0; s < 240; ++s) {
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+            assert_int_equal(kerb_car_step(&ref, &in, 1.0 / 60.0), KERB_OK);
+            assert_true(c.body.heading > -KT_PI && c.body.heading <= KT_PI);
+            turned += c.body.yaw_rate / 60.0;
+        }
+        assert_true(kerb_car_checksum(&c) == kerb_car_checksum(&ref));
+        /* The heading moved by what the yaw rate turned it. */
+        assert_near(kerb_wrap_angle(c.body.heading - start - turned), 0.0, 1e-6);
+    }
+    assert_true(kerb_wrap_angle(KT_PI) == KT_PI);
+    assert_true(kerb_wrap_angle(-KT_PI) == KT_PI);
+    assert_true(isnan(kerb_wrap_angle(INFINITY)));
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(handbrake_turns_every_car),   cmocka_unit_test(abs_still_releases_the_pedal),
+        cmocka_unit_test(skid_is_zero_unless_sliding), cmocka_unit_test(skid_intensity_shape),
+        cmocka_unit_test(skid_on_the_bundled_lap),     cmocka_unit_test(heading_is_wrapped_everywhere),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -59,14 +59,14 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
 
     kerb_load_wheels(m, car->internal.acceleration_local, st->load);
 
-    const kerb_gear_state gear_now = {car->gear, car->target_gear, car->shift_timer};
-    st->gear = kerb_gearbox_step(m, gear_now, in->gear, v_local.x, car->internal.acceleration_local.x, car->engine_rpm,
-                                 car->clutch_slip, h);
     double spin[KERB_WHEEL_COUNT], slip_ratio[KERB_WHEEL_COUNT];
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
         spin[i] = car->wheels[i].spin;
         slip_ratio[i] = car->wheels[i].slip_ratio;
     }
+    const kerb_gear_state gear_now = {car->gear, car->target_gear, car->shift_timer};
+    st->gear = kerb_gearbox_step(m, gear_now, in->gear, v_local.x, car->internal.acceleration_local.x,
+                                 kerb_driveline_driven_spin(m, spin), car->engine_rpm, car->clutch_slip, h);
     kerb_engine_coupling *eng = &st->engine;
     kerb_driveline_couple(m, st->gear, spin, in->throttle, car->engine_rpm, h, eng);
 

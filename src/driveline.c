@@ -51,9 +51,11 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
 void kerb_driveline_couple(const kerb_car_model *m, kerb_gear_state gear, const double spin[KERB_WHEEL_COUNT],
                            double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
     const int engaged = gear.shift_timer <= 0.0 && gear.gear != KERB_GEAR_NEUTRAL;
-    const double driven_spin =
-        m->axle_drive_share[0] * 0.5 * (spin[0] + spin[1]) + m->axle_drive_share[1] * 0.5 * (spin[2] + spin[3]);
-    kerb_driveline_engine(m, gear.gear, engaged, driven_spin, throttle, engine_rpm, h, out);
+    kerb_driveline_engine(m, gear.gear, engaged, kerb_driveline_driven_spin(m, spin), throttle, engine_rpm, h, out);
+}
+
+double kerb_driveline_driven_spin(const kerb_car_model *m, const double spin[KERB_WHEEL_COUNT]) {
+    return m->axle_drive_share[0] * 0.5 * (spin[0] + spin[1]) + m->axle_drive_share[1] * 0.5 * (spin[2] + spin[3]);
 }
 
 void kerb_wheel_solve_in_model(kerb_wheel_solve_in *wn, const kerb_car_model *m, int axle) {

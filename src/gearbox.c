@@ -27,8 +27,14 @@ int kerb_gearbox_automatic_gear(const kerb_gearbox_def *gearbox, int gear, doubl
     return gear;
 }
 
+/* The engine speed the driven wheels' spin makes in a gear (rpm). */
+static double wheels_rpm(const kerb_gearbox_def *g, int gear, double driven_spin) {
+    return kerb_rpm_from_wheel_spin(driven_spin, kerb_gear_ratio(g, gear), g->final_drive_ratio);
+}
+
 kerb_gear_state kerb_gearbox_step(const kerb_car_model *m, kerb_gear_state now, int request, double v_forward,
-                                  double accel_forward, double engine_rpm, double clutch_slip, double h) {
+                                  double accel_forward, double driven_spin, double engine_rpm, double clutch_slip,
+                                  double h) {
     const kerb_gearbox_def *g = &m->def.gearbox;
     kerb_gear_state next = now;
     if (now.shift_timer > 0.0) {
@@ -60,6 +66,11 @@ kerb_gear_state kerb_gearbox_step(const kerb_car_model *m, kerb_gear_state now, 
             if (next_rpm > g->downshift_rpm + g->auto_hysteresis_rpm) rpm = engine_rpm + ahead;
         }
         want = kerb_gearbox_automatic_gear(g, now.gear, rpm);
+        /* A real box reads its output shaft, which the driven wheels turn:
+         * a car sliding sideways or backwards on spinning wheels has little
+         * road speed along it, and must not shift down into a gear those
+         * wheels would over-rev. */
+        if (want < now.gear && wheels_rpm(g, want, driven_spin) > m->def.engine.limiter_rpm) want = now.gear;
     } else {
         want = request < KERB_GEAR_REVERSE ? KERB_GEAR_REVERSE : (request > g->gear_count ? g->gear_count : request);
         /* The box refuses a gear the road speed would over-rev (a missed
@@ -68,7 +79,9 @@ kerb_gear_state kerb_gearbox_step(const kerb_car_model *m, kerb_gear_state now, 
         if (want != KERB_GEAR_NEUTRAL && want != now.gear) {
             const double rpm =
                 kerb_rpm_from_wheel_spin(v_forward / radius, kerb_gear_ratio(g, want), g->final_drive_ratio);
-            if (rpm > m->def.engine.limiter_rpm || rpm < -m->def.engine.idle_rpm) want = now.gear;
+            const double spun = wheels_rpm(g, want, driven_spin);
+            if (rpm > m->def.engine.limiter_rpm || rpm < -m->def.engine.idle_rpm || spun > m->def.engine.limiter_rpm)
+                want = now.gear;
         }
     }
     if (want != now.gear) {

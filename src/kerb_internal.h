@@ -120,11 +120,15 @@ typedef struct kerb_gear_state {
     double shift_timer; /* s */
 } kerb_gear_state;
 /* The gearbox after h: the shift timer, the automatic's choice or the
- * driver's request (refused while the road speed forbids it). v_forward and
- * accel_forward are the car's along its axis (m/s, m/s^2); engine_rpm and
- * clutch_slip as the last step left them. */
+ * driver's request (refused while the road speed or the driven wheels'
+ * spin forbids it). v_forward and accel_forward are the car's along its
+ * axis (m/s, m/s^2), driven_spin the driven wheels' mean spin (rad/s);
+ * engine_rpm and clutch_slip as the last step left them. */
 kerb_gear_state kerb_gearbox_step(const kerb_car_model *m, kerb_gear_state now, int request, double v_forward,
-                                  double accel_forward, double engine_rpm, double clutch_slip, double h);
+                                  double accel_forward, double driven_spin, double engine_rpm, double clutch_slip,
+                                  double h);
+/* The driven wheels' mean spin, weighted by their torque shares (rad/s). */
+double kerb_driveline_driven_spin(const kerb_car_model *m, const double spin[KERB_WHEEL_COUNT]);
 /* The forward gear the automatic holds at a steady road speed (m/s), or
  * reverse for a negative one. */
 int kerb_gearbox_rolling_gear(const kerb_car_model *m, double speed);

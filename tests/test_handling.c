@@ -211,11 +211,56 @@ static void heading_is_wrapped_everywhere(void **state) {
     assert_true(isnan(kerb_wrap_angle(INFINITY)));
 }
 
+/* A car sliding sideways on spinning wheels (after a spin, or a wall
+ * slam) has almost no road speed along it: the automatic must not shift
+ * down into gears its driven wheels would over-rev. Every bundled car,
+ * full throttle while it slides; the engine stays within its limiter. */
+static void sliding_car_never_downshifts_into_over_revs(void **state) {
+    (void)state;
+    for (size_t k = 0; k < CAR_FILES; ++k) {
+        const kerb_car_def def = load_car(car_files[k]);
+        const kerb_car_model m = kt_model(def);
+        kerb_car c = kt_car(&m);
+        const double speed = 0.7 * def.engine.limiter_rpm / 60.0 * 2.0 * KT_PI /
+                             (def.gearbox.gear_ratios[def.gearbox.gear_count - 1] * def.gearbox.final_drive_ratio) *
+                             def.rear_tyre.radius;
+        assert_int_equal(kerb_car_set_rolling(&c, speed), KERB_OK);
+        const int start_gear = c.gear;
+        /* The same speed, sideways. */
+        c.body.velocity = kt_v2(0.0, speed);
+        const kerb_car_input in = kt_input(1.0, 0.0, 0.0);
+        double most = 0.0;
+        int lowest = c.gear;
+        for (int s = 0; s < 120; ++s) {
+            const int target = c.target_gear;
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / 60.0), KERB_OK);
+            most = kerb_max_test(most, c.engine_rpm);
+            if (c.gear < lowest) lowest = c.gear;
+            if (c.target_gear < target) {
+                /* A downshift chosen now: its engine speed at the driven wheels' spin. */
+                const double spin = m.axle_drive_share[0] * 0.5 * (c.wheels[0].spin + c.wheels[1].spin) +
+                                    m.axle_drive_share[1] * 0.5 * (c.wheels[2].spin + c.wheels[3].spin);
+                const double rpm = kerb_rpm_from_wheel_spin(spin, kerb_gearbox_ratio(&def.gearbox, c.target_gear),
+                                                            def.gearbox.final_drive_ratio);
+                assert_true(rpm <= 1.02 * def.engine.limiter_rpm);
+            }
+        }
+        print_message("%s: sliding sideways at %.1f m/s from gear %d: lowest gear %d, engine up to %.0f rpm "
+                      "(limiter %.0f)\n",
+                      car_files[k], speed, start_gear, lowest, most, def.engine.limiter_rpm);
+        assert_true(most <= def.engine.limiter_rpm + def.engine.limiter_band_rpm);
+    }
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(handbrake_turns_every_car),   cmocka_unit_test(abs_still_releases_the_pedal),
-        cmocka_unit_test(skid_is_zero_unless_sliding), cmocka_unit_test(skid_intensity_shape),
-        cmocka_unit_test(skid_on_the_bundled_lap),     cmocka_unit_test(heading_is_wrapped_everywhere),
+        cmocka_unit_test(handbrake_turns_every_car),
+        cmocka_unit_test(abs_still_releases_the_pedal),
+        cmocka_unit_test(skid_is_zero_unless_sliding),
+        cmocka_unit_test(skid_intensity_shape),
+        cmocka_unit_test(skid_on_the_bundled_lap),
+        cmocka_unit_test(heading_is_wrapped_everywhere),
+        cmocka_unit_test(sliding_car_never_downshifts_into_over_revs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

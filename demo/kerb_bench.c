@@ -164,7 +164,7 @@ static int bench_standalone(const kerb_car_def *base, double max_substep, int ba
 #ifdef KERB_BENCH_HAVE_BOX2D
 
 /* Start poses spread along the track: rows every `row_gap` metres along the
- * centreline polyline, up to `across` cars side by side 3 m apart. */
+ * line's polyline, up to `across` cars side by side 3 m apart. */
 static long spread_along(const kerb_vec2 *line, int points, long n, kerb_track_slot *out) {
     const int across = 5;
     const double row_gap = 7.0;
@@ -201,22 +201,10 @@ static long spread_along(const kerb_vec2 *line, int points, long n, kerb_track_s
     return placed;
 }
 
-/* The Kerb Ring's centreline, read from its CSV (x,y per line). */
-static int read_centreline(const char *path, kerb_vec2 *pts, int cap) {
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char line[256];
+/* The track's line as the polyline through its points. */
+static int line_polyline(const kerb_track *track, kerb_vec2 *pts, int cap) {
     int n = 0;
-    while (n < cap && fgets(line, sizeof line, f)) {
-        double x, y;
-        if (line[0] == '#') continue;
-        if (sscanf(line, "%lf,%lf", &x, &y) == 2) {
-            pts[n].x = x;
-            pts[n].y = y;
-            ++n;
-        }
-    }
-    fclose(f);
+    for (int i = 0; i < track->line.point_count && n < cap; ++i) pts[n++] = track->line.points[i].position;
     return n;
 }
 
@@ -241,7 +229,7 @@ static int bench_box2d(const kerb_car_def *def, const kerb_track *track, const k
     long placed = 0;
     if (line_points >= 2) placed = spread_along(line, line_points, n, slots);
     if (placed < n) {
-        /* No centreline: a lattice behind the first grid slot. */
+        /* No line: a lattice behind the first grid slot. */
         const kerb_track_slot g = track->grid_count > 0 ? track->grid[0] : slots[0];
         for (long i = placed; i < n; ++i) {
             slots[i].position.x = g.position.x - 7.0 * (double)(i / 4);
@@ -492,16 +480,7 @@ int main(int argc, char **argv) {
             free(track);
             return 1;
         }
-        /* The centreline CSV next to the bundled track, if there is one. */
-        {
-            char path[1024];
-            const size_t len = strlen(track_path);
-            if (len > 4 && len + 16 < sizeof path && strcmp(track_path + len - 4, ".ini") == 0) {
-                memcpy(path, track_path, len - 4);
-                strcpy(path + len - 4, "_centreline.csv");
-                line_points = read_centreline(path, line, 512);
-            }
-        }
+        line_points = line_polyline(track, line, 512);
         static const long b2_counts[3] = {1, 100, 1000};
         if (fmt == OUT_TABLE) printf("\n");
         for (int c = 0; c < 3; ++c) {

@@ -1,13 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * kerb-lap-driver: records an input script by driving a car around a track
- * with a simple closed-loop driver (pure-pursuit steering along a centreline,
- * a speed profile from the centreline's curvature, a handbrake flick at the
+ * with a simple closed-loop driver (pure-pursuit steering along the track's
+ * line, a speed profile from the line's curvature, a handbrake flick at the
  * tightest corner). It made assets/inputs/lap_kerb_ring.csv:
  *
  *   kerb-lap-driver --car assets/cars/corvette_c5.ini \
  *       --track assets/tracks/kerb_ring.ini \
- *       --centreline assets/tracks/kerb_ring_centreline.csv \
  *       --out assets/inputs/lap_kerb_ring.csv
  *
  * It steps the car exactly as kerb-replay does by default at 60 Hz (Box2D
@@ -37,20 +36,13 @@ static double cl_x[MAX_CL], cl_y[MAX_CL], cl_s[MAX_CL], cl_v[MAX_CL], cl_r[MAX_C
 static int cl_n;
 static double cl_length;
 
-static int read_centreline(const char *path) {
-    FILE *f = fopen(path, "r");
-    if (!f) return 0;
-    char line[256];
-    while (fgets(line, sizeof line, f) && cl_n < MAX_CL) {
-        double x, y;
-        if (line[0] == '#') continue;
-        if (sscanf(line, "%lf,%lf", &x, &y) == 2) {
-            cl_x[cl_n] = x;
-            cl_y[cl_n] = y;
-            ++cl_n;
-        }
+/* The track's line, as the polyline through its points. */
+static int read_centreline(const kerb_track *track) {
+    for (int i = 0; i < track->line.point_count && cl_n < MAX_CL; ++i) {
+        cl_x[cl_n] = track->line.points[i].position.x;
+        cl_y[cl_n] = track->line.points[i].position.y;
+        ++cl_n;
     }
-    fclose(f);
     if (cl_n < 3) return 0;
     /* Resample to at most 2 m spacing, so the nearest sample is close to the
      * car's projection onto the line. */
@@ -143,19 +135,17 @@ static double printed(double v, char *buf, size_t size) {
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 int main(int argc, char **argv) {
-    const char *car_path = NULL, *track_path = NULL, *cl_path = NULL, *out_path = NULL;
+    const char *car_path = NULL, *track_path = NULL, *out_path = NULL;
     for (int i = 1; i + 1 < argc; i += 2) {
         if (strcmp(argv[i], "--car") == 0)
             car_path = argv[i + 1];
         else if (strcmp(argv[i], "--track") == 0)
             track_path = argv[i + 1];
-        else if (strcmp(argv[i], "--centreline") == 0)
-            cl_path = argv[i + 1];
         else if (strcmp(argv[i], "--out") == 0)
             out_path = argv[i + 1];
     }
-    if (!car_path || !track_path || !cl_path || !out_path) {
-        fprintf(stderr, "usage: kerb-lap-driver --car FILE --track FILE --centreline FILE --out FILE\n");
+    if (!car_path || !track_path || !out_path) {
+        fprintf(stderr, "usage: kerb-lap-driver --car FILE --track FILE --out FILE\n");
         return 2;
     }
     kerb_car_def def;
@@ -170,8 +160,8 @@ int main(int argc, char **argv) {
         fprintf(stderr, "%s\n", kerb_io_error_format(&err, msg, sizeof msg));
         return 1;
     }
-    if (!read_centreline(cl_path)) {
-        fprintf(stderr, "%s: cannot read a centreline\n", cl_path);
+    if (!read_centreline(&track)) {
+        fprintf(stderr, "%s: the track has no [line]\n", track_path);
         return 1;
     }
     kerb_car_model model;

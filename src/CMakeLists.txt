@@ -20,6 +20,7 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   lanes_avx2.c
   body.c
   track.c
+  track_line.c
   report.c
   loop.c
 )

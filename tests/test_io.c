@@ -365,6 +365,26 @@ static void test_bundled_track_loads(void **state) {
     int kerbs = 0;
     for (int z = 0; z < t.zone_count; ++z) kerbs += t.zones[z].surface == KERB_SURFACE_KERB;
     assert_true(kerbs > 0);
+    /* Its line: a valid closed curve in three sectors, its widths the
+     * asphalt's, every start slot on it and behind the start/finish. */
+    assert_true(t.line.valid);
+    assert_int_equal(t.line.sector_count, 3);
+    assert_true(t.line.length > 1000.0 && t.line.length < 1300.0);
+    for (int i = 0; i < t.line.point_count; ++i) {
+        int hint = -1;
+        kerb_line_progress p;
+        assert_int_equal(kerb_track_progress(&t, t.line.points[i].position, &hint, &p), KERB_OK);
+        assert_int_equal(kerb_track_surface_at(&t, t.line.points[i].position), KERB_SURFACE_ASPHALT);
+        assert_near(p.offset, 0.0, 1e-9);
+    }
+    for (int g = 0; g < t.grid_count; ++g) {
+        int hint = -1;
+        kerb_line_progress p;
+        assert_int_equal(kerb_track_progress(&t, t.grid[g].position, &hint, &p), KERB_OK);
+        assert_true(p.on_track);
+        assert_true(p.distance > t.line.length - 100.0);
+        assert_int_equal(p.sector, 2);
+    }
 }
 
 static void test_track_parses_from_memory(void **state) {
@@ -385,6 +405,35 @@ static void test_track_parses_from_memory(void **state) {
     kerb_vec2 in = {5, 5}, out = {20, 5};
     assert_int_equal(kerb_track_surface_at(&t, in), KERB_SURFACE_GRAVEL);
     assert_int_equal(kerb_track_surface_at(&t, out), KERB_SURFACE_ICE);
+    assert_int_equal(t.line.point_count, 0);
+    assert_false(t.line.valid);
+}
+
+/* A line of eight points on a circle of radius 50 m about (0, 50), its
+ * widths, and sectors continued on an indented line. */
+static void test_track_line_parses_from_memory(void **state) {
+    (void)state;
+    char text[1024];
+    int n = snprintf(text, sizeof text, "[track]\nname = Circle\ndefault_surface = grass\n[line]\npoints = ");
+    for (int i = 0; i < 8; ++i) {
+        const double a = -KT_PI / 2.0 + KT_PI / 4.0 * i;
+        n += snprintf(text + n, sizeof text - (size_t)n, "%.17g %.17g %d 3%s", 50.0 * cos(a), 50.0 + 50.0 * sin(a),
+                      i + 1, i == 7 ? "\n" : (i % 2 ? ",\n    " : ", "));
+    }
+    snprintf(text + n, sizeof text - (size_t)n, "sectors = 0, 100,\n    200.5\n");
+    static kerb_track t;
+    kerb_io_error err;
+    char msg[600];
+    const kerb_io_result r = kerb_io_track_parse(text, strlen(text), "circle.ini", &t, &err);
+    if (r != KERB_IO_OK) print_error("%s\n", kerb_io_error_format(&err, msg, sizeof msg));
+    assert_int_equal(r, KERB_IO_OK);
+    assert_int_equal(t.line.point_count, 8);
+    assert_true(t.line.valid);
+    assert_int_equal(t.line.sector_count, 3);
+    assert_true(t.line.sector_start[2] == 200.5);
+    assert_true(t.line.points[4].width_left == 5.0 && t.line.points[4].width_right == 3.0);
+    /* Points on a circle make the circle. */
+    assert_near(t.line.length, 2.0 * KT_PI * 50.0, 1e-9);
 }
 
 static void test_error_format_names_file_line_key(void **state) {
@@ -413,6 +462,7 @@ int main(void) {
         cmocka_unit_test(test_script_errors_name_line_and_column),
         cmocka_unit_test(test_bundled_track_loads),
         cmocka_unit_test(test_track_parses_from_memory),
+        cmocka_unit_test(test_track_line_parses_from_memory),
         cmocka_unit_test(test_error_format_names_file_line_key),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: MIT
-"""Writes kerb_ring.ini and kerb_ring_centreline.csv (run from this folder).
+"""Writes kerb_ring.ini (run from this folder).
 
 The Kerb Ring is a belt around two circles: a long start/finish straight
 along y = 0 driven east, a fast 70 m left-hander, a back straight, and an
@@ -8,12 +8,15 @@ along y = 0 driven east, a fast 70 m left-hander, a back straight, and an
 and outer walls are exact offsets of the centreline. The asphalt ribbon is
 split into four simple polygons (outer edge forward, inner edge back); grass
 is the default surface between ribbon and walls; kerbs line the hairpin apex
-and the exit of the fast corner.
+and the exit of the fast corner. The track's line is the centreline,
+sampled finer than the walls, from the start/finish line at x = 80 m on the
+start straight (20 m ahead of the pole slot), in three sectors.
 
 Plain Python 3, no packages. The generated files are committed; rerun only
 to change the layout.
 """
 import math
+import os
 
 EAST = (420.0, 70.0, 70.0)   # centre x, centre y, radius (m)
 WEST = (0.0, 18.0, 18.0)
@@ -21,9 +24,10 @@ HALF_WIDTH = 6.0             # asphalt half width (m)
 INNER_WALL = 14.0            # centreline to the infield wall (m): < hairpin radius
 OUTER_WALL = 26.0            # centreline to the outer wall (m)
 KERB_WIDTH = 1.5
+START_X = 80.0               # the start/finish line crosses the start straight here (m)
 
 
-def belt():
+def belt(straight_step=20.0, fast_step_deg=5.0, hairpin_step_deg=10.0):
     """Centreline samples (x, y, tangent angle, section) anticlockwise from (0, 0)."""
     ex, ey, er = EAST
     wx, wy, wr = WEST
@@ -58,10 +62,10 @@ def belt():
     eb = (ex + er * math.cos(n_bottom), ey + er * math.sin(n_bottom))
     et = (ex + er * math.cos(n_top), ey + er * math.sin(n_top))
     wt = (wx + wr * math.cos(n_top), wy + wr * math.sin(n_top))
-    line(wb, eb, 20.0, 0)
-    arc((ex, ey), er, n_bottom, n_top, 5.0, 1)
-    line(et, wt, 20.0, 2)
-    arc((wx, wy), wr, n_top, n_bottom, 10.0, 3)
+    line(wb, eb, straight_step, 0)
+    arc((ex, ey), er, n_bottom, n_top, fast_step_deg, 1)
+    line(et, wt, straight_step, 2)
+    arc((wx, wy), wr, n_top, n_bottom, hairpin_step_deg, 3)
     return pts
 
 
@@ -84,6 +88,35 @@ def fmt_points(points):
     return "points = " + "\n    ".join(lines)
 
 
+def track_line():
+    """The line's samples from the start/finish, and where its sectors start
+    (m, along the samples' chords): at the fast corner's apex and where the
+    hairpin begins."""
+    c = belt(5.0, 2.5, 2.5)
+    first = min(range(len(c)), key=lambda i: abs(c[i][0] - START_X) + abs(c[i][1]))
+    c = c[first:] + c[:first]
+    n = len(c)
+    along = [0.0]
+    for i in range(1, n):
+        along.append(along[-1] + math.hypot(c[i][0] - c[i - 1][0], c[i][1] - c[i - 1][1]))
+    fast = [i for i in range(n) if c[i][3] == 1]
+    apex = fast[len(fast) // 2]
+    hairpin = min(i for i in range(n) if c[i][3] == 3)
+    return c, [0.0, round(along[apex], 1), round(along[hairpin], 1)]
+
+
+def fmt_list(key, items):
+    lines, cur = [], ""
+    for it in items:
+        if cur and len(cur) + len(it) + 2 > 90:
+            lines.append(cur + ",")
+            cur = it
+        else:
+            cur = it if not cur else cur + ", " + it
+    lines.append(cur)
+    return key + " = " + "\n    ".join(lines)
+
+
 def main():
     c = belt()
     n = len(c)
@@ -96,8 +129,10 @@ def main():
     w("# each [wall] a polyline (closed = yes joins the last point to the first);")
     w("# each [zone] a polygon with a surface (asphalt, kerb, grass, gravel, ice),")
     w("# later zones winning where they overlap; [grid] start slots as")
-    w("# x y heading (slots_deg: heading in degrees). Coordinates in metres,")
-    w("# x east, y north. Lists continue on indented lines.")
+    w("# x y heading (slots_deg: heading in degrees); [line] the track's line")
+    w("# in driving order from the start/finish as x y width_left width_right,")
+    w("# and the distance along it where each sector starts. Coordinates in")
+    w("# metres, x east, y north. Lists continue on indented lines.")
     w("#")
     w("# Layout: start/finish straight along y = 0 driven east, a 70 m radius")
     w("# left-hander, the back straight, and an 18 m hairpin. Asphalt 12 m wide,")
@@ -115,6 +150,13 @@ def main():
     slots[0] = "60.0 0.0 0"
     w("slots_deg = " + ", ".join(slots[:3]) + ",")
     w("    " + ", ".join(slots[3:]))
+    w("")
+    w("[line]")
+    w("# The centreline, anticlockwise from the start/finish at x = %.0f m, with" % START_X)
+    w("# the asphalt's half width either side.")
+    line_pts, sectors = track_line()
+    w(fmt_list("points", ["%.3f %.3f %.1f %.1f" % (p[0], p[1], HALF_WIDTH, HALF_WIDTH) for p in line_pts]))
+    w("sectors = " + ", ".join("%.1f" % d for d in sectors))
     w("")
     w("# Outer wall.")
     w("[wall]")
@@ -150,16 +192,15 @@ def main():
         w("[zone]")
         w("surface = kerb")
         w(fmt_points(a + b))
-    open("kerb_ring.ini", "w").write("\n".join(out) + "\n")
-
-    with open("kerb_ring_centreline.csv", "w") as f:
-        f.write("# Centreline of kerb_ring.ini, anticlockwise from the hairpin exit (m).\n")
-        f.write("# Used by kerb-lap-driver to record assets/inputs/lap_kerb_ring.csv.\n")
-        f.write("x,y\n")
-        for p in c:
-            f.write("%.3f,%.3f\n" % (p[0], p[1]))
-    length = sum(math.hypot(c[(i + 1) % n][0] - c[i][0], c[(i + 1) % n][1] - c[i][1]) for i in range(n))
-    print("centreline %.0f m, %d samples" % (length, n))
+    # Written whole to a temporary file first, so a failed run leaves the
+    # committed file as it was.
+    with open("kerb_ring.ini.tmp", "w") as f:
+        f.write("\n".join(out) + "\n")
+    os.replace("kerb_ring.ini.tmp", "kerb_ring.ini")
+    n = len(line_pts)
+    length = sum(math.hypot(line_pts[(i + 1) % n][0] - line_pts[i][0], line_pts[(i + 1) % n][1] - line_pts[i][1])
+                 for i in range(n))
+    print("line %.0f m, %d points, sectors from %s m" % (length, n, ", ".join("%.1f" % d for d in sectors)))
 
 
 if __name__ == "__main__":

@@ -55,8 +55,17 @@
  *     [zone]   (repeatable) surface = <surface>, points = x y, x y, ...
  *     [grid]   slots = x y heading, ...      (m, m, rad)
  *              or slots_deg = x y heading_deg, ...
- *     A wall needs 2 points or more, a zone 3 or more. Later zones win
- *     where zones overlap (kerb_track_surface_at()).
+ *     [line]   (optional, once) points = x y width_left width_right, ...
+ *                (m: the track's line in driving order from the
+ *                start/finish, and the track's width either side of it;
+ *                closed, so the last point joins the first)
+ *              sectors = d, d, ...  (optional: the distance along the line
+ *                where each sector starts (m), the first 0, increasing,
+ *                below the line's length; one sector if not given)
+ *     A wall needs 2 points or more, a zone 3 or more, a line 3 or more
+ *     with no two consecutive points within 1 mm and no negative width.
+ *     Later zones win where zones overlap (kerb_track_surface_at()). The
+ *     line is checked and prepared as kerb_track_line_update() does it.
  */
 #ifndef KERB_KERB_IO_H
 #define KERB_KERB_IO_H

@@ -1,10 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * kerb tracks: walls, surface zones and a start grid, as plain data.
+ * kerb tracks: walls, surface zones, a start grid and a line, as plain data.
  *
  * A track is caller-owned fixed-size storage (no allocation). kerb_io reads
  * one from a file; kerb_box2d turns its walls into Box2D chains; the surface
- * lookup here works with either integrator.
+ * lookup here works with either integrator. The line (a closed curve with
+ * the track's width either side, the start/finish at distance 0 and
+ * sectors by distance) gives every point its progress along the track.
  */
 #ifndef KERB_KERB_TRACK_H
 #define KERB_KERB_TRACK_H
@@ -23,6 +25,10 @@ extern "C" {
 #define KERB_TRACK_ZONE_BANDS 16
 /** Room for the bands' edge lists, all zones together. */
 #define KERB_TRACK_MAX_BAND_EDGES 16384
+/** Points of a track's line. */
+#define KERB_TRACK_MAX_LINE_POINTS 2048
+/** Sectors of a lap. */
+#define KERB_TRACK_MAX_SECTORS 16
 
 /** Built-in surfaces. Factors multiply tyre friction and rolling resistance. */
 typedef enum kerb_surface_type {
@@ -80,6 +86,37 @@ typedef struct kerb_track_slot {
     double heading;     /**< (rad) */
 } kerb_track_slot;
 
+/** A point of the track's line, with the track's width either side of it,
+ *  facing along the line. */
+typedef struct kerb_track_line_point {
+    kerb_vec2 position; /**< (m) */
+    double width_left;  /**< from the line to the track's left edge (m, >= 0) */
+    double width_right; /**< from the line to the track's right edge (m, >= 0) */
+} kerb_track_line_point;
+
+/** The track's line: a closed curve through its points in driving order,
+ *  the start/finish at the first point (distance 0). Between two points it
+ *  is a circular arc whose curvature is the mean of the curvatures of the
+ *  circles through each end point and its two neighbours: points sampled
+ *  on a circle give that circle exactly, on a straight a straight. */
+typedef struct kerb_track_line {
+    kerb_track_line_point points[KERB_TRACK_MAX_LINE_POINTS];
+    int point_count; /**< 0: the track has no line; else at least 3 */
+    /** Distance along the line at which each sector starts (m), strictly
+     *  increasing from sector_start[0] = 0, all below the line's length. */
+    double sector_start[KERB_TRACK_MAX_SECTORS];
+    int sector_count; /**< at least 1 when the line is valid */
+    /* Filled by kerb_track_line_update(), for the segment from point i to
+     * point i + 1 (the last one back to point 0): */
+    double distance[KERB_TRACK_MAX_LINE_POINTS];   /**< distance along the line at point i (m) */
+    double arc_length[KERB_TRACK_MAX_LINE_POINTS]; /**< length of segment i (m) */
+    double curvature[KERB_TRACK_MAX_LINE_POINTS];  /**< curvature of segment i (1/m, positive turning left) */
+    double heading[KERB_TRACK_MAX_LINE_POINTS];    /**< the line's heading where segment i starts (rad) */
+    double half_turn[KERB_TRACK_MAX_LINE_POINTS];  /**< half the turn of segment i (rad, signed) */
+    double length;                                 /**< the whole line's length (m) */
+    int valid;                                     /**< set by kerb_track_line_update() when the line is usable */
+} kerb_track_line;
+
 /** A whole track. Zero it, then fill it (or let kerb_io read a file). */
 typedef struct kerb_track {
     kerb_vec2 points[KERB_TRACK_MAX_POINTS];
@@ -100,6 +137,8 @@ typedef struct kerb_track {
     /** The zones' band edge lists (edge indices within each zone). */
     int band_edges[KERB_TRACK_MAX_BAND_EDGES];
     int band_edge_count;
+    /** The line; point_count 0 if the track has none. */
+    kerb_track_line line;
 } kerb_track;
 
 /** Computes every zone's bounding box and bands and sets bounds_valid;
@@ -113,6 +152,60 @@ KERB_API kerb_surface_type kerb_track_surface_at(const kerb_track *track, kerb_v
 /** Fills the surface factors under each of the car's four wheels. */
 KERB_API void kerb_track_surface_contact(const kerb_track *track, const kerb_car *car, kerb_surface_contact *contact,
                                          kerb_surface_type types[KERB_WHEEL_COUNT]);
+
+/* ------------------------------------------------------------------------ */
+/* Progress along the line                                                  */
+/* ------------------------------------------------------------------------ */
+
+/** Segments either side of the hint that kerb_track_progress() searches. */
+#define KERB_TRACK_PROGRESS_WINDOW 8
+
+/** Where a point is relative to the track's line. */
+typedef struct kerb_line_progress {
+    double distance;    /**< along the line from the start/finish, in [0, length) (m) */
+    double offset;      /**< signed distance from the line, positive to its left (m) */
+    double heading;     /**< the line's heading there (rad, in (-pi, pi]) */
+    double curvature;   /**< the line's curvature there (1/m, positive turning left) */
+    double width_left;  /**< the track's width left of the line there (m) */
+    double width_right; /**< the track's width right of the line there (m) */
+    int on_track;       /**< 1 if -width_right <= offset <= width_left */
+    int segment;        /**< the segment the point projects onto */
+    int sector;         /**< the sector that distance lies in */
+} kerb_line_progress;
+
+/** Checks the line's points and sectors and fills its derived fields
+ *  (distances, arc lengths, curvatures, headings, length), setting valid;
+ *  kerb_io does this for tracks it reads. Returns KERB_ERROR_NULL_ARGUMENT
+ *  for NULL, KERB_ERROR_INVALID_STATE (valid cleared) for fewer than 3 or
+ *  more than KERB_TRACK_MAX_LINE_POINTS points, a coordinate or width that
+ *  is not finite, a negative width, two consecutive points closer than
+ *  1 mm, or sectors out of order, not starting at 0 or past the length; no
+ *  sectors given means one. */
+KERB_API kerb_result kerb_track_line_update(kerb_track_line *line);
+
+/** Projects a world point (m) onto the track's line. *hint is the segment
+ *  of the last call for the same car (or -1): the call then costs the same
+ *  whatever the line, searching KERB_TRACK_PROGRESS_WINDOW segments either
+ *  side of it, so the point may move that many segments between calls (a
+ *  point beyond catches up over the following calls). A hint out of range
+ *  searches the whole line once. The nearest point of the searched arcs
+ *  wins, so the result is right across the start/finish, off the track and
+ *  driving backwards. Updates *hint; returns KERB_ERROR_NULL_ARGUMENT for
+ *  NULL pointers, KERB_ERROR_UNINITIALIZED if the line is not valid,
+ *  KERB_ERROR_INVALID_INPUT for a point that is not finite (*out and *hint
+ *  untouched on failure). */
+KERB_API kerb_result kerb_track_progress(const kerb_track *track, kerb_vec2 point, int *hint, kerb_line_progress *out);
+
+/** The point of the line at a distance along it (m, taken modulo the
+ *  length, negative counting back from the start/finish), with its heading
+ *  (rad) and curvature (1/m); heading and curvature may be NULL. Returns
+ *  the segment (-1, outputs untouched, if the line is not valid or the
+ *  distance not finite). Costs a binary search over the segments. */
+KERB_API int kerb_track_line_point_at(const kerb_track_line *line, double distance, kerb_vec2 *point, double *heading,
+                                      double *curvature);
+
+/** The sector a distance along the line (m, in [0, length)) lies in. */
+KERB_API int kerb_track_sector_at(const kerb_track_line *line, double distance);
 
 #ifdef __cplusplus
 }

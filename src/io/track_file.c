@@ -1,12 +1,16 @@
 /* SPDX-License-Identifier: MIT */
-/* Track files: an INI file of walls, surface zones and start slots. */
+/* Track files: an INI file of walls, surface zones, start slots and a line. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "io_internal.h"
 
-typedef enum section_kind { SEC_NONE, SEC_TRACK, SEC_WALL, SEC_ZONE, SEC_GRID } section_kind;
+typedef enum section_kind { SEC_NONE, SEC_TRACK, SEC_WALL, SEC_ZONE, SEC_GRID, SEC_LINE } section_kind;
+
+/* What an indented line continues. */
+typedef enum list_kind { LIST_NONE, LIST_POINTS, LIST_SLOTS, LIST_LINE_POINTS, LIST_SECTORS } list_kind;
 
 typedef struct track_parse {
     kerb_track track;
@@ -15,8 +19,10 @@ typedef struct track_parse {
     /* Per current [wall]/[zone]: lines of its keys (0 = not given). */
     int points_line, closed_line, surface_line;
     int name_line, default_line, track_line, slots_line;
-    int points_first; /* index of the section's first point */
-    int in_points;    /* the previous key line was points/slots: indented lines continue it */
+    int points_first;  /* index of the section's first point */
+    list_kind in_list; /* the list the previous key line began, which indented lines continue */
+    /* [line]: lines of the section and its keys, and of its last point. */
+    int line_section_line, line_points_line, sectors_line, last_line_point_line;
     int slot_degrees;
     kerb_io_error *error;
     const char *file;
@@ -75,7 +81,7 @@ static int on_section(kerb_io_ini *ini, const char *name) {
     track_parse *p = ini->user;
     if (!finish_section(ini, p)) return 0;
     kerb_track *t = &p->track;
-    p->in_points = 0;
+    p->in_list = LIST_NONE;
     p->points_line = p->closed_line = p->surface_line = 0;
     p->points_first = t->point_count;
     p->section_line = ini->line;
@@ -103,20 +109,127 @@ static int on_section(kerb_io_ini *ini, const char *name) {
         p->section = SEC_ZONE;
     } else if (strcmp(name, "grid") == 0) {
         p->section = SEC_GRID;
+    } else if (strcmp(name, "line") == 0) {
+        if (p->line_section_line) {
+            kerb_io_fail(ini->error, ini->file, ini->line, name, "[line] given twice (first on line %d)",
+                         p->line_section_line);
+            return 0;
+        }
+        p->line_section_line = ini->line;
+        p->section = SEC_LINE;
     } else {
         kerb_io_fail(ini->error, ini->file, ini->line, name,
-                     "unknown section [%s] (expected track, wall, zone or grid)", name);
+                     "unknown section [%s] (expected track, wall, zone, grid or line)", name);
         return 0;
     }
     return 1;
 }
 
-/* One tuple of a "a b c, a b c, ..." list: `arity` numbers, a point (2) or
- * a grid slot (3). */
+/* One tuple of a "a b c, a b c, ..." list: `arity` numbers, a point (2), a
+ * grid slot (3) or a point of the line with its widths (4). */
 typedef struct tuple_list {
     track_parse *p;
     int arity;
 } tuple_list;
+
+/* Appends a point of the line (x, y, width left, width right), refusing a
+ * negative width and a point on top of the previous one. */
+static int add_line_point(kerb_io_ini *ini, track_parse *p, const char *qkey, const double v[4]) {
+    kerb_track_line *line = &p->track.line;
+    if (line->point_count >= KERB_TRACK_MAX_LINE_POINTS) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d points in the line",
+                     KERB_TRACK_MAX_LINE_POINTS);
+        return 0;
+    }
+    if (v[2] < 0.0 || v[3] < 0.0) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "point %d: a width is negative (%g, %g m)",
+                     line->point_count + 1, v[2], v[3]);
+        return 0;
+    }
+    if (line->point_count > 0) {
+        const kerb_vec2 q = line->points[line->point_count - 1].position;
+        if (hypot(v[0] - q.x, v[1] - q.y) < 1e-3) {
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "point %d is within 1 mm of the one before (%g %g)",
+                         line->point_count + 1, v[0], v[1]);
+            return 0;
+        }
+    }
+    kerb_track_line_point *point = &line->points[line->point_count++];
+    point->position.x = v[0];
+    point->position.y = v[1];
+    point->width_left = v[2];
+    point->width_right = v[3];
+    p->last_line_point_line = ini->line;
+    return 1;
+}
+
+/* One sector start of line.sectors (m): the first 0, then increasing. */
+static int sector_item(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx) {
+    kerb_track_line *line = &((track_parse *)ctx)->track.line;
+    double d;
+    if (!kerb_io_parse_double(text, &d)) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not a distance (m)", text);
+        return 0;
+    }
+    if (line->sector_count >= KERB_TRACK_MAX_SECTORS) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d sectors", KERB_TRACK_MAX_SECTORS);
+        return 0;
+    }
+    if (line->sector_count == 0 && d != 0.0) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                     "the first sector starts at the start/finish, 0 m (not %g)", d);
+        return 0;
+    }
+    if (line->sector_count > 0 && !(d > line->sector_start[line->sector_count - 1])) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "sector %d starts at %g m, not after sector %d (%g m)",
+                     line->sector_count + 1, d, line->sector_count, line->sector_start[line->sector_count - 1]);
+        return 0;
+    }
+    line->sector_start[line->sector_count++] = d;
+    return 1;
+}
+
+/* Checks the whole line once read and fills its derived fields. */
+static int finish_line(kerb_io_ini *ini, track_parse *p) {
+    kerb_track_line *line = &p->track.line;
+    if (!p->line_section_line) return 1;
+    if (!p->line_points_line) {
+        kerb_io_fail(ini->error, ini->file, p->line_section_line, "line.points", "required key is missing");
+        return 0;
+    }
+    if (line->point_count < 3) {
+        kerb_io_fail(ini->error, ini->file, p->line_points_line, "line.points",
+                     "a line needs at least 3 points, this one has %d", line->point_count);
+        return 0;
+    }
+    const kerb_vec2 first = line->points[0].position, last = line->points[line->point_count - 1].position;
+    if (hypot(first.x - last.x, first.y - last.y) < 1e-3) {
+        kerb_io_fail(ini->error, ini->file, p->last_line_point_line, "line.points",
+                     "the last point is within 1 mm of the first (the line closes by itself: leave it out)");
+        return 0;
+    }
+    /* The length first, with one sector, to name a sector past it. */
+    const int sectors = line->sector_count;
+    line->sector_count = 1;
+    line->sector_start[0] = 0.0;
+    if (kerb_track_line_update(line) != KERB_OK) {
+        kerb_io_fail(ini->error, ini->file, p->line_points_line, "line.points", "the line is not usable");
+        return 0;
+    }
+    line->sector_count = sectors;
+    if (sectors > 0 && !(line->sector_start[sectors - 1] < line->length)) {
+        kerb_io_fail(ini->error, ini->file, p->sectors_line, "line.sectors",
+                     "sector %d starts at %g m, past the line's length (%.3f m)", sectors,
+                     line->sector_start[sectors - 1], line->length);
+        line->valid = 0;
+        return 0;
+    }
+    if (kerb_track_line_update(line) != KERB_OK) {
+        kerb_io_fail(ini->error, ini->file, p->sectors_line, "line.sectors", "the sectors are not usable");
+        return 0;
+    }
+    return 1;
+}
 
 static int tuple_item(kerb_io_ini *ini, const char *qkey, const char *text, void *ctx) {
     const tuple_list *list = ctx;
@@ -124,7 +237,7 @@ static int tuple_item(kerb_io_ini *ini, const char *qkey, const char *text, void
     kerb_track *t = &list->p->track;
     char buf[128];
     snprintf(buf, sizeof buf, "%s", text);
-    double v[3];
+    double v[4];
     int got = 0;
     char *cursor = buf;
     while (*cursor) {
@@ -144,12 +257,13 @@ static int tuple_item(kerb_io_ini *ini, const char *qkey, const char *text, void
         cursor = end;
     }
     if (got != arity) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                     arity == 2 ? "'%s' is not a point 'x y' (two numbers, metres)"
-                                : "'%s' is not a slot 'x y heading' (three numbers)",
-                     buf);
+        static const char *const shapes[] = {"a point 'x y' (two numbers, metres)",
+                                             "a slot 'x y heading' (three numbers)",
+                                             "a line point 'x y width_left width_right' (four numbers, metres)"};
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not %s", buf, shapes[arity - 2]);
         return 0;
     }
+    if (arity == 4) return add_line_point(ini, list->p, qkey, v);
     if (arity == 2) {
         if (t->point_count >= KERB_TRACK_MAX_POINTS) {
             kerb_io_fail(ini->error, ini->file, ini->line, qkey, "more than %d points in the whole track",
@@ -193,14 +307,23 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     char qkey[64];
     snprintf(qkey, sizeof qkey, "%s%s%s", section, section[0] ? "." : "", key);
     if (kerb_io_ini_is_continuation(ini, key)) {
-        if (!p->in_points) {
-            kerb_io_fail(ini->error, ini->file, ini->line, qkey,
-                         "indented line: only points and slots continue on indented lines");
-            return 0;
+        switch (p->in_list) {
+        case LIST_POINTS:
+            return parse_tuples(ini, p, qkey, value, 2);
+        case LIST_SLOTS:
+            return parse_tuples(ini, p, qkey, value, 3);
+        case LIST_LINE_POINTS:
+            return parse_tuples(ini, p, qkey, value, 4);
+        case LIST_SECTORS:
+            return kerb_io_parse_list(ini, qkey, value, sector_item, p);
+        case LIST_NONE:
+            break;
         }
-        return parse_tuples(ini, p, qkey, value, p->section == SEC_GRID ? 3 : 2);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                     "indented line: only points, slots and sectors continue on indented lines");
+        return 0;
     }
-    p->in_points = 0;
+    p->in_list = LIST_NONE;
     switch (p->section) {
     case SEC_NONE:
         kerb_io_fail(ini->error, ini->file, ini->line, qkey, "key before any section");
@@ -241,7 +364,7 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     case SEC_ZONE:
         if (strcmp(key, "points") == 0) {
             if (!once(ini, &p->points_line, qkey)) return 0;
-            p->in_points = 1;
+            p->in_list = LIST_POINTS;
             return parse_tuples(ini, p, qkey, value, 2);
         }
         if (p->section == SEC_ZONE && strcmp(key, "surface") == 0) {
@@ -258,8 +381,20 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
         if (strcmp(key, "slots") == 0 || strcmp(key, "slots_deg") == 0) {
             if (!once(ini, &p->slots_line, "grid.slots")) return 0;
             p->slot_degrees = strcmp(key, "slots_deg") == 0;
-            p->in_points = 1;
+            p->in_list = LIST_SLOTS;
             return parse_tuples(ini, p, qkey, value, 3);
+        }
+        break;
+    case SEC_LINE:
+        if (strcmp(key, "points") == 0) {
+            if (!once(ini, &p->line_points_line, qkey)) return 0;
+            p->in_list = LIST_LINE_POINTS;
+            return parse_tuples(ini, p, qkey, value, 4);
+        }
+        if (strcmp(key, "sectors") == 0) {
+            if (!once(ini, &p->sectors_line, qkey)) return 0;
+            p->in_list = LIST_SECTORS;
+            return kerb_io_parse_list(ini, qkey, value, sector_item, p);
         }
         break;
     }
@@ -290,6 +425,8 @@ kerb_io_result kerb_io_track_parse(const char *text, size_t length, const char *
             res = kerb_io_fail(&err, file, p->track_line, "track.name", "required key is missing");
         else if (!p->default_line)
             res = kerb_io_fail(&err, file, p->track_line, "track.default_surface", "required key is missing");
+        else if (!finish_line(&ini, p))
+            res = KERB_IO_ERROR_PARSE;
     }
     if (res == KERB_IO_OK) {
         kerb_track_update_bounds(&p->track);

@@ -51,3 +51,6 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/calibration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/readme.cmake)
+
+# Races: the track's line and progress along it, lap timing.
+kerb_add_test(test_track_line SOURCES test_track_line.c LIBS m)

@@ -187,8 +187,9 @@ KERB_API kerb_result kerb_track_line_update(kerb_track_line *line);
  *  of the last call for the same car (or -1): the call then costs the same
  *  whatever the line, searching KERB_TRACK_PROGRESS_WINDOW segments either
  *  side of it, so the point may move that many segments between calls (a
- *  point beyond catches up over the following calls). A hint out of range
- *  searches the whole line once. The nearest point of the searched arcs
+ *  point further along the line is caught up with over the following
+ *  calls; after a jump, pass -1). A hint out of range searches the whole
+ *  line once. The nearest point of the searched arcs
  *  wins, so the result is right across the start/finish, off the track and
  *  driving backwards. Updates *hint; returns KERB_ERROR_NULL_ARGUMENT for
  *  NULL pointers, KERB_ERROR_UNINITIALIZED if the line is not valid,

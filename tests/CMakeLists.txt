@@ -54,3 +54,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/readme.cmake)
 
 # Races: the track's line and progress along it, lap timing.
 kerb_add_test(test_track_line SOURCES test_track_line.c LIBS m)
+kerb_add_test(test_lap_timer SOURCES test_lap_timer.c LIBS m)

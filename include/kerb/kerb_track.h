@@ -208,6 +208,92 @@ KERB_API int kerb_track_line_point_at(const kerb_track_line *line, double distan
 /** The sector a distance along the line (m, in [0, length)) lies in. */
 KERB_API int kerb_track_sector_at(const kerb_track_line *line, double distance);
 
+/* ------------------------------------------------------------------------ */
+/* Lap and sector timing                                                    */
+/* ------------------------------------------------------------------------ */
+
+/** How a lap timer judges laps. */
+typedef struct kerb_lap_timer_def {
+    /** 1: a lap is invalid (it counts, but is never a best lap) once all
+     *  four wheels have been off the track at the same time during it. */
+    int track_limits;
+    /** A sector's start counts only when crossed within the track's width
+     *  plus this margin either side (m, >= 0): a car cutting across the
+     *  infield far from the line passes nothing. */
+    double crossing_margin;
+} kerb_lap_timer_def;
+
+/** Track limits on, a 10 m crossing margin. */
+KERB_API kerb_lap_timer_def kerb_default_lap_timer_def(void);
+
+/** One car's laps and sectors. A lap counts only when the car has crossed
+ *  every sector's start in order and then the start/finish, each forwards:
+ *  reversing back over a sector's start takes that sector back (crossing it
+ *  again counts it once), and a sector missed leaves the lap running until
+ *  the car has passed it. The first forward crossing of the start/finish
+ *  starts lap 1, so cars start behind it. Crossing times are interpolated
+ *  within the step, linearly in the distance along the line. Times in s,
+ *  0 where there is none yet. */
+typedef struct kerb_lap_timer {
+    kerb_lap_timer_def def;
+    int hint;              /**< the car's segment of the line, for kerb_track_progress() */
+    double distance;       /**< the car's distance along the line at the last update (m) */
+    double offset;         /**< and its offset from the line (m) */
+    double time;           /**< time of the last update */
+    int next_sector;       /**< the sector whose start the car must cross next */
+    int lap_running;       /**< 1 once the car has crossed the start/finish into a lap */
+    int laps;              /**< laps completed */
+    int current_lap_valid; /**< 0 once the running lap broke the track limits */
+    /** When the running lap crossed each sector's start ([0]: the lap's
+     *  start); [sector_count]: when the last lap ended. */
+    double crossed_at[KERB_TRACK_MAX_SECTORS + 1];
+    double last_lap;                             /**< the last completed lap's time */
+    int last_lap_valid;                          /**< whether it kept the track limits */
+    double last_sectors[KERB_TRACK_MAX_SECTORS]; /**< its sector times */
+    double best_lap;                             /**< the best valid lap's time */
+    double best_sectors[KERB_TRACK_MAX_SECTORS]; /**< the best time of each sector over valid laps */
+    double last_line_time;                       /**< when the last lap was completed */
+    double off_track_time;                       /**< time spent with all four wheels off the track */
+    int wheels_off;                              /**< 1 if all four wheels were off the track at the last update */
+} kerb_lap_timer;
+
+/** Starts timing a car at a world position (its centre of mass, m) at a
+ *  time (s). def NULL means kerb_default_lap_timer_def(). Returns
+ *  KERB_ERROR_NULL_ARGUMENT, KERB_ERROR_UNINITIALIZED (the track has no
+ *  valid line) or KERB_ERROR_INVALID_INPUT (a position or time not finite,
+ *  a negative margin); *timer is untouched on failure. */
+KERB_API kerb_result kerb_lap_timer_init(kerb_lap_timer *timer, const kerb_lap_timer_def *def, const kerb_track *track,
+                                         kerb_vec2 position, double time);
+
+/** Advances the timer to a time (s, not before the last update) with the
+ *  car's progress then and whether all four of its wheels are off the
+ *  track. Returns KERB_ERROR_NULL_ARGUMENT, KERB_ERROR_UNINITIALIZED or
+ *  KERB_ERROR_INVALID_INPUT (time not finite or earlier, progress not
+ *  finite), the timer untouched. */
+KERB_API kerb_result kerb_lap_timer_update(kerb_lap_timer *timer, const kerb_track *track,
+                                           const kerb_line_progress *progress, int all_wheels_off, double time);
+
+/** kerb_lap_timer_update() for a car after its step at a time (s): its
+ *  progress from its centre of mass, its wheels (kerb_car_wheel_position())
+ *  off the track when outside the line's width. progress (may be NULL)
+ *  receives the car's progress. */
+KERB_API kerb_result kerb_lap_timer_update_car(kerb_lap_timer *timer, const kerb_track *track, const kerb_car *car,
+                                               double time, kerb_line_progress *progress);
+
+/** The running lap's time so far at the timer's last update (0 before lap 1). */
+KERB_API double kerb_lap_timer_current_lap(const kerb_lap_timer *timer);
+
+/** The distance the car has covered in the race (m): laps completed times
+ *  the line's length, plus the distance into the running lap (before the
+ *  first crossing of the start/finish, negative: the distance to it). */
+KERB_API double kerb_lap_timer_race_distance(const kerb_lap_timer *timer, const kerb_track *track);
+
+/** Race order: fills order[0..count) with the indices of timers, leader
+ *  first: more laps first, then the greater race distance, then the earlier
+ *  last lap completion, then the lower index. Returns
+ *  KERB_ERROR_NULL_ARGUMENT or KERB_ERROR_INVALID_INPUT (count < 0). */
+KERB_API kerb_result kerb_race_order(const kerb_lap_timer *timers, int count, const kerb_track *track, int *order);
+
 #ifdef __cplusplus
 }
 #endif

@@ -137,6 +137,17 @@ static segment_hit project_on_segment(const kerb_track_line *line, int i, kerb_v
     return hit;
 }
 
+/* Whether segment i cannot come nearer p than best_distance (m): an arc of
+ * at most half a circle lies within half its chord, and so within half its
+ * length, of the chord's middle. */
+static int segment_too_far(const kerb_track_line *line, int i, kerb_vec2 p, double best_distance) {
+    const kerb_vec2 a = line->points[i].position, b = line->points[next_index(i, line->point_count)].position;
+    const double mx = 0.5 * (a.x + b.x) - p.x, my = 0.5 * (a.y + b.y) - p.y;
+    /* Slack for rounding, so a segment that might tie is never skipped. */
+    const double reach = 0.5 * line->arc_length[i] + best_distance + 1e-9;
+    return mx * mx + my * my > reach * reach;
+}
+
 kerb_result kerb_track_progress(const kerb_track *track, kerb_vec2 point, int *hint, kerb_line_progress *out) {
     if (!track || !hint || !out) return KERB_ERROR_NULL_ARGUMENT;
     const kerb_track_line *line = &track->line;
@@ -146,6 +157,7 @@ kerb_result kerb_track_progress(const kerb_track *track, kerb_vec2 point, int *h
     const int n = line->point_count;
     int best = -1;
     segment_hit best_hit = {0.0, 0.0, 0.0};
+    double best_distance = 0.0;
     if (*hint >= 0 && *hint < n) {
         /* Outward from the hint, which wins ties. */
         const int count = n < 2 * KERB_TRACK_PROGRESS_WINDOW + 1 ? n : 2 * KERB_TRACK_PROGRESS_WINDOW + 1;
@@ -153,18 +165,22 @@ kerb_result kerb_track_progress(const kerb_track *track, kerb_vec2 point, int *h
             const int step = (c + 1) / 2, signed_step = c % 2 ? step : -step;
             int i = (*hint + signed_step) % n;
             if (i < 0) i += n;
+            if (best >= 0 && segment_too_far(line, i, point, best_distance)) continue;
             const segment_hit hit = project_on_segment(line, i, point);
             if (best < 0 || hit.distance_sq < best_hit.distance_sq) {
                 best = i;
                 best_hit = hit;
+                best_distance = sqrt(hit.distance_sq);
             }
         }
     } else
         for (int i = 0; i < n; ++i) {
+            if (best >= 0 && segment_too_far(line, i, point, best_distance)) continue;
             const segment_hit hit = project_on_segment(line, i, point);
             if (best < 0 || hit.distance_sq < best_hit.distance_sq) {
                 best = i;
                 best_hit = hit;
+                best_distance = sqrt(hit.distance_sq);
             }
         }
     const int j = next_index(best, n);

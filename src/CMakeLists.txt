@@ -20,6 +20,8 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   batch.c
   body.c
   track.c
+  track_line.c
+  lap_timer.c
   report.c
   loop.c
 )

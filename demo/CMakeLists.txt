@@ -2,7 +2,15 @@
 # kerb-replay: the headless demo. Needs kerb_io; uses the Box2D adapter for
 # walls when it is built.
 if(TARGET kerb_io)
-  add_executable(kerb-replay kerb_replay.c svg.c)
+  # The viewer page, built into the program as a byte array.
+  add_custom_command(
+    OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_html.c
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/viewer.html
+            -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_html.c -P ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer.html ${CMAKE_CURRENT_SOURCE_DIR}/embed.cmake
+    COMMENT "Embedding the replay viewer page")
+  add_executable(kerb-replay kerb_replay.c svg.c html.c ${CMAKE_CURRENT_BINARY_DIR}/viewer_html.c)
+  target_include_directories(kerb-replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(kerb-replay PRIVATE kerb::io kerb::kerb kerb_build_flags)
   if(TARGET kerb_box2d)
     target_link_libraries(kerb-replay PRIVATE kerb::box2d)

@@ -1,12 +1,12 @@
 /* SPDX-License-Identifier: MIT */
 /*
  * kerb-replay: drives a car from a car file with a scripted input file,
- * headless, and writes what happened: a trajectory CSV, an SVG plot and a
- * summary with a checksum of the final state.
+ * headless, and writes what happened: a trajectory CSV, an SVG plot, an
+ * HTML page that animates the run, and a summary with a checksum of the final state.
  *
  *   kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]
  *               [--duration S] [--out trajectory.csv] [--svg plot.svg]
- *               [--integrator standalone|box2d]
+ *               [--html page.html] [--integrator standalone|box2d]
  *   kerb-replay --report --car FILE
  *   kerb-replay --help
  *
@@ -28,6 +28,7 @@
 #include "kerb/kerb_box2d.h"
 #endif
 
+#include "html.h"
 #include "replay.h"
 
 /* Seconds simulated after the script's last row when --duration is not given. */
@@ -37,7 +38,7 @@
 
 static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
                                       "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
-                                      "                   [--integrator standalone|box2d]\n"
+                                      "                   [--html page.html] [--integrator standalone|box2d]\n"
                                       "       kerb-replay --report --car FILE\n"
                                       "       kerb-replay --help\n"
                                       "\n"
@@ -50,13 +51,15 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "  --duration S        simulated seconds (default: last script row + 2 s)\n"
                                       "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
                                       "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
+                                      "  --html FILE         a page that plays the run back (one file, works\n"
+                                      "                      offline): the car on the track, skid marks, gauges\n"
                                       "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
                                       "                      default is box2d with a track if built with Box2D\n"
                                       "  --report            measure the car's spec sheet and compare it with\n"
                                       "                      the car file's [published] figures\n";
 
 typedef struct options {
-    const char *car, *inputs, *track, *out, *svg, *integrator;
+    const char *car, *inputs, *track, *out, *svg, *html, *integrator;
     int hz;
     double duration; /* < 0: not given */
     int report;
@@ -85,6 +88,8 @@ static int parse_options(int argc, char **argv, options *o) {
             target = &o->out;
         else if (strcmp(a, "--svg") == 0)
             target = &o->svg;
+        else if (strcmp(a, "--html") == 0)
+            target = &o->html;
         else if (strcmp(a, "--integrator") == 0)
             target = &o->integrator;
         else if (strcmp(a, "--hz") == 0 || strcmp(a, "--duration") == 0) {
@@ -298,9 +303,10 @@ static int run_replay(const options *o) {
     memset(&script, 0, sizeof script);
     kerb_track *track = NULL;
     replay_sample *samples = NULL;
-    out_file csv, svg;
+    out_file csv, svg, html;
     memset(&csv, 0, sizeof csv);
     memset(&svg, 0, sizeof svg);
+    memset(&html, 0, sizeof html);
 #ifdef KERB_REPLAY_HAVE_BOX2D
     kerb_b2_world *world = NULL;
     kerb_b2_car *b2car = NULL;
@@ -403,7 +409,7 @@ static int run_replay(const options *o) {
         fprintf(stderr, "kerb-replay: out of memory for %ld steps\n", steps);
         goto done;
     }
-    if (!out_open(&csv, o->out) || !out_open(&svg, o->svg)) goto done;
+    if (!out_open(&csv, o->out) || !out_open(&svg, o->svg) || !out_open(&html, o->html)) goto done;
     if (csv.f) csv_header(csv.f);
 
     kerb_surface_type types[KERB_WHEEL_COUNT];
@@ -457,21 +463,30 @@ static int run_replay(const options *o) {
         s->rpm = car.engine_rpm;
         s->gear = car.gear;
         for (int w = 0; w < KERB_WHEEL_COUNT; ++w) s->slip_ratio[w] = car.wheels[w].slip_ratio;
+        replay_html_sample(s, &car, &input);
     }
+
+    char title[512];
+    snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs, track ? " on " : "",
+             track ? track->name : "", o->hz, use_box2d ? "Box2D" : "kerb integrator");
 
     if (svg.f) {
         int driven[KERB_WHEEL_COUNT];
         driven[KERB_WHEEL_FRONT_LEFT] = driven[KERB_WHEEL_FRONT_RIGHT] = model.axle_drive_share[0] > 0.0;
         driven[KERB_WHEEL_REAR_LEFT] = driven[KERB_WHEEL_REAR_RIGHT] = model.axle_drive_share[1] > 0.0;
-        char title[512];
-        snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs, track ? " on " : "",
-                 track ? track->name : "", o->hz, use_box2d ? "Box2D" : "kerb integrator");
         if (replay_svg_write(svg.f, track, samples, (size_t)steps + 1, driven, title) != 0) {
             fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp_path);
             goto done;
         }
     }
-    if (!out_commit(&csv) || !out_commit(&svg)) goto done;
+    if (html.f) {
+        const replay_html_car run = {o->car, &model, samples, (size_t)steps + 1};
+        if (replay_html_write(html.f, track, &run, 1, hz, title) != 0) {
+            fprintf(stderr, "kerb-replay: write error on %s\n", html.temp_path);
+            goto done;
+        }
+    }
+    if (!out_commit(&csv) || !out_commit(&svg) || !out_commit(&html)) goto done;
 
     printf("car        %s\n", o->car);
     printf("inputs     %s (%lu rows)\n", o->inputs, (unsigned long)script.row_count);
@@ -492,6 +507,7 @@ static int run_replay(const options *o) {
 done:
     out_discard(&csv);
     out_discard(&svg);
+    out_discard(&html);
 #ifdef KERB_REPLAY_HAVE_BOX2D
     if (world) kerb_b2_world_destroy(world);
 #endif

@@ -8,7 +8,7 @@
 
 #include "kerb/kerb_track.h"
 
-/* What the plot needs from one step. */
+/* What the plot and the page need from one step. */
 typedef struct replay_sample {
     double t;     /* (s) */
     double x, y;  /* centre of mass (m) */
@@ -16,6 +16,13 @@ typedef struct replay_sample {
     double rpm;
     int gear;
     double slip_ratio[KERB_WHEEL_COUNT];
+    /* Filled by replay_html_sample() (html.h), read by the page only. */
+    double heading;                           /* (rad) */
+    double throttle, brake, steer, handbrake; /* the step's inputs, as clamped by the car */
+    double wheel_steer[KERB_WHEEL_COUNT];     /* road-wheel angle (rad), positive left */
+    double wheel_rotation[KERB_WHEEL_COUNT];  /* (rad), wrapped to [0, 2 pi) */
+    double wheel_spin[KERB_WHEEL_COUNT];      /* (rad/s) */
+    double slip_angle[KERB_WHEEL_COUNT];      /* (rad) */
 } replay_sample;
 
 /* Writes an SVG picture: the track (walls, zones by surface) with the path

@@ -421,6 +421,7 @@ static int run_replay(const options *o) {
     double distance = 0.0, top_speed = 0.0;
     long wheel_samples = 0, on_asphalt = 0, hits = 0;
     for (long k = 0; k <= steps; ++k) {
+        const long hits_before = hits;
         if (k > 0) {
             /* Step k-1 runs from t = (k-1)/hz with the row in force then. */
             const double t0 = (double)(k - 1) / hz;
@@ -463,6 +464,7 @@ static int run_replay(const options *o) {
         s->rpm = car.engine_rpm;
         s->gear = car.gear;
         for (int w = 0; w < KERB_WHEEL_COUNT; ++w) s->slip_ratio[w] = car.wheels[w].slip_ratio;
+        s->contacts = (int)(hits - hits_before);
         replay_html_sample(s, &car, &input);
     }
 

@@ -16,6 +16,7 @@ typedef struct replay_sample {
     double rpm;
     int gear;
     double slip_ratio[KERB_WHEEL_COUNT];
+    int contacts; /* hits the Box2D world reported in the step that ended here */
     /* Filled by replay_html_sample() (html.h), read by the page only. */
     double heading;                           /* (rad) */
     double throttle, brake, steer, handbrake; /* the step's inputs, as clamped by the car */
@@ -26,8 +27,10 @@ typedef struct replay_sample {
 } replay_sample;
 
 /* Writes an SVG picture: the track (walls, zones by surface) with the path
- * coloured by speed, and telemetry charts over time. driven[i] marks the
- * driven wheels. Returns 0 on success, -1 if writing failed. */
+ * coloured by speed, and telemetry charts over time with ticks, laps (the
+ * path crossing the line across the first grid slot), contacts and gear
+ * shifts marked. driven[i] marks the driven wheels. Returns 0 on success,
+ * -1 if writing failed. */
 int replay_svg_write(FILE *f, const kerb_track *track, const replay_sample *samples, size_t count,
                      const int driven[KERB_WHEEL_COUNT], const char *title);
 

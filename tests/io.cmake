@@ -98,6 +98,12 @@ if(TARGET kerb-replay)
                      -DWORK=${kerb_io_work}/reject_${n} -P ${kerb_io_check})
   endforeach()
 
+  # The plot's marks, scale and title against the trajectory (sh and awk).
+  add_test(NAME io_replay_svg_marks
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/svg_check.sh $<TARGET_FILE:kerb-replay> ${PROJECT_SOURCE_DIR}
+                   ${kerb_io_work}/svg_marks)
+  set_tests_properties(io_replay_svg_marks PROPERTIES LABELS io)
+
   add_test(NAME io_replay_help COMMAND kerb-replay --help)
   set_tests_properties(io_replay_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kerb-replay")
   add_test(NAME io_replay_bad_option COMMAND kerb-replay --car ${kerb_io_c5} --bogus)

@@ -48,6 +48,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/box2d.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/calibration.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/viewer.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/readme.cmake)
 
 # Races: the track's line and progress along it, lap timing.

@@ -12,7 +12,6 @@
 
 namespace {
 
-const double kPi = 3.14159265358979323846;
 // Consecutive wall points closer than this are merged (Box2D refuses chain
 // edges shorter than b2_linearSlop).
 const double kMinWallEdge = 0.01;

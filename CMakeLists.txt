@@ -6,7 +6,7 @@ project(kerb VERSION 0.2.0 LANGUAGES C
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" KERB_IS_TOP_LEVEL)
+set(KERB_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 
 # Before 1.0 a minor version may change the layout of the public structs
 # (kerb_car, kerb_car_model, kerb_track are caller-allocated), so the shared
@@ -25,7 +25,9 @@ option(KERB_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(KERB_INSTALL "Generate kerb's install rules" ${KERB_IS_TOP_LEVEL})
 option(KERB_LTO "Build kerb with link-time optimisation (about 15 % faster steps)" OFF)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# Release by default, but only as the top-level project: a vendored kerb
+# (add_subdirectory) leaves its parent's build type alone.
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
@@ -73,6 +75,8 @@ if(KERB_INSTALL)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/kerbConfig.cmake ${PROJECT_BINARY_DIR}/kerbConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/kerb)
-  configure_file(cmake/kerb.pc.in ${PROJECT_BINARY_DIR}/kerb.pc @ONLY)
-  install(FILES ${PROJECT_BINARY_DIR}/kerb.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+  kerb_pkg_config(kerb STEM kerb)
+  # The bundled cars, input scripts and tracks, where the demo programs
+  # look for them (kerb_demo_find_asset).
+  install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/kerb)
 endif()

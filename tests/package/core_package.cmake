@@ -61,10 +61,20 @@ elseif(MODE MATCHES "^pkg-config")
   get_filename_component(pc_dir ${pc} DIRECTORY)
   set(ENV{PKG_CONFIG_PATH} ${pc_dir})
   find_program(PKG_CONFIG pkg-config REQUIRED)
-  # The .pc is written for the configured prefix; relocate it to the scratch one.
-  # kerb-io and kerb-box2d require kerb, whose .pc is beside theirs and is
-  # relocated the same way.
-  execute_process(COMMAND ${PKG_CONFIG} --define-variable=prefix=${prefix} --cflags --libs ${module}
+  # The scratch prefix is not the configured one (CMAKE_INSTALL_PREFIX): the
+  # .pc files must find the headers and libraries where they are. kerb-io and
+  # kerb-box2d require kerb, whose .pc is beside theirs.
+  foreach(dir includedir libdir)
+    execute_process(COMMAND ${PKG_CONFIG} --variable=${dir} ${module}
+                    OUTPUT_VARIABLE where RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
+    file(REAL_PATH "${where}" where_real)
+    file(REAL_PATH "${prefix}" prefix_real)
+    string(FIND "${where_real}/" "${prefix_real}/" at)
+    if(NOT rc EQUAL 0 OR NOT at EQUAL 0 OR NOT IS_DIRECTORY "${where_real}")
+      message(FATAL_ERROR "${module}.pc: ${dir} is '${where}', not a directory in the install prefix ${prefix}")
+    endif()
+  endforeach()
+  execute_process(COMMAND ${PKG_CONFIG} --cflags --libs ${module}
                   OUTPUT_VARIABLE flags ERROR_VARIABLE pc_err RESULT_VARIABLE rc OUTPUT_STRIP_TRAILING_WHITESPACE)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "pkg-config ${module} failed: ${pc_err}")

@@ -3,9 +3,7 @@
 # adapter is built). Its ctests are in tests/bench.cmake.
 add_executable(kerb-bench ${CMAKE_CURRENT_LIST_DIR}/kerb_bench.c ${CMAKE_CURRENT_LIST_DIR}/bench_fleet.c
   ${CMAKE_CURRENT_LIST_DIR}/bench_compare.c)
-target_link_libraries(kerb-bench PRIVATE kerb::kerb kerb_build_flags ${CMAKE_DL_LIBS})
-target_compile_definitions(kerb-bench PRIVATE
-  KERB_BENCH_TRACK="${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini")
+target_link_libraries(kerb-bench PRIVATE kerb::kerb kerb_demo_assets kerb_build_flags ${CMAKE_DL_LIBS})
 if(TARGET kerb_io)
   target_link_libraries(kerb-bench PRIVATE kerb::io)
   target_compile_definitions(kerb-bench PRIVATE KERB_BENCH_HAVE_IO)

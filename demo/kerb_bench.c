@@ -54,6 +54,7 @@
 #include "kerb/kerb_box2d.h"
 #endif
 
+#include "assets.h"
 #include "bench_fleet.h"
 
 typedef enum output_format { OUT_TABLE, OUT_CSV, OUT_JSON } output_format;
@@ -370,7 +371,7 @@ static const char *const usage_text = "usage: kerb-bench [--quick] [--csv | --js
                                       "                slows a run down\n"
                                       "  --csv         CSV output (header and one line per run)\n"
                                       "  --json        one JSON object per run and line\n"
-                                      "  --track FILE  track for the Box2D runs (default: the bundled Kerb Ring)\n"
+                                      "  --track FILE  track for the Box2D runs (default: the bundled kerb_ring.ini)\n"
                                       "  --compare LIB_A LIB_B\n"
                                       "                two shared-library builds of kerb (one version), loaded\n"
                                       "                side by side and stepped in turns with 1,000 cars: the\n"
@@ -381,7 +382,7 @@ int main(int argc, char **argv) {
     output_format fmt = OUT_TABLE;
     int quick = 0, repeat = 0;
     long frames = 0;
-    const char *track_path = KERB_BENCH_TRACK;
+    const char *track_path = "kerb_ring.ini";
     const char *compare[2] = {NULL, NULL};
     for (int i = 1; i < argc; ++i) {
         /* An option that takes values, without them. */
@@ -428,6 +429,8 @@ int main(int argc, char **argv) {
     }
     if (compare[0])
         return bench_compare(compare[0], compare[1], quick ? 100 : 1000, frames ? frames : quick ? 20 : 600);
+    char track_buf[4300];
+    track_path = kerb_demo_find_asset(argv[0], "tracks", track_path, track_buf, sizeof track_buf);
     (void)track_path;
     if (repeat == 0) repeat = quick ? 1 : 3;
 

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * kerb_game_loop - a complete game loop around kerb, without a window.
+ * kerb-game-loop - a complete game loop around kerb, without a window.
  *
  * The "display" delivers frames at uneven intervals (a 60 Hz screen with
  * jitter, a stretch at 144 Hz, a slow stretch at 30 Hz and one long hitch,
@@ -15,7 +15,7 @@
  *
  * reproduces the run and prints the same checksum.
  *
- * Usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]
+ * Usage: kerb-game-loop OUT.csv [--hz N] [--seconds S]
  *   OUT.csv     where to write the recorded inputs
  *   --hz N      physics steps per second (default 60)
  *   --seconds S wall-clock time to run the loop for (default 20)
@@ -97,14 +97,27 @@ static kerb_car_input driver(const kerb_car *car) {
 
 /* ---- The loop ---------------------------------------------------------- */
 
-static void usage(void) { fprintf(stderr, "usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]\n"); }
+static const char *const usage_text = "usage: kerb-game-loop OUT.csv [--hz N] [--seconds S]\n"
+                                      "       kerb-game-loop --help\n"
+                                      "\n"
+                                      "Runs a fixed-step game loop around the Corvette C5 preset, without a\n"
+                                      "window, and records each step's input as an input script.\n"
+                                      "\n"
+                                      "  OUT.csv      where to write the recorded inputs\n"
+                                      "  --hz N       physics steps per second (default 60)\n"
+                                      "  --seconds S  wall-clock time to run the loop for (default 20)\n";
+
+static void usage(void) { fputs(usage_text, stderr); }
 
 int main(int argc, char **argv) {
     const char *out_path = NULL;
     int hz = 60;
     double seconds = 20.0;
     for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--hz") == 0 && i + 1 < argc) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--hz") == 0 && i + 1 < argc) {
             hz = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
             seconds = atof(argv[++i]);

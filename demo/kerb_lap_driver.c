@@ -26,6 +26,7 @@
 #ifdef KERB_REPLAY_HAVE_BOX2D
 #include "kerb/kerb_box2d.h"
 #endif
+#include "assets.h"
 
 #define HZ 60
 #define MAX_CL 4096
@@ -142,22 +143,51 @@ static double printed(double v, char *buf, size_t size) {
 
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+static const char *const usage_text =
+    "usage: kerb-lap-driver [--car FILE] [--track FILE] [--centreline FILE] --out FILE\n"
+    "       kerb-lap-driver --help\n"
+    "\n"
+    "Drives a lap along a track's centreline with a simple speed profile and\n"
+    "records the inputs as an input script (how inputs/lap_kerb_ring.csv was\n"
+    "made). Files given by name are also looked up in the bundled assets.\n"
+    "\n"
+    "  --car FILE         car file (default corvette_c5.ini)\n"
+    "  --track FILE       track file (default kerb_ring.ini)\n"
+    "  --centreline FILE  x,y points along the track (default\n"
+    "                     kerb_ring_centreline.csv)\n"
+    "  --out FILE         where to write the input script\n";
+
 int main(int argc, char **argv) {
-    const char *car_path = NULL, *track_path = NULL, *cl_path = NULL, *out_path = NULL;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--car") == 0)
-            car_path = argv[i + 1];
+    const char *car_path = "corvette_c5.ini", *track_path = "kerb_ring.ini", *cl_path = "kerb_ring_centreline.csv",
+               *out_path = NULL;
+    for (int i = 1; i < argc; ++i) {
+        const char **target = NULL;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--car") == 0)
+            target = &car_path;
         else if (strcmp(argv[i], "--track") == 0)
-            track_path = argv[i + 1];
+            target = &track_path;
         else if (strcmp(argv[i], "--centreline") == 0)
-            cl_path = argv[i + 1];
+            target = &cl_path;
         else if (strcmp(argv[i], "--out") == 0)
-            out_path = argv[i + 1];
+            target = &out_path;
+        if (!target || i + 1 >= argc) {
+            fprintf(stderr, "kerb-lap-driver: %s '%s'\n%s", target ? "no value for" : "unknown option", argv[i],
+                    usage_text);
+            return 2;
+        }
+        *target = argv[++i];
     }
-    if (!car_path || !track_path || !cl_path || !out_path) {
-        fprintf(stderr, "usage: kerb-lap-driver --car FILE --track FILE --centreline FILE --out FILE\n");
+    if (!out_path) {
+        fprintf(stderr, "kerb-lap-driver: --out FILE is required\n%s", usage_text);
         return 2;
     }
+    char car_buf[4300], track_buf[4300], cl_buf[4300];
+    car_path = kerb_demo_find_asset(argv[0], "cars", car_path, car_buf, sizeof car_buf);
+    track_path = kerb_demo_find_asset(argv[0], "tracks", track_path, track_buf, sizeof track_buf);
+    cl_path = kerb_demo_find_asset(argv[0], "tracks", cl_path, cl_buf, sizeof cl_buf);
     kerb_car_def def;
     kerb_io_error err;
     char msg[600];

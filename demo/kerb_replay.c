@@ -28,6 +28,7 @@
 #include "kerb/kerb_box2d.h"
 #endif
 
+#include "assets.h"
 #include "replay.h"
 
 /* Seconds simulated after the script's last row when --duration is not given. */
@@ -43,6 +44,10 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "\n"
                                       "  --car FILE          car file (assets/cars/*.ini)\n"
                                       "  --inputs FILE       input script (assets/inputs/*.csv)\n"
+                                      "                      (a car, script or track that is not found as given\n"
+                                      "                      is looked up in $KERB_DATA_DIR, then in the bundled\n"
+                                      "                      assets installed with kerb-replay: --car\n"
+                                      "                      corvette_c5.ini --inputs launch.csv works anywhere)\n"
                                       "  --track FILE        track file (assets/tracks/*.ini): surfaces under the\n"
                                       "                      wheels, walls with the box2d integrator; the car starts\n"
                                       "                      on the first grid slot (else at the origin, heading +x)\n"
@@ -57,6 +62,7 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
 
 typedef struct options {
     const char *car, *inputs, *track, *out, *svg, *integrator;
+    char car_buf[4300], inputs_buf[4300], track_buf[4300]; /* where car, inputs, track were found */
     int hz;
     double duration; /* < 0: not given */
     int report;
@@ -133,6 +139,9 @@ static int parse_options(int argc, char **argv, options *o) {
         fprintf(stderr, "kerb-replay: --integrator %s: expected standalone or box2d\n", o->integrator);
         return 0;
     }
+    o->car = kerb_demo_find_asset(argv[0], "cars", o->car, o->car_buf, sizeof o->car_buf);
+    o->inputs = kerb_demo_find_asset(argv[0], "inputs", o->inputs, o->inputs_buf, sizeof o->inputs_buf);
+    o->track = kerb_demo_find_asset(argv[0], "tracks", o->track, o->track_buf, sizeof o->track_buf);
     return 1;
 }
 

@@ -3,6 +3,11 @@
 foreach(mode find_package pkg-config subdirectory)
   kerb_add_package_test(package_${mode} MODE ${mode})
 endforeach()
+# The demo programs and the bundled assets, installed.
+if(KERB_DEMO_PROGRAMS)
+  string(REPLACE ";" "," kerb_programs "${KERB_DEMO_PROGRAMS}")
+  kerb_add_package_test(package_programs MODE programs DEFINES "PROGRAMS=${kerb_programs}")
+endif()
 
 # The public headers compile as C++ too.
 include(CheckLanguage)

@@ -10,16 +10,16 @@ endif()
 
 # The example game loop (demo/loop.cmake) runs as a test; with kerb-replay,
 # its recording is replayed and both must print the same checksum.
-if(TARGET kerb_game_loop)
+if(TARGET kerb-game-loop)
   add_test(NAME loop_game_loop_run
-           COMMAND kerb_game_loop ${CMAKE_CURRENT_BINARY_DIR}/loop_game_loop_run.csv)
+           COMMAND kerb-game-loop ${CMAKE_CURRENT_BINARY_DIR}/loop_game_loop_run.csv)
   set_tests_properties(loop_game_loop_run PROPERTIES
                        PASS_REGULAR_EXPRESSION "checksum 0x[0-9a-f]+")
   if(TARGET kerb-replay)
     foreach(hz 60 120)
       add_test(NAME loop_game_loop_replay_${hz}
                COMMAND ${CMAKE_COMMAND}
-                 -DGAME_LOOP=$<TARGET_FILE:kerb_game_loop>
+                 -DGAME_LOOP=$<TARGET_FILE:kerb-game-loop>
                  -DREPLAY=$<TARGET_FILE:kerb-replay>
                  -DCAR=${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini
                  -DINPUTS=${CMAKE_CURRENT_BINARY_DIR}/loop_game_loop_${hz}.csv

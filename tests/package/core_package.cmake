@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: MIT
+cmake_minimum_required(VERSION 3.25)
 # Proves the three ways a game picks kerb up:
 #   MODE=find_package  install the build tree, find_package(kerb CONFIG)
 #   MODE=box2d         the same for a C program linking kerb::box2d
@@ -7,6 +8,10 @@
 #                      the same with `pkg-config kerb-io` (a program reading
 #                      CAR_FILE) and `pkg-config kerb-box2d`
 #   MODE=subdirectory  add_subdirectory(kerb) from a game's own CMakeLists
+#   MODE=programs      install the build tree; every program in PROGRAMS is
+#                      in bin/ and answers --help, the bundled assets are in
+#                      share/kerb/, and the programs find them there by name
+#                      from any directory
 #   cmake -DMODE=... -DKERB_BUILD_DIR=<build> -DKERB_SOURCE_DIR=<src>
 #         -DWORK_DIR=<scratch> [-DC_COMPILER=<cc>] -P core_package.cmake
 include(${CMAKE_CURRENT_LIST_DIR}/../script_common.cmake)
@@ -93,6 +98,38 @@ elseif(MODE STREQUAL "subdirectory")
       -DKERB_SOURCE_DIR=${KERB_SOURCE_DIR} -DKERB_BUILD_BOX2D=OFF -DKERB_BUILD_IO=OFF ${cc_args})
   run("build" ${CMAKE_COMMAND} --build ${build} --target subdir_consumer)
   run("run" ${build}/subdir_consumer)
+elseif(MODE STREQUAL "programs")
+  kerb_script_require(core_package PROGRAMS)
+  string(REPLACE "," ";" PROGRAMS "${PROGRAMS}")
+  run("install" ${CMAKE_COMMAND} --install ${KERB_BUILD_DIR} --prefix ${prefix})
+  foreach(asset cars/corvette_c5.ini cars/golf_gti_mk4.ini cars/kart_kz2.ini inputs/launch.csv
+                inputs/lap_kerb_ring.csv tracks/kerb_ring.ini tracks/kerb_ring_centreline.csv)
+    if(NOT EXISTS ${prefix}/share/kerb/${asset})
+      message(FATAL_ERROR "${asset} is not installed in ${prefix}/share/kerb")
+    endif()
+  endforeach()
+  # As a user of the prefix runs them: from elsewhere, with the libraries of
+  # a shared build on the loader's path, and no KERB_DATA_DIR.
+  file(GLOB lib_dirs LIST_DIRECTORIES true ${prefix}/lib*)
+  string(REPLACE ";" ":" lib_path "${lib_dirs}")
+  set(env ${CMAKE_COMMAND} -E env --unset=KERB_DATA_DIR LD_LIBRARY_PATH=${lib_path})
+  foreach(program ${PROGRAMS})
+    if(NOT EXISTS ${prefix}/bin/${program})
+      message(FATAL_ERROR "${program} is not installed in ${prefix}/bin")
+    endif()
+    run("${program} --help" ${env} ${prefix}/bin/${program} --help)
+  endforeach()
+  execute_process(COMMAND ${env} ${prefix}/bin/kerb-replay --car corvette_c5.ini --inputs launch.csv
+                          --track kerb_ring.ini --duration 2 --out ${WORK_DIR}/launch.csv
+                  WORKING_DIRECTORY ${WORK_DIR} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "checksum 0x" OR NOT out MATCHES "share/kerb/tracks/kerb_ring.ini"
+     OR NOT EXISTS ${WORK_DIR}/launch.csv)
+    message(FATAL_ERROR "the installed kerb-replay did not find the installed assets (${rc}):\n${out}${err}")
+  endif()
+  if("kerb-lap-driver" IN_LIST PROGRAMS)
+    run("kerb-lap-driver with the installed defaults" ${env} ${prefix}/bin/kerb-lap-driver --out ${WORK_DIR}/lap.csv)
+  endif()
+  message(STATUS "installed: ${PROGRAMS}; kerb-replay:\n${out}")
 else()
   message(FATAL_ERROR "unknown MODE ${MODE}")
 endif()

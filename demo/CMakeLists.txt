@@ -13,7 +13,8 @@ add_custom_target(kerb_demo_build_assets ALL
   COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/assets
           ${CMAKE_CURRENT_BINARY_DIR}/${KERB_DEMO_DATA_FROM_BIN}
   COMMENT "Copying the bundled assets beside the demo programs" VERBATIM)
-add_library(kerb_demo_assets STATIC ${CMAKE_CURRENT_LIST_DIR}/assets.c)
+# What the programs share: finding assets, writing outputs safely.
+add_library(kerb_demo_assets STATIC ${CMAKE_CURRENT_LIST_DIR}/assets.c ${CMAKE_CURRENT_LIST_DIR}/output.c)
 target_compile_definitions(kerb_demo_assets PRIVATE KERB_DEMO_DATA_FROM_BIN="${KERB_DEMO_DATA_FROM_BIN}")
 target_include_directories(kerb_demo_assets PUBLIC ${CMAKE_CURRENT_LIST_DIR})
 target_link_libraries(kerb_demo_assets PRIVATE kerb_build_flags)

@@ -28,6 +28,8 @@
 #include "kerb/kerb.h"
 #include "kerb/kerb_loop.h"
 
+#include "output.h"
+
 #define PI 3.14159265358979323846
 
 /* ---- A pretend display clock ------------------------------------------- */
@@ -103,7 +105,8 @@ static const char *const usage_text = "usage: kerb-game-loop OUT.csv [--hz N] [-
                                       "Runs a fixed-step game loop around the Corvette C5 preset, without a\n"
                                       "window, and records each step's input as an input script.\n"
                                       "\n"
-                                      "  OUT.csv      where to write the recorded inputs\n"
+                                      "  OUT.csv      where to write the recorded inputs (written whole or not\n"
+                                      "               at all; never over a link or a device)\n"
                                       "  --hz N       physics steps per second (default 60)\n"
                                       "  --seconds S  wall-clock time to run the loop for (default 20)\n";
 
@@ -152,15 +155,14 @@ int main(int argc, char **argv) {
         return 2;
     }
 
-    FILE *out = fopen(out_path, "w");
-    if (!out) {
-        perror(out_path);
-        return 1;
-    }
+    kerb_demo_outputs_clean_on_signal();
+    kerb_demo_output output;
+    if (!kerb_demo_output_open(&output, "kerb-game-loop", out_path)) return 1;
+    FILE *out = output.f;
     kerb_input_recorder recorder;
     if (kerb_input_recorder_init(&recorder, (double)hz, NULL, 0, out, 1) != KERB_RECORD_OK) {
         fprintf(stderr, "%s: cannot write\n", out_path);
-        fclose(out);
+        kerb_demo_output_discard(&output);
         return 1;
     }
 
@@ -189,13 +191,13 @@ int main(int argc, char **argv) {
             kerb_result r = kerb_car_step(&car, &input, stepper.dt);
             if (r != KERB_OK) {
                 fprintf(stderr, "step: %s\n", kerb_result_string(r));
-                fclose(out);
+                kerb_demo_output_discard(&output);
                 return 1;
             }
             kerb_record_result rr = kerb_input_recorder_record(&recorder, &input);
             if (rr != KERB_RECORD_OK) {
                 fprintf(stderr, "record: %s\n", kerb_record_result_string(rr));
-                fclose(out);
+                kerb_demo_output_discard(&output);
                 return 1;
             }
         }
@@ -218,13 +220,10 @@ int main(int argc, char **argv) {
 
     if (kerb_input_recorder_finish(&recorder) != KERB_RECORD_OK) {
         fprintf(stderr, "%s: write failed\n", out_path);
-        fclose(out);
+        kerb_demo_output_discard(&output);
         return 1;
     }
-    if (fclose(out) != 0) {
-        perror(out_path);
-        return 1;
-    }
+    if (!kerb_demo_output_commit(&output, "kerb-game-loop")) return 1;
 
     printf("frames %lld, wall %.9f s, simulated %.9f s, dropped %.9f s (%lld steps)\n", (long long)frames,
            (double)wall_ns * 1e-9, kerb_stepper_time(&stepper), kerb_stepper_dropped_time(&stepper),

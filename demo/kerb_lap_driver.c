@@ -27,6 +27,7 @@
 #include "kerb/kerb_box2d.h"
 #endif
 #include "assets.h"
+#include "output.h"
 
 #define HZ 60
 #define MAX_CL 4096
@@ -155,7 +156,8 @@ static const char *const usage_text =
     "  --track FILE       track file (default kerb_ring.ini)\n"
     "  --centreline FILE  x,y points along the track (default\n"
     "                     kerb_ring_centreline.csv)\n"
-    "  --out FILE         where to write the input script\n";
+    "  --out FILE         where to write the input script (written whole or not\n"
+    "                     at all, never over an input, a link or a device)\n";
 
 int main(int argc, char **argv) {
     const char *car_path = "corvette_c5.ini", *track_path = "kerb_ring.ini", *cl_path = "kerb_ring_centreline.csv",
@@ -188,6 +190,9 @@ int main(int argc, char **argv) {
     car_path = kerb_demo_find_asset(argv[0], "cars", car_path, car_buf, sizeof car_buf);
     track_path = kerb_demo_find_asset(argv[0], "tracks", track_path, track_buf, sizeof track_buf);
     cl_path = kerb_demo_find_asset(argv[0], "tracks", cl_path, cl_buf, sizeof cl_buf);
+    const char *const inputs[3] = {car_path, track_path, cl_path};
+    if (!kerb_demo_outputs_check("kerb-lap-driver", &out_path, 1, inputs, 3)) return 1;
+    kerb_demo_outputs_clean_on_signal();
     kerb_car_def def;
     kerb_io_error err;
     char msg[600];
@@ -228,11 +233,9 @@ int main(int argc, char **argv) {
         return 1;
     }
 #endif
-    FILE *out = fopen(out_path, "w");
-    if (!out) {
-        perror(out_path);
-        return 1;
-    }
+    kerb_demo_output output;
+    if (!kerb_demo_output_open(&output, "kerb-lap-driver", out_path)) return 1;
+    FILE *out = output.f;
     fprintf(out,
             "# A full lap of the Kerb Ring (assets/tracks/kerb_ring.ini) in the Corvette\n"
             "# C5, from the pole slot, anticlockwise, with a handbrake flick into the\n"
@@ -332,10 +335,11 @@ int main(int argc, char **argv) {
 #endif
         if (r != KERB_OK) {
             fprintf(stderr, "step: %s\n", kerb_result_string(r));
+            kerb_demo_output_discard(&output);
             return 1;
         }
     }
-    fclose(out);
+    if (!kerb_demo_output_commit(&output, "kerb-lap-driver")) return 1;
     printf("lap %s after %.2f s, stopped at %.2f s, %ld rows\n", finished_step >= 0 ? "done" : "NOT done",
            finished_step / (double)HZ, (double)k / HZ, k);
 #ifdef KERB_REPLAY_HAVE_BOX2D

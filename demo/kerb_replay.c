@@ -11,8 +11,9 @@
  *   kerb-replay --help
  *
  * Exit status 0 on success, 1 on any error (reported on stderr), 2 on bad
- * usage. Output files are written to a temporary name and renamed at the
- * end, so a failed run leaves none behind.
+ * usage. Output files are written to a unique temporary file beside them
+ * and renamed at the end, so a failed or interrupted run leaves none
+ * behind (output.c).
  */
 #include <errno.h>
 #include <math.h>
@@ -29,6 +30,7 @@
 #endif
 
 #include "assets.h"
+#include "output.h"
 #include "replay.h"
 
 /* Seconds simulated after the script's last row when --duration is not given. */
@@ -55,6 +57,12 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "  --duration S        simulated seconds (default: last script row + 2 s)\n"
                                       "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
                                       "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
+                                      "                      (each output is written to FILE.partial-XXXXXX\n"
+                                      "                      and renamed to FILE when the run succeeds; an\n"
+                                      "                      output naming an input or the other output is\n"
+                                      "                      refused, and so is one that exists as anything\n"
+                                      "                      but a regular file: a symbolic link, device or\n"
+                                      "                      FIFO is never replaced nor written through)\n"
                                       "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
                                       "                      default is box2d with a track if built with Box2D\n"
                                       "  --report            measure the car's spec sheet and compare it with\n"
@@ -148,64 +156,6 @@ static int parse_options(int argc, char **argv, options *o) {
 static void print_io_error(const kerb_io_error *e) {
     char buf[600];
     fprintf(stderr, "kerb-replay: %s\n", kerb_io_error_format(e, buf, sizeof buf));
-}
-
-/* ---- output files: written under a temporary name, renamed on success ---- */
-
-typedef struct out_file {
-    FILE *f;
-    char *final_path;
-    char *temp_path;
-} out_file;
-
-static int out_open(out_file *o, const char *path) {
-    memset(o, 0, sizeof *o);
-    if (!path) return 1;
-    const size_t n = strlen(path);
-    o->final_path = malloc(n + 1);
-    o->temp_path = malloc(n + 16);
-    if (!o->final_path || !o->temp_path) {
-        fprintf(stderr, "kerb-replay: out of memory\n");
-        return 0;
-    }
-    memcpy(o->final_path, path, n + 1);
-    snprintf(o->temp_path, n + 16, "%s.partial", path);
-    o->f = fopen(o->temp_path, "wb");
-    if (!o->f) {
-        fprintf(stderr, "kerb-replay: cannot write %s: %s\n", o->temp_path, strerror(errno));
-        return 0;
-    }
-    return 1;
-}
-
-static void out_discard(out_file *o) {
-    if (o->f) {
-        fclose(o->f);
-        remove(o->temp_path);
-    }
-    free(o->final_path);
-    free(o->temp_path);
-    memset(o, 0, sizeof *o);
-}
-
-static int out_commit(out_file *o) {
-    int ok = 1;
-    if (o->f) {
-        const int bad = ferror(o->f);
-        if (fclose(o->f) != 0 || bad) {
-            fprintf(stderr, "kerb-replay: write error on %s\n", o->temp_path);
-            ok = 0;
-        } else if (rename(o->temp_path, o->final_path) != 0) {
-            fprintf(stderr, "kerb-replay: cannot rename %s to %s: %s\n", o->temp_path, o->final_path, strerror(errno));
-            ok = 0;
-        }
-        o->f = NULL;
-        if (!ok) remove(o->temp_path);
-    }
-    free(o->final_path);
-    free(o->temp_path);
-    memset(o, 0, sizeof *o);
-    return ok;
 }
 
 /* ---- trajectory --------------------------------------------------------- */
@@ -307,14 +257,18 @@ static int run_replay(const options *o) {
     memset(&script, 0, sizeof script);
     kerb_track *track = NULL;
     replay_sample *samples = NULL;
-    out_file csv, svg;
+    kerb_demo_output csv, svg;
     memset(&csv, 0, sizeof csv);
     memset(&svg, 0, sizeof svg);
+    csv.slot = svg.slot = -1;
 #ifdef KERB_REPLAY_HAVE_BOX2D
     kerb_b2_world *world = NULL;
     kerb_b2_car *b2car = NULL;
 #endif
 
+    const char *const outputs[2] = {o->out, o->svg};
+    const char *const inputs[3] = {o->car, o->inputs, o->track};
+    if (!kerb_demo_outputs_check("kerb-replay", outputs, 2, inputs, 3)) goto done;
     if (kerb_io_car_load(o->car, &def, NULL, &err) != KERB_IO_OK) {
         print_io_error(&err);
         goto done;
@@ -412,7 +366,8 @@ static int run_replay(const options *o) {
         fprintf(stderr, "kerb-replay: out of memory for %ld steps\n", steps);
         goto done;
     }
-    if (!out_open(&csv, o->out) || !out_open(&svg, o->svg)) goto done;
+    if (!kerb_demo_output_open(&csv, "kerb-replay", o->out) || !kerb_demo_output_open(&svg, "kerb-replay", o->svg))
+        goto done;
     if (csv.f) csv_header(csv.f);
 
     kerb_surface_type types[KERB_WHEEL_COUNT];
@@ -476,11 +431,11 @@ static int run_replay(const options *o) {
         snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs, track ? " on " : "",
                  track ? track->name : "", o->hz, use_box2d ? "Box2D" : "kerb integrator");
         if (replay_svg_write(svg.f, track, samples, (size_t)steps + 1, driven, title) != 0) {
-            fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp_path);
+            fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp);
             goto done;
         }
     }
-    if (!out_commit(&csv) || !out_commit(&svg)) goto done;
+    if (!kerb_demo_output_commit(&csv, "kerb-replay") || !kerb_demo_output_commit(&svg, "kerb-replay")) goto done;
 
     printf("car        %s\n", o->car);
     printf("inputs     %s (%lu rows)\n", o->inputs, (unsigned long)script.row_count);
@@ -499,8 +454,8 @@ static int run_replay(const options *o) {
     status = 0;
 
 done:
-    out_discard(&csv);
-    out_discard(&svg);
+    kerb_demo_output_discard(&csv);
+    kerb_demo_output_discard(&svg);
 #ifdef KERB_REPLAY_HAVE_BOX2D
     if (world) kerb_b2_world_destroy(world);
 #endif
@@ -513,5 +468,6 @@ done:
 int main(int argc, char **argv) {
     options o;
     if (!parse_options(argc, argv, &o)) return 2;
+    kerb_demo_outputs_clean_on_signal();
     return o.report ? run_report(&o) : run_replay(&o);
 }

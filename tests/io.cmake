@@ -98,6 +98,17 @@ if(TARGET kerb-replay)
                      -DWORK=${kerb_io_work}/reject_${n} -P ${kerb_io_check})
   endforeach()
 
+  # Outputs never overwrite an input, each other, a link or a device, nor
+  # a user's own .partial file, and interrupted runs leave nothing behind.
+  foreach(case same_outputs same_outputs_path out_is_inputs svg_is_car out_hard_link out_symlink out_fifo
+               own_partial sigterm sigint)
+    add_test(NAME io_replay_safety_${case}
+             COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DCASE=${case}
+                     -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv
+                     -DWORK=${kerb_io_work}/safety_${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/io_replay_safety.cmake)
+    set_tests_properties(io_replay_safety_${case} PROPERTIES LABELS io)
+  endforeach()
+
   add_test(NAME io_replay_help COMMAND kerb-replay --help)
   set_tests_properties(io_replay_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kerb-replay")
   add_test(NAME io_replay_bad_option COMMAND kerb-replay --car ${kerb_io_c5} --bogus)

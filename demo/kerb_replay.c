@@ -37,6 +37,11 @@
 #define TAIL_SECONDS 2.0
 #define MAX_HZ 100000
 #define MAX_STEPS 100000000L
+/* The plot keeps at most this many steps (every step, then every second,
+ * fourth, ... as the run grows): 7 MB, where a long run kept all of its
+ * steps (1e8 of them, 9.6 GB) whether plotted or not. The plot draws
+ * 2,000 points at most. */
+#define MAX_PLOT_SAMPLES 65536
 
 static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
                                       "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
@@ -53,7 +58,7 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "  --track FILE        track file (assets/tracks/*.ini): surfaces under the\n"
                                       "                      wheels, walls with the box2d integrator; the car starts\n"
                                       "                      on the first grid slot (else at the origin, heading +x)\n"
-                                      "  --hz N              fixed steps per second (default 60)\n"
+                                      "  --hz N              fixed steps per second, 4..100000 (default 60)\n"
                                       "  --duration S        simulated seconds (default: last script row + 2 s)\n"
                                       "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
                                       "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
@@ -110,16 +115,24 @@ static int parse_options(int argc, char **argv, options *o) {
             char *end = NULL;
             errno = 0;
             if (a[2] == 'h') {
+                /* Each step lasts 1/hz, which kerb refuses past KERB_MAX_DT. */
+                const long min_hz = (long)ceil(1.0 / KERB_MAX_DT);
                 const long hz = strtol(v, &end, 10);
-                if (end == v || *end || errno || hz < 1 || hz > MAX_HZ) {
-                    fprintf(stderr, "kerb-replay: --hz %s: expected an integer 1..%d\n", v, MAX_HZ);
+                if (end == v || *end || errno || hz < min_hz || hz > MAX_HZ) {
+                    fprintf(stderr,
+                            "kerb-replay: --hz %s: expected an integer %ld..%d (a step lasts at most "
+                            "KERB_MAX_DT = %g s)\n",
+                            v, min_hz, MAX_HZ, KERB_MAX_DT);
                     return 0;
                 }
                 o->hz = (int)hz;
             } else {
-                const double d = strtod(v, &end);
-                if (end == v || *end || errno || !(d > 0.0) || !isfinite(d)) {
-                    fprintf(stderr, "kerb-replay: --duration %s: expected seconds > 0\n", v);
+                /* Plain decimals only, as in the files kerb reads: strtod
+                 * alone would also take hex, "inf" and "nan". */
+                const size_t digits = strspn(v, "0123456789.eE+-");
+                const double d = digits == strlen(v) ? strtod(v, &end) : 0.0;
+                if (digits != strlen(v) || end == v || *end || errno || !(d > 0.0) || !isfinite(d)) {
+                    fprintf(stderr, "kerb-replay: --duration %s: expected seconds > 0, a plain decimal number\n", v);
                     return 0;
                 }
                 o->duration = d;
@@ -361,10 +374,15 @@ static int run_replay(const options *o) {
     }
 #endif
 
-    samples = malloc((size_t)(steps + 1) * sizeof *samples);
-    if (!samples) {
-        fprintf(stderr, "kerb-replay: out of memory for %ld steps\n", steps);
-        goto done;
+    /* Only the plot needs the steps kept; the CSV is written as they run. */
+    size_t sample_count = 0;
+    long sample_stride = 1;
+    if (o->svg) {
+        samples = malloc((MAX_PLOT_SAMPLES + 1) * sizeof *samples);
+        if (!samples) {
+            fprintf(stderr, "kerb-replay: out of memory for the plot\n");
+            goto done;
+        }
     }
     if (!kerb_demo_output_open(&csv, "kerb-replay", o->out) || !kerb_demo_output_open(&svg, "kerb-replay", o->svg))
         goto done;
@@ -413,7 +431,15 @@ static int run_replay(const options *o) {
         const double speed = kerb_car_speed(&car);
         if (speed > top_speed) top_speed = speed;
         if (csv.f) csv_row(csv.f, t, &car, &input, types);
-        replay_sample *s = &samples[k];
+        if (!samples || (k % sample_stride != 0 && k != steps)) continue;
+        if (sample_count == MAX_PLOT_SAMPLES) {
+            /* Full: drop every other sample, and sample half as often. */
+            for (size_t i = 0; i < MAX_PLOT_SAMPLES / 2; ++i) samples[i] = samples[2 * i];
+            sample_count = MAX_PLOT_SAMPLES / 2;
+            sample_stride *= 2;
+            if (k % sample_stride != 0 && k != steps) continue;
+        }
+        replay_sample *s = &samples[sample_count++];
         s->t = t;
         s->x = car.body.position.x;
         s->y = car.body.position.y;
@@ -430,7 +456,7 @@ static int run_replay(const options *o) {
         char title[512];
         snprintf(title, sizeof title, "kerb-replay: %s, %s%s%s, %d Hz, %s", o->car, o->inputs, track ? " on " : "",
                  track ? track->name : "", o->hz, use_box2d ? "Box2D" : "kerb integrator");
-        if (replay_svg_write(svg.f, track, samples, (size_t)steps + 1, driven, title) != 0) {
+        if (replay_svg_write(svg.f, track, samples, sample_count, driven, title) != 0) {
             fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp);
             goto done;
         }

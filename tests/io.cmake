@@ -15,6 +15,13 @@ if(TARGET kerb_io)
     add_test(NAME io_corpus_${n} COMMAND test_io_corpus ${f})
     set_tests_properties(io_corpus_${n} PROPERTIES LABELS io ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
   endforeach()
+  # What no corpus file can hold: a directory named as a file, and the
+  # size limit (files written at run time).
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/io_corpus_scratch)
+  add_test(NAME io_corpus_directory COMMAND test_io_corpus --directory ${CMAKE_CURRENT_BINARY_DIR}/io_corpus_scratch)
+  add_test(NAME io_corpus_size_limit COMMAND test_io_corpus --size-limit ${CMAKE_CURRENT_BINARY_DIR}/io_corpus_scratch)
+  set_tests_properties(io_corpus_directory io_corpus_size_limit PROPERTIES LABELS io
+                       ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
 
   # A plain C program builds against the installed kerb_io with
   # `pkg-config kerb-io` and reads a bundled car file.
@@ -108,6 +115,47 @@ if(TARGET kerb-replay)
                      -DWORK=${kerb_io_work}/safety_${case} -P ${CMAKE_CURRENT_SOURCE_DIR}/io_replay_safety.cmake)
     set_tests_properties(io_replay_safety_${case} PROPERTIES LABELS io)
   endforeach()
+
+  # Command lines refused when parsed, before any file is read (the car
+  # named does not exist): the option and why.
+  set(kerb_cli ${CMAKE_CURRENT_SOURCE_DIR}/cli_check.cmake)
+  set(kerb_cli_base "--car|no_such_car.ini|--inputs|launch.csv")
+  foreach(hz 1 3 0 100001 4x)
+    add_test(NAME io_replay_cli_hz_${hz}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kerb-replay> "-DARGS=${kerb_cli_base}|--hz|${hz}"
+                     -DEXIT=2 "-DSTDERR=--hz ${hz}: expected an integer 4\\.\\.100000 \\(a step lasts at most KERB_MAX_DT = 0\\.25 s\\)"
+                     -P ${kerb_cli})
+  endforeach()
+  foreach(duration 0x10 inf nan 1e1x -1 0)
+    add_test(NAME io_replay_cli_duration_${duration}
+             COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kerb-replay>
+                     "-DARGS=${kerb_cli_base}|--duration|${duration}"
+                     -DEXIT=2 "-DSTDERR=--duration ${duration}: expected seconds > 0, a plain decimal number"
+                     -P ${kerb_cli})
+  endforeach()
+  # The smallest rate and a decimal with an exponent are accepted.
+  add_test(NAME io_replay_cli_hz_4_duration_1e1
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:kerb-replay>
+                   "-DARGS=--car|${kerb_io_c5}|--inputs|${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv|--hz|4|--duration|1e1"
+                   -DEXIT=0 "-DSTDOUT=4 Hz, 40 steps" -P ${kerb_cli})
+  set_tests_properties(io_replay_cli_hz_4_duration_1e1 PROPERTIES LABELS io)
+
+  # Without --svg nothing of the run is kept: 200,000 steps (19 MB of plot
+  # samples when they were always kept) run in 16 MB of address space.
+  # Sanitizers reserve far more than that, so not in their builds.
+  string(FIND "${CMAKE_C_FLAGS}" "-fsanitize" kerb_io_sanitized)
+  if(kerb_io_sanitized EQUAL -1 AND UNIX)
+    add_test(NAME io_replay_streams_without_svg
+             COMMAND sh -c "ulimit -v 16384 && exec \"$0\" --car \"$1\" --inputs \"$2\" --duration 200 --hz 1000"
+                     $<TARGET_FILE:kerb-replay> ${kerb_io_c5} ${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv)
+    set_tests_properties(io_replay_streams_without_svg PROPERTIES LABELS io PASS_REGULAR_EXPRESSION "200000 steps")
+  endif()
+  # With --svg, a run longer than the plot keeps (65,536 steps) is thinned
+  # and still plotted to its end.
+  add_test(NAME io_replay_long_plot
+           COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=run
+                   -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/launch.csv
+                   -DHZ=1000 -DDURATION=70 -DWORK=${kerb_io_work}/long_plot -P ${kerb_io_check})
 
   add_test(NAME io_replay_help COMMAND kerb-replay --help)
   set_tests_properties(io_replay_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: kerb-replay")

@@ -158,6 +158,18 @@ static void test_null_arguments(void **unused) {
     (void)kerb_car_checksum(NULL);
 }
 
+/* A negative car count is an invalid input, and its message does not blame
+ * a NaN alone. */
+static void test_negative_count_message(void **unused) {
+    (void)unused;
+    const kerb_result r = kerb_cars_step(NULL, NULL, NULL, -1, 1.0 / 60.0, NULL);
+    assert_int_equal(r, KERB_ERROR_INVALID_INPUT);
+    assert_non_null(strstr(kerb_result_string(r), "count"));
+    kerb_car_forces out[1];
+    assert_int_equal(kerb_cars_compute_forces(NULL, NULL, NULL, NULL, -1, 1.0 / 60.0, out, NULL),
+                     KERB_ERROR_INVALID_INPUT);
+}
+
 static void test_garbage_def(void **unused) {
     (void)unused;
     for (unsigned char seed = 0; seed < 64; ++seed) {
@@ -443,7 +455,7 @@ int main(void) {
         cmocka_unit_test(test_step_bad_surfaces), cmocka_unit_test(test_null_arguments),
         cmocka_unit_test(test_garbage_def),       cmocka_unit_test(test_garbage_model_and_car),
         cmocka_unit_test(test_bad_states),        cmocka_unit_test(test_loop_misuse),
-        cmocka_unit_test(test_track_misuse),
+        cmocka_unit_test(test_track_misuse),      cmocka_unit_test(test_negative_count_message),
 #ifdef KERB_MISUSE_WITH_IO
         cmocka_unit_test(test_io_misuse),
 #endif

@@ -40,11 +40,15 @@
  *     may continue on following lines that start with whitespace. Lines are
  *     at most KERB_IO_MAX_LINE characters.
  *
+ *   Every file: lines end with LF or CR LF; a UTF-8 byte order mark at the
+ *   start is skipped.
+ *
  *   Input script (assets/inputs/ *.csv): comma-separated. Lines starting with
  *     # are comments, blank lines are skipped. The first other line is the
  *     header naming the columns, in any order: t, throttle, brake, steer
- *     (required), handbrake, gear (optional). t in seconds (>= 0, strictly
- *     increasing), throttle/brake/handbrake 0..1, steer -1..1 (positive
+ *     (required), handbrake, gear (optional). t in seconds (0..1e12, each
+ *     row more than KERB_INPUT_SCRIPT_TIME_TOLERANCE after the one
+ *     before), throttle/brake/handbrake 0..1, steer -1..1 (positive
  *     left), gear -1 (reverse), 0 (neutral), 1..KERB_MAX_GEARS, or an empty
  *     cell (or "auto") for the automatic gearbox. Each row holds until the
  *     next one.
@@ -74,7 +78,8 @@ extern "C" {
  *  line break). Longer lists continue on indented lines. */
 #define KERB_IO_MAX_LINE 198
 
-/** Largest file the *_load() functions read (bytes). */
+/** Largest file the *_load() functions read (bytes): a file of exactly
+ *  this size is read, a larger one refused. */
 #define KERB_IO_MAX_FILE_SIZE (64L * 1024L * 1024L)
 
 typedef enum kerb_io_result {
@@ -142,6 +147,12 @@ KERB_API kerb_io_result kerb_io_car_load(const char *path, kerb_car_def *def, ke
 /* Input scripts                                                            */
 /* ------------------------------------------------------------------------ */
 
+/** How early a row takes hold (s): kerb_input_script_sample() uses a row
+ *  from t - KERB_INPUT_SCRIPT_TIME_TOLERANCE on, so that a step time
+ *  computed as k / hz still finds the row written for it. Rows must
+ *  therefore be more than this apart. */
+#define KERB_INPUT_SCRIPT_TIME_TOLERANCE 1e-9
+
 /** One row of a script: the controls from time t on. */
 typedef struct kerb_input_row {
     double t;             /**< (s) */
@@ -170,7 +181,8 @@ KERB_API kerb_io_result kerb_input_script_load(const char *path, kerb_input_scri
 /** Frees the rows and zeroes the struct. NULL is ignored. */
 KERB_API void kerb_input_script_free(kerb_input_script *script);
 
-/** The controls at time t (s): the row with the largest row t <= t + 1e-9,
+/** The controls at time t (s): the row with the largest row t <= t +
+ *  KERB_INPUT_SCRIPT_TIME_TOLERANCE,
  *  or kerb_default_input() before the first row (or for an empty script).
  *  Binary search, O(log rows). Returns the index of the row used, or -1. */
 KERB_API long kerb_input_script_sample(const kerb_input_script *script, double t, kerb_car_input *out);

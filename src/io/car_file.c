@@ -215,7 +215,7 @@ static int gear_item(kerb_io_ini *ini, const char *qkey, const char *text, void 
     kerb_gearbox_def *g = ctx;
     double r;
     if (!kerb_io_parse_double(text, &r)) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not a number", text);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' %s", text, kerb_io_number_problem(text));
         return 0;
     }
     if (g->gear_count >= KERB_MAX_GEARS) {
@@ -269,7 +269,7 @@ static int on_published(kerb_io_ini *ini, car_parse *p, const char *key, const c
     }
     double v;
     if (!kerb_io_parse_double(value, &v)) {
-        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not a number", value);
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' %s", value, kerb_io_number_problem(value));
         return 0;
     }
     if (!(v > 0.0)) {
@@ -339,7 +339,7 @@ static int on_value(kerb_io_ini *ini, const char *section, const char *key, cons
     case F_ANGLE: {
         double v;
         if (!kerb_io_parse_double(value, &v)) {
-            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not a number", value);
+            kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' %s", value, kerb_io_number_problem(value));
             return 0;
         }
         /* Same operation order as "deg * pi / 180" in C source, so a file in

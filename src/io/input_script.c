@@ -63,6 +63,9 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
     char cells[MAX_CELLS][64];
     kerb_io_result res = KERB_IO_OK;
 
+    /* A UTF-8 byte order mark, as spreadsheets write, is not part of the
+     * header (the INI reader skips it too). */
+    if (length >= 3 && memcmp(text, "\xEF\xBB\xBF", 3) == 0) pos = 3;
     while (pos < length && res == KERB_IO_OK) {
         const char *line = text + pos;
         size_t n = 0;
@@ -72,6 +75,10 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
         if (n > 0 && line[n - 1] == '\r') --n;
         if (memchr(line, '\0', n)) {
             res = kerb_io_fail(err, file, line_no, "", "NUL character in text");
+            break;
+        }
+        if (memchr(line, '\r', n)) {
+            res = kerb_io_fail(err, file, line_no, "", KERB_IO_BARE_CR_MESSAGE);
             break;
         }
         if (blank_or_comment(line, n)) continue;
@@ -134,14 +141,16 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
             }
             double v;
             if (!kerb_io_parse_double(cells[c], &v)) {
-                res = kerb_io_fail(err, file, line_no, cname, "'%s' is not a number", cells[c]);
+                res = kerb_io_fail(err, file, line_no, cname, "'%s' %s", cells[c], kerb_io_number_problem(cells[c]));
                 break;
             }
             const double lo = col == COL_STEER ? -1.0 : 0.0;
             const double hi = col == COL_T ? 1e12 : 1.0;
             if (v < lo || v > hi) {
-                if (col == COL_T)
-                    res = kerb_io_fail(err, file, line_no, cname, "time %g is negative", v);
+                if (col == COL_T && v < lo)
+                    res = kerb_io_fail(err, file, line_no, cname, "time %g s is negative", v);
+                else if (col == COL_T)
+                    res = kerb_io_fail(err, file, line_no, cname, "time %g s is past the largest allowed, %g s", v, hi);
                 else
                     res = kerb_io_fail(err, file, line_no, cname, "%g is outside %g..%g", v, lo, hi);
                 break;
@@ -170,6 +179,14 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
         if (count > 0 && !(row.t > rows[count - 1].t)) {
             res = kerb_io_fail(err, file, line_no, "t", "time %.9g does not increase (previous row %.9g)", row.t,
                                rows[count - 1].t);
+            break;
+        }
+        /* As kerb_input_script_sample() has it: otherwise this row would
+         * already hold at the previous row's time, which then never holds. */
+        if (count > 0 && !(row.t > rows[count - 1].t + KERB_INPUT_SCRIPT_TIME_TOLERANCE)) {
+            res = kerb_io_fail(err, file, line_no, "t",
+                               "time %.17g is within %g s of the previous row's (%.17g), which would never be used",
+                               row.t, KERB_INPUT_SCRIPT_TIME_TOLERANCE, rows[count - 1].t);
             break;
         }
         if (count == cap) {
@@ -216,15 +233,16 @@ void kerb_input_script_free(kerb_input_script *script) {
 
 long kerb_input_script_sample(const kerb_input_script *script, double t, kerb_car_input *out) {
     if (!out) return -1;
-    if (!script || script->row_count == 0 || !script->rows || !(t + 1e-9 >= script->rows[0].t)) {
+    if (!script || script->row_count == 0 || !script->rows ||
+        !(t + KERB_INPUT_SCRIPT_TIME_TOLERANCE >= script->rows[0].t)) {
         *out = kerb_default_input();
         return -1;
     }
-    /* Largest index with rows[i].t <= t + 1e-9. */
+    /* Largest index with rows[i].t <= t + tolerance. */
     size_t lo = 0, hi = script->row_count; /* rows[lo] qualifies; rows[hi..] do not */
     while (hi - lo > 1) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (script->rows[mid].t <= t + 1e-9)
+        if (script->rows[mid].t <= t + KERB_INPUT_SCRIPT_TIME_TOLERANCE)
             lo = mid;
         else
             hi = mid;

@@ -68,8 +68,12 @@ kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length, 
         kerb_io_fail(error, path, 0, "", "cannot open: %s", strerror(errno));
         return KERB_IO_ERROR_OPEN;
     }
+    /* Room for one byte past the limit tells a file of exactly the limit
+     * (read) from a larger one (refused), plus the terminating NUL. */
+    const size_t limit = (size_t)KERB_IO_MAX_FILE_SIZE;
     size_t cap = 4096, len = 0;
     char *buf = malloc(cap);
+    int read_errno = 0;
     if (!buf) {
         fclose(f);
         kerb_io_fail(error, path, 0, "", "out of memory");
@@ -77,13 +81,9 @@ kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length, 
     }
     for (;;) {
         if (len + 1 >= cap) {
-            if (cap >= (size_t)KERB_IO_MAX_FILE_SIZE) {
-                free(buf);
-                fclose(f);
-                kerb_io_fail(error, path, 0, "", "file larger than %ld bytes", (long)KERB_IO_MAX_FILE_SIZE);
-                return KERB_IO_ERROR_OPEN;
-            }
-            char *bigger = realloc(buf, cap * 2);
+            if (len > limit) break;
+            const size_t next = cap * 2 < limit + 2 ? cap * 2 : limit + 2;
+            char *bigger = realloc(buf, next);
             if (!bigger) {
                 free(buf);
                 fclose(f);
@@ -91,17 +91,30 @@ kerb_io_result kerb_io_read_file(const char *path, char **text, size_t *length, 
                 return KERB_IO_ERROR_MEMORY;
             }
             buf = bigger;
-            cap *= 2;
+            cap = next;
         }
+        errno = 0;
         const size_t got = fread(buf + len, 1, cap - 1 - len, f);
         len += got;
-        if (got == 0) break;
+        if (got == 0) {
+            read_errno = errno;
+            break;
+        }
     }
     const int bad = ferror(f);
     fclose(f);
     if (bad) {
         free(buf);
-        kerb_io_fail(error, path, 0, "", "read error");
+        if (read_errno == EISDIR)
+            kerb_io_fail(error, path, 0, "", "is a directory, not a file");
+        else
+            kerb_io_fail(error, path, 0, "", "read error: %s", read_errno ? strerror(read_errno) : "unknown");
+        return KERB_IO_ERROR_OPEN;
+    }
+    if (len > limit) {
+        free(buf);
+        kerb_io_fail(error, path, 0, "", "file larger than %ld bytes (KERB_IO_MAX_FILE_SIZE)",
+                     (long)KERB_IO_MAX_FILE_SIZE);
         return KERB_IO_ERROR_OPEN;
     }
     buf[len] = '\0';
@@ -126,6 +139,27 @@ int kerb_io_parse_double(const char *s, double *out) {
     if (*end) return 0;
     *out = v;
     return 1;
+}
+
+const char *kerb_io_number_problem(const char *s) {
+    double v;
+    if (kerb_io_parse_double(s, &v)) return NULL;
+    while (is_blank(*s)) ++s;
+    const char *p = s;
+    while (*p && !is_blank(*p) &&
+           (isdigit((unsigned char)*p) || *p == '.' || *p == '-' || *p == '+' || *p == 'e' || *p == 'E'))
+        ++p;
+    const char *rest = p;
+    while (is_blank(*rest)) ++rest;
+    if (p == s || *rest) return "is not a number (plain decimal, such as -1.5 or 2e3)";
+    char *end = NULL;
+    errno = 0;
+    const double w = strtod(s, &end);
+    if (end != p) return "is not a number (plain decimal, such as -1.5 or 2e3)";
+    if (errno == ERANGE && fabs(w) < 1.0)
+        return "is too close to zero for a double (magnitude below 2.2e-308): write 0 or a larger value";
+    if (errno == ERANGE || !isfinite(w)) return "is too large for a double (magnitude above 1.8e308)";
+    return "is not a number (plain decimal, such as -1.5 or 2e3)";
 }
 
 int kerb_io_parse_int(const char *s, int *out) {
@@ -200,6 +234,10 @@ static char *line_reader(char *str, int num, void *stream) {
     if (content > 0 && start[content - 1] == '\r') --content;
     if (memchr(start, '\0', content)) {
         ini_record(ini, ini->line, "", "NUL character in text");
+        return NULL;
+    }
+    if (memchr(start, '\r', content)) {
+        ini_record(ini, ini->line, "", KERB_IO_BARE_CR_MESSAGE);
         return NULL;
     }
     if (content > KERB_IO_MAX_LINE || (int)content + 2 > num) {

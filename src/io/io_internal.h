@@ -25,6 +25,15 @@ kerb_io_result kerb_io_parse_begin(const char *name, int args_ok, size_t state_s
 /* Parses a whole string as a finite double (surrounding blanks allowed). */
 int kerb_io_parse_double(const char *s, double *out);
 
+/* Why kerb_io_parse_double() refuses s, as a phrase that follows the
+ * quoted text ("is not a number ...", "is too close to zero ..."); NULL if
+ * it does not. */
+const char *kerb_io_number_problem(const char *s);
+
+/* What the readers say of a carriage return that does not end a line. */
+#define KERB_IO_BARE_CR_MESSAGE                                                                                        \
+    "carriage return inside a line: lines must end with LF or CR LF (old Mac files end lines with CR alone)"
+
 /* Parses a whole string as an int (surrounding blanks allowed). */
 int kerb_io_parse_int(const char *s, int *out);
 

@@ -37,10 +37,9 @@
 #define TAIL_SECONDS 2.0
 #define MAX_HZ 100000
 #define MAX_STEPS 100000000L
-/* The plot keeps at most this many steps (every step, then every second,
- * fourth, ... as the run grows): 7 MB, where a long run kept all of its
- * steps (1e8 of them, 9.6 GB) whether plotted or not. The plot draws
- * 2,000 points at most. */
+/* The plot keeps at most this many steps (7 MB: every step, then every
+ * second, fourth, ... as the run grows), so its memory does not grow with
+ * the run; it draws 2,000 points at most. */
 #define MAX_PLOT_SAMPLES 65536
 
 static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * kerb_game_loop - a complete game loop around kerb, without a window.
+ * kerb-game-loop - a complete game loop around kerb, without a window.
  *
  * The "display" delivers frames at uneven intervals (a 60 Hz screen with
  * jitter, a stretch at 144 Hz, a slow stretch at 30 Hz and one long hitch,
@@ -15,7 +15,7 @@
  *
  * reproduces the run and prints the same checksum.
  *
- * Usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]
+ * Usage: kerb-game-loop OUT.csv [--hz N] [--seconds S]
  *   OUT.csv     where to write the recorded inputs
  *   --hz N      physics steps per second (default 60)
  *   --seconds S wall-clock time to run the loop for (default 20)
@@ -27,6 +27,8 @@
 
 #include "kerb/kerb.h"
 #include "kerb/kerb_loop.h"
+
+#include "output.h"
 
 #define PI 3.14159265358979323846
 
@@ -97,14 +99,28 @@ static kerb_car_input driver(const kerb_car *car) {
 
 /* ---- The loop ---------------------------------------------------------- */
 
-static void usage(void) { fprintf(stderr, "usage: kerb_game_loop OUT.csv [--hz N] [--seconds S]\n"); }
+static const char *const usage_text = "usage: kerb-game-loop OUT.csv [--hz N] [--seconds S]\n"
+                                      "       kerb-game-loop --help\n"
+                                      "\n"
+                                      "Runs a fixed-step game loop around the Corvette C5 preset, without a\n"
+                                      "window, and records each step's input as an input script.\n"
+                                      "\n"
+                                      "  OUT.csv      where to write the recorded inputs (written whole or not\n"
+                                      "               at all; never over a link or a device)\n"
+                                      "  --hz N       physics steps per second (default 60)\n"
+                                      "  --seconds S  wall-clock time to run the loop for (default 20)\n";
+
+static void usage(void) { fputs(usage_text, stderr); }
 
 int main(int argc, char **argv) {
     const char *out_path = NULL;
     int hz = 60;
     double seconds = 20.0;
     for (int i = 1; i < argc; ++i) {
-        if (strcmp(argv[i], "--hz") == 0 && i + 1 < argc) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--hz") == 0 && i + 1 < argc) {
             hz = atoi(argv[++i]);
         } else if (strcmp(argv[i], "--seconds") == 0 && i + 1 < argc) {
             seconds = atof(argv[++i]);
@@ -139,15 +155,14 @@ int main(int argc, char **argv) {
         return 2;
     }
 
-    FILE *out = fopen(out_path, "w");
-    if (!out) {
-        perror(out_path);
-        return 1;
-    }
+    kerb_demo_outputs_clean_on_signal();
+    kerb_demo_output output;
+    if (!kerb_demo_output_open(&output, "kerb-game-loop", out_path)) return 1;
+    FILE *out = output.f;
     kerb_input_recorder recorder;
     if (kerb_input_recorder_init(&recorder, (double)hz, NULL, 0, out, 1) != KERB_RECORD_OK) {
         fprintf(stderr, "%s: cannot write\n", out_path);
-        fclose(out);
+        kerb_demo_output_discard(&output);
         return 1;
     }
 
@@ -176,13 +191,13 @@ int main(int argc, char **argv) {
             kerb_result r = kerb_car_step(&car, &input, stepper.dt);
             if (r != KERB_OK) {
                 fprintf(stderr, "step: %s\n", kerb_result_string(r));
-                fclose(out);
+                kerb_demo_output_discard(&output);
                 return 1;
             }
             kerb_record_result rr = kerb_input_recorder_record(&recorder, &input);
             if (rr != KERB_RECORD_OK) {
                 fprintf(stderr, "record: %s\n", kerb_record_result_string(rr));
-                fclose(out);
+                kerb_demo_output_discard(&output);
                 return 1;
             }
         }
@@ -205,13 +220,10 @@ int main(int argc, char **argv) {
 
     if (kerb_input_recorder_finish(&recorder) != KERB_RECORD_OK) {
         fprintf(stderr, "%s: write failed\n", out_path);
-        fclose(out);
+        kerb_demo_output_discard(&output);
         return 1;
     }
-    if (fclose(out) != 0) {
-        perror(out_path);
-        return 1;
-    }
+    if (!kerb_demo_output_commit(&output, "kerb-game-loop")) return 1;
 
     printf("frames %lld, wall %.9f s, simulated %.9f s, dropped %.9f s (%lld steps)\n", (long long)frames,
            (double)wall_ns * 1e-9, kerb_stepper_time(&stepper), kerb_stepper_dropped_time(&stepper),

@@ -25,6 +25,8 @@
 #ifdef KERB_REPLAY_HAVE_BOX2D
 #include "kerb/kerb_box2d.h"
 #endif
+#include "assets.h"
+#include "output.h"
 
 #define HZ 60
 #define MAX_CL 4096
@@ -134,20 +136,48 @@ static double printed(double v, char *buf, size_t size) {
 
 static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
+static const char *const usage_text = "usage: kerb-lap-driver [--car FILE] [--track FILE] --out FILE\n"
+                                      "       kerb-lap-driver --help\n"
+                                      "\n"
+                                      "Drives a lap along a track's line with a simple speed profile and\n"
+                                      "records the inputs as an input script (how inputs/lap_kerb_ring.csv was\n"
+                                      "made). Files given by name are also looked up in the bundled assets.\n"
+                                      "\n"
+                                      "  --car FILE         car file (default corvette_c5.ini)\n"
+                                      "  --track FILE       track file with a [line] (default kerb_ring.ini)\n"
+                                      "  --out FILE         where to write the input script (written whole or not\n"
+                                      "                     at all, never over an input, a link or a device)\n";
+
 int main(int argc, char **argv) {
-    const char *car_path = NULL, *track_path = NULL, *out_path = NULL;
-    for (int i = 1; i + 1 < argc; i += 2) {
-        if (strcmp(argv[i], "--car") == 0)
-            car_path = argv[i + 1];
+    const char *car_path = "corvette_c5.ini", *track_path = "kerb_ring.ini", *out_path = NULL;
+    for (int i = 1; i < argc; ++i) {
+        const char **target = NULL;
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
+            fputs(usage_text, stdout);
+            return 0;
+        } else if (strcmp(argv[i], "--car") == 0)
+            target = &car_path;
         else if (strcmp(argv[i], "--track") == 0)
-            track_path = argv[i + 1];
+            target = &track_path;
         else if (strcmp(argv[i], "--out") == 0)
-            out_path = argv[i + 1];
+            target = &out_path;
+        if (!target || i + 1 >= argc) {
+            fprintf(stderr, "kerb-lap-driver: %s '%s'\n%s", target ? "no value for" : "unknown option", argv[i],
+                    usage_text);
+            return 2;
+        }
+        *target = argv[++i];
     }
-    if (!car_path || !track_path || !out_path) {
-        fprintf(stderr, "usage: kerb-lap-driver --car FILE --track FILE --out FILE\n");
+    if (!out_path) {
+        fprintf(stderr, "kerb-lap-driver: --out FILE is required\n%s", usage_text);
         return 2;
     }
+    char car_buf[4300], track_buf[4300];
+    car_path = kerb_demo_find_asset(argv[0], "cars", car_path, car_buf, sizeof car_buf);
+    track_path = kerb_demo_find_asset(argv[0], "tracks", track_path, track_buf, sizeof track_buf);
+    const char *const inputs[2] = {car_path, track_path};
+    if (!kerb_demo_outputs_check("kerb-lap-driver", &out_path, 1, inputs, 2)) return 1;
+    kerb_demo_outputs_clean_on_signal();
     kerb_car_def def;
     kerb_io_error err;
     char msg[600];
@@ -188,11 +218,9 @@ int main(int argc, char **argv) {
         return 1;
     }
 #endif
-    FILE *out = fopen(out_path, "w");
-    if (!out) {
-        perror(out_path);
-        return 1;
-    }
+    kerb_demo_output output;
+    if (!kerb_demo_output_open(&output, "kerb-lap-driver", out_path)) return 1;
+    FILE *out = output.f;
     fprintf(out,
             "# A full lap of the Kerb Ring (assets/tracks/kerb_ring.ini) in the Corvette\n"
             "# C5, from the pole slot, anticlockwise, with a handbrake flick into the\n"
@@ -292,10 +320,11 @@ int main(int argc, char **argv) {
 #endif
         if (r != KERB_OK) {
             fprintf(stderr, "step: %s\n", kerb_result_string(r));
+            kerb_demo_output_discard(&output);
             return 1;
         }
     }
-    fclose(out);
+    if (!kerb_demo_output_commit(&output, "kerb-lap-driver")) return 1;
     printf("lap %s after %.2f s, stopped at %.2f s, %ld rows\n", finished_step >= 0 ? "done" : "NOT done",
            finished_step / (double)HZ, (double)k / HZ, k);
 #ifdef KERB_REPLAY_HAVE_BOX2D

@@ -11,8 +11,9 @@
  *   kerb-replay --help
  *
  * Exit status 0 on success, 1 on any error (reported on stderr), 2 on bad
- * usage. Output files are written to a temporary name and renamed at the
- * end, so a failed run leaves none behind.
+ * usage. Output files are written to a unique temporary file beside them
+ * and renamed at the end, so a failed or interrupted run leaves none
+ * behind (output.c).
  */
 #include <errno.h>
 #include <math.h>
@@ -28,13 +29,19 @@
 #include "kerb/kerb_box2d.h"
 #endif
 
+#include "assets.h"
 #include "html.h"
+#include "output.h"
 #include "replay.h"
 
 /* Seconds simulated after the script's last row when --duration is not given. */
 #define TAIL_SECONDS 2.0
 #define MAX_HZ 100000
 #define MAX_STEPS 100000000L
+/* The plot keeps at most this many steps (7 MB: every step, then every
+ * second, fourth, ... as the run grows), so its memory does not grow with
+ * the run; it draws 2,000 points at most. */
+#define MAX_PLOT_SAMPLES 65536
 
 static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
                                       "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
@@ -44,15 +51,25 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "\n"
                                       "  --car FILE          car file (assets/cars/*.ini)\n"
                                       "  --inputs FILE       input script (assets/inputs/*.csv)\n"
+                                      "                      (a car, script or track that is not found as given\n"
+                                      "                      is looked up in $KERB_DATA_DIR, then in the bundled\n"
+                                      "                      assets installed with kerb-replay: --car\n"
+                                      "                      corvette_c5.ini --inputs launch.csv works anywhere)\n"
                                       "  --track FILE        track file (assets/tracks/*.ini): surfaces under the\n"
                                       "                      wheels, walls with the box2d integrator; the car starts\n"
                                       "                      on the first grid slot (else at the origin, heading +x)\n"
-                                      "  --hz N              fixed steps per second (default 60)\n"
+                                      "  --hz N              fixed steps per second, 4..100000 (default 60)\n"
                                       "  --duration S        simulated seconds (default: last script row + 2 s)\n"
                                       "  --out FILE          trajectory CSV, one row per step plus t = 0\n"
                                       "  --svg FILE          plot: track, path coloured by speed, telemetry\n"
                                       "  --html FILE         a page that plays the run back (one file, works\n"
                                       "                      offline): the car on the track, skid marks, gauges\n"
+                                      "                      (each output is written to FILE.partial-XXXXXX\n"
+                                      "                      and renamed to FILE when the run succeeds; an\n"
+                                      "                      output naming an input or another output is\n"
+                                      "                      refused, and so is one that exists as anything\n"
+                                      "                      but a regular file: a symbolic link, device or\n"
+                                      "                      FIFO is never replaced nor written through)\n"
                                       "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
                                       "                      default is box2d with a track if built with Box2D\n"
                                       "  --report            measure the car's spec sheet and compare it with\n"
@@ -60,6 +77,7 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
 
 typedef struct options {
     const char *car, *inputs, *track, *out, *svg, *html, *integrator;
+    char car_buf[4300], inputs_buf[4300], track_buf[4300]; /* where car, inputs, track were found */
     int hz;
     double duration; /* < 0: not given */
     int report;
@@ -101,16 +119,24 @@ static int parse_options(int argc, char **argv, options *o) {
             char *end = NULL;
             errno = 0;
             if (a[2] == 'h') {
+                /* Each step lasts 1/hz, which kerb refuses past KERB_MAX_DT. */
+                const long min_hz = (long)ceil(1.0 / KERB_MAX_DT);
                 const long hz = strtol(v, &end, 10);
-                if (end == v || *end || errno || hz < 1 || hz > MAX_HZ) {
-                    fprintf(stderr, "kerb-replay: --hz %s: expected an integer 1..%d\n", v, MAX_HZ);
+                if (end == v || *end || errno || hz < min_hz || hz > MAX_HZ) {
+                    fprintf(stderr,
+                            "kerb-replay: --hz %s: expected an integer %ld..%d (a step lasts at most "
+                            "KERB_MAX_DT = %g s)\n",
+                            v, min_hz, MAX_HZ, KERB_MAX_DT);
                     return 0;
                 }
                 o->hz = (int)hz;
             } else {
-                const double d = strtod(v, &end);
-                if (end == v || *end || errno || !(d > 0.0) || !isfinite(d)) {
-                    fprintf(stderr, "kerb-replay: --duration %s: expected seconds > 0\n", v);
+                /* Plain decimals only, as in the files kerb reads: strtod
+                 * alone would also take hex, "inf" and "nan". */
+                const size_t digits = strspn(v, "0123456789.eE+-");
+                const double d = digits == strlen(v) ? strtod(v, &end) : 0.0;
+                if (digits != strlen(v) || end == v || *end || errno || !(d > 0.0) || !isfinite(d)) {
+                    fprintf(stderr, "kerb-replay: --duration %s: expected seconds > 0, a plain decimal number\n", v);
                     return 0;
                 }
                 o->duration = d;
@@ -138,70 +164,15 @@ static int parse_options(int argc, char **argv, options *o) {
         fprintf(stderr, "kerb-replay: --integrator %s: expected standalone or box2d\n", o->integrator);
         return 0;
     }
+    o->car = kerb_demo_find_asset(argv[0], "cars", o->car, o->car_buf, sizeof o->car_buf);
+    o->inputs = kerb_demo_find_asset(argv[0], "inputs", o->inputs, o->inputs_buf, sizeof o->inputs_buf);
+    o->track = kerb_demo_find_asset(argv[0], "tracks", o->track, o->track_buf, sizeof o->track_buf);
     return 1;
 }
 
 static void print_io_error(const kerb_io_error *e) {
     char buf[600];
     fprintf(stderr, "kerb-replay: %s\n", kerb_io_error_format(e, buf, sizeof buf));
-}
-
-/* ---- output files: written under a temporary name, renamed on success ---- */
-
-typedef struct out_file {
-    FILE *f;
-    char *final_path;
-    char *temp_path;
-} out_file;
-
-static int out_open(out_file *o, const char *path) {
-    memset(o, 0, sizeof *o);
-    if (!path) return 1;
-    const size_t n = strlen(path);
-    o->final_path = malloc(n + 1);
-    o->temp_path = malloc(n + 16);
-    if (!o->final_path || !o->temp_path) {
-        fprintf(stderr, "kerb-replay: out of memory\n");
-        return 0;
-    }
-    memcpy(o->final_path, path, n + 1);
-    snprintf(o->temp_path, n + 16, "%s.partial", path);
-    o->f = fopen(o->temp_path, "wb");
-    if (!o->f) {
-        fprintf(stderr, "kerb-replay: cannot write %s: %s\n", o->temp_path, strerror(errno));
-        return 0;
-    }
-    return 1;
-}
-
-static void out_discard(out_file *o) {
-    if (o->f) {
-        fclose(o->f);
-        remove(o->temp_path);
-    }
-    free(o->final_path);
-    free(o->temp_path);
-    memset(o, 0, sizeof *o);
-}
-
-static int out_commit(out_file *o) {
-    int ok = 1;
-    if (o->f) {
-        const int bad = ferror(o->f);
-        if (fclose(o->f) != 0 || bad) {
-            fprintf(stderr, "kerb-replay: write error on %s\n", o->temp_path);
-            ok = 0;
-        } else if (rename(o->temp_path, o->final_path) != 0) {
-            fprintf(stderr, "kerb-replay: cannot rename %s to %s: %s\n", o->temp_path, o->final_path, strerror(errno));
-            ok = 0;
-        }
-        o->f = NULL;
-        if (!ok) remove(o->temp_path);
-    }
-    free(o->final_path);
-    free(o->temp_path);
-    memset(o, 0, sizeof *o);
-    return ok;
 }
 
 /* ---- trajectory --------------------------------------------------------- */
@@ -303,15 +274,19 @@ static int run_replay(const options *o) {
     memset(&script, 0, sizeof script);
     kerb_track *track = NULL;
     replay_sample *samples = NULL;
-    out_file csv, svg, html;
+    kerb_demo_output csv, svg, html;
     memset(&csv, 0, sizeof csv);
     memset(&svg, 0, sizeof svg);
     memset(&html, 0, sizeof html);
+    csv.slot = svg.slot = html.slot = -1;
 #ifdef KERB_REPLAY_HAVE_BOX2D
     kerb_b2_world *world = NULL;
     kerb_b2_car *b2car = NULL;
 #endif
 
+    const char *const outputs[3] = {o->out, o->svg, o->html};
+    const char *const inputs[3] = {o->car, o->inputs, o->track};
+    if (!kerb_demo_outputs_check("kerb-replay", outputs, 3, inputs, 3)) goto done;
     if (kerb_io_car_load(o->car, &def, NULL, &err) != KERB_IO_OK) {
         print_io_error(&err);
         goto done;
@@ -404,12 +379,19 @@ static int run_replay(const options *o) {
     }
 #endif
 
-    samples = malloc((size_t)(steps + 1) * sizeof *samples);
-    if (!samples) {
-        fprintf(stderr, "kerb-replay: out of memory for %ld steps\n", steps);
-        goto done;
+    /* Only the plot needs the steps kept; the CSV is written as they run. */
+    size_t sample_count = 0;
+    long sample_stride = 1;
+    if (o->svg || o->html) {
+        samples = malloc((MAX_PLOT_SAMPLES + 1) * sizeof *samples);
+        if (!samples) {
+            fprintf(stderr, "kerb-replay: out of memory for the plot\n");
+            goto done;
+        }
     }
-    if (!out_open(&csv, o->out) || !out_open(&svg, o->svg) || !out_open(&html, o->html)) goto done;
+    if (!kerb_demo_output_open(&csv, "kerb-replay", o->out) || !kerb_demo_output_open(&svg, "kerb-replay", o->svg) ||
+        !kerb_demo_output_open(&html, "kerb-replay", o->html))
+        goto done;
     if (csv.f) csv_header(csv.f);
 
     kerb_surface_type types[KERB_WHEEL_COUNT];
@@ -456,7 +438,15 @@ static int run_replay(const options *o) {
         const double speed = kerb_car_speed(&car);
         if (speed > top_speed) top_speed = speed;
         if (csv.f) csv_row(csv.f, t, &car, &input, types);
-        replay_sample *s = &samples[k];
+        if (!samples || (k % sample_stride != 0 && k != steps)) continue;
+        if (sample_count == MAX_PLOT_SAMPLES) {
+            /* Full: drop every other sample, and sample half as often. */
+            for (size_t i = 0; i < MAX_PLOT_SAMPLES / 2; ++i) samples[i] = samples[2 * i];
+            sample_count = MAX_PLOT_SAMPLES / 2;
+            sample_stride *= 2;
+            if (k % sample_stride != 0 && k != steps) continue;
+        }
+        replay_sample *s = &samples[sample_count++];
         s->t = t;
         s->x = car.body.position.x;
         s->y = car.body.position.y;
@@ -476,19 +466,22 @@ static int run_replay(const options *o) {
         int driven[KERB_WHEEL_COUNT];
         driven[KERB_WHEEL_FRONT_LEFT] = driven[KERB_WHEEL_FRONT_RIGHT] = model.axle_drive_share[0] > 0.0;
         driven[KERB_WHEEL_REAR_LEFT] = driven[KERB_WHEEL_REAR_RIGHT] = model.axle_drive_share[1] > 0.0;
-        if (replay_svg_write(svg.f, track, samples, (size_t)steps + 1, driven, title) != 0) {
-            fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp_path);
+        if (replay_svg_write(svg.f, track, samples, sample_count, driven, title) != 0) {
+            fprintf(stderr, "kerb-replay: write error on %s\n", svg.temp);
             goto done;
         }
     }
     if (html.f) {
-        const replay_html_car run = {o->car, &model, samples, (size_t)steps + 1};
-        if (replay_html_write(html.f, track, &run, 1, hz, title) != 0) {
-            fprintf(stderr, "kerb-replay: write error on %s\n", html.temp_path);
+        /* The samples are every sample_stride-th step. */
+        const replay_html_car run = {o->car, &model, samples, sample_count};
+        if (replay_html_write(html.f, track, &run, 1, hz / (double)sample_stride, title) != 0) {
+            fprintf(stderr, "kerb-replay: write error on %s\n", html.temp);
             goto done;
         }
     }
-    if (!out_commit(&csv) || !out_commit(&svg) || !out_commit(&html)) goto done;
+    if (!kerb_demo_output_commit(&csv, "kerb-replay") || !kerb_demo_output_commit(&svg, "kerb-replay") ||
+        !kerb_demo_output_commit(&html, "kerb-replay"))
+        goto done;
 
     printf("car        %s\n", o->car);
     printf("inputs     %s (%lu rows)\n", o->inputs, (unsigned long)script.row_count);
@@ -507,9 +500,9 @@ static int run_replay(const options *o) {
     status = 0;
 
 done:
-    out_discard(&csv);
-    out_discard(&svg);
-    out_discard(&html);
+    kerb_demo_output_discard(&csv);
+    kerb_demo_output_discard(&svg);
+    kerb_demo_output_discard(&html);
 #ifdef KERB_REPLAY_HAVE_BOX2D
     if (world) kerb_b2_world_destroy(world);
 #endif
@@ -522,5 +515,6 @@ done:
 int main(int argc, char **argv) {
     options o;
     if (!parse_options(argc, argv, &o)) return 2;
+    kerb_demo_outputs_clean_on_signal();
     return o.report ? run_report(&o) : run_replay(&o);
 }

@@ -33,6 +33,75 @@ static kerb_vec2 predicted_velocity(const kerb_car_model *m, kerb_vec2 v_local, 
     return kerb_v2_unrotate(v_after, turn_c, turn_s);
 }
 
+/* The engine's torque at the driven wheels (N*m, signed) shared out, and the
+ * differentials set up for it. */
+static void set_drive(const kerb_car *car, kerb_substep *st, double axle_torque) {
+    const kerb_car_model *m = car->model;
+    st->engine.axle_torque = axle_torque;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) st->wi[i].drive_torque = axle_torque * 0.5 * m->axle_drive_share[i / 2];
+    kerb_differential_begin(m, car->internal.differential_slip, axle_torque, st->h, st->wi, &st->par,
+                            &st->differential);
+}
+
+/* The driven wheels' mean spin after the solve (rad/s). */
+static double driven_spin_after(const kerb_car_model *m, const kerb_substep *st) {
+    double spin[KERB_WHEEL_COUNT];
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) spin[i] = st->wo[i].spin;
+    return kerb_driveline_driven_spin(m, spin);
+}
+
+/* The four wheels solved with the differentials; the engine's torque cut
+ * to what brings the driven wheels to the engine's speed through a slipping
+ * clutch (it passes torque from the faster side to the slower, never
+ * further), or the engine to its limiter through a closed one, if all of it
+ * would drive them past within the step. */
+static void solve_wheels(const kerb_car *car, kerb_substep *st) {
+    const kerb_car_model *m = car->model;
+    kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
+    const double full = st->engine.axle_torque;
+    const double limit = kerb_driveline_drive_limit_spin(m, &st->engine, st->gear);
+    const double end_full = driven_spin_after(m, st);
+    if (!kerb_driveline_drive_limit_passed(full, limit, end_full)) return;
+    /* The end spin is nearly affine in the torque (the friction circle and
+     * the differentials bend it): the share that brings the wheels to the
+     * limit by regula falsi, Illinois-style. */
+    double lo = 0.0, hi = 1.0, end_hi = end_full;
+    set_drive(car, st, 0.0);
+    kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
+    double end_lo = driven_spin_after(m, st);
+    int side = 0;
+    /* Past the limit even without the engine's torque (the tyres turn the
+     * wheels): it passes none. */
+    int passed = 0;
+    for (int k = 0; k < 12 && !kerb_driveline_drive_limit_passed(full, limit, end_lo); ++k) {
+        const double share = lo + (hi - lo) * kerb_driveline_drive_share(limit, end_hi, end_lo);
+        set_drive(car, st, full * share);
+        kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
+        const double end = driven_spin_after(m, st);
+        passed = kerb_driveline_drive_limit_passed(full, limit, end);
+        if (fabs(end - limit) <= 1e-6 * fabs(limit) || hi - lo < 1e-9) break;
+        if (passed) {
+            hi = share;
+            end_hi = end;
+            if (side == 1) end_lo = limit + 0.5 * (end_lo - limit);
+            side = 1;
+        } else {
+            lo = share;
+            end_lo = end;
+            if (side == -1) end_hi = limit + 0.5 * (end_hi - limit);
+            side = -1;
+        }
+    }
+    if (passed && fabs(driven_spin_after(m, st) - limit) > 1e-6 * fabs(limit)) {
+        /* Not converged on the far side (the end spin can jump, where a
+         * wheel's brake or the friction circle takes hold): the best share
+         * short of the limit. */
+        set_drive(car, st, full * lo);
+        kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
+    }
+    if (st->engine.clutch_slip == 1.0) st->engine.clutch_slip = 0.0; /* caught up: closed at the step's end */
+}
+
 void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *in,
                           const kerb_surface_contact *surf, double h, int telemetry, kerb_substep *st) {
     const kerb_car_model *m = car->model;
@@ -68,7 +137,7 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
     st->gear = kerb_gearbox_step(m, gear_now, in->gear, v_local.x, car->internal.acceleration_local.x,
                                  kerb_driveline_driven_spin(m, spin), car->engine_rpm, car->clutch_slip, h);
     kerb_engine_coupling *eng = &st->engine;
-    kerb_driveline_couple(m, st->gear, spin, in->throttle, car->engine_rpm, h, eng);
+    kerb_driveline_couple(m, st->gear, spin, in->throttle, car->engine_rpm, car->clutch_slip == 0.0, h, eng);
 
     /* Each tyre's grip now (mu*N), and what it has left for the assists. */
     double peak[KERB_WHEEL_COUNT], driven_peak = 0.0, all_peak = 0.0;
@@ -108,7 +177,6 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
         kerb_wheel_solve_in_model(wn, m, axle);
         wn->telemetry = telemetry;
         wn->spin = spin[i];
-        wn->drive_torque = eng->axle_torque * 0.5 * share;
         /* The assists' estimate: the wheel with its share of the engine. */
         const double inertia = wn->inertia + eng->reflected_inertia * 0.5 * share;
         wn->brake_torque =
@@ -128,7 +196,7 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
     par->yaw_inertia = d->body.yaw_inertia;
     par->h = h;
     par->engine_inertia = eng->reflected_inertia;
-    kerb_differential_begin(m, car->internal.differential_slip, eng->axle_torque, h, st->wi, par, &st->differential);
+    set_drive(car, st, eng->axle_torque);
 }
 
 /* The wheels' new states, and the forces and yaw torque on the body, turned
@@ -210,7 +278,7 @@ static void substep_finish(const kerb_car *car, kerb_substep *st) {
 static void substep(const kerb_car *car, const kerb_body_state *body, const kerb_car_input *in,
                     const kerb_surface_contact *surf, double h, int telemetry, kerb_substep *st) {
     kerb_substep_prepare(car, body, in, surf, h, telemetry, st);
-    kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
+    solve_wheels(car, st);
     substep_finish(car, st);
 }
 

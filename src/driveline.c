@@ -4,8 +4,8 @@
  * brakes (seed 2.1-2.3). The differentials' own logic is differential.c. */
 #include "kerb_internal.h"
 
-void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
-                           double engine_rpm, double h, kerb_engine_coupling *out) {
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, int was_locked, double driven_spin,
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
     const kerb_engine_def *e = &model->def.engine;
     const kerb_gearbox_def *g = &model->def.gearbox;
     const double ratio = kerb_gearbox_ratio(g, gear) * g->final_drive_ratio;
@@ -30,7 +30,9 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
      * never stalls below idle. */
     const double slip_rpm = e->idle_rpm + throttle * (e->launch_rpm - e->idle_rpm);
     double torque;
-    if (wheel_rpm >= slip_rpm) {
+    /* A clutch that closed stays closed to within rounding of that speed:
+     * the step that catches the wheels up to the engine ends them there. */
+    if (wheel_rpm >= slip_rpm || (was_locked && wheel_rpm >= slip_rpm * (1.0 - 1e-3) && wheel_rpm >= e->idle_rpm)) {
         out->rpm = wheel_rpm;
         torque = kerb_engine_torque(e, wheel_rpm, throttle);
         out->clutch_slip = 0.0;
@@ -49,9 +51,34 @@ void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, d
 }
 
 void kerb_driveline_couple(const kerb_car_model *m, kerb_gear_state gear, const double spin[KERB_WHEEL_COUNT],
-                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out) {
+                           double throttle, double engine_rpm, int was_locked, double h, kerb_engine_coupling *out) {
     const int engaged = gear.shift_timer <= 0.0 && gear.gear != KERB_GEAR_NEUTRAL;
-    kerb_driveline_engine(m, gear.gear, engaged, kerb_driveline_driven_spin(m, spin), throttle, engine_rpm, h, out);
+    kerb_driveline_engine(m, gear.gear, engaged, was_locked, kerb_driveline_driven_spin(m, spin), throttle, engine_rpm,
+                          h, out);
+}
+
+double kerb_driveline_drive_limit_spin(const kerb_car_model *m, const kerb_engine_coupling *eng, kerb_gear_state gear) {
+    const kerb_gearbox_def *g = &m->def.gearbox;
+    const double ratio = kerb_gear_ratio(g, gear.gear) * g->final_drive_ratio;
+    /* Only while the engine drives the wheels the way they turn it. */
+    if (!(eng->axle_torque * ratio > 0.0)) return NAN;
+    /* A slipping clutch turns with the engine at its speed; a closed one
+     * lets the engine's torque take them to the limiter. */
+    const double rpm = eng->clutch_slip == 1.0 ? eng->rpm : m->def.engine.limiter_rpm;
+    return rpm / (ratio * KERB_RPM_PER_RAD_S);
+}
+
+int kerb_driveline_drive_limit_passed(double axle_torque, double limit_spin, double end_spin) {
+    /* NaN (no limit) compares false. */
+    return axle_torque > 0.0 ? end_spin > limit_spin : end_spin < limit_spin;
+}
+
+double kerb_driveline_drive_share(double limit_spin, double end_full, double end_none) {
+    /* The spins are affine in the drive torque (but for the friction
+     * circle's bound, which the solve with the share then applies). */
+    const double span = end_full - end_none;
+    if (!(fabs(span) > 0.0)) return 0.0;
+    return kerb_clamp((limit_spin - end_none) / span, 0.0, 1.0);
 }
 
 double kerb_driveline_driven_spin(const kerb_car_model *m, const double spin[KERB_WHEEL_COUNT]) {

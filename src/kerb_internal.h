@@ -142,12 +142,22 @@ typedef struct kerb_engine_coupling {
     double reflected_inertia; /* engine inertia seen at the driven wheels (kg*m^2), 0 if slipping */
 } kerb_engine_coupling;
 
-void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, double driven_spin, double throttle,
-                           double engine_rpm, double h, kerb_engine_coupling *out);
+/* was_locked: the clutch ended the last step closed. */
+void kerb_driveline_engine(const kerb_car_model *model, int gear, int engaged, int was_locked, double driven_spin,
+                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
 /* The same for a car's wheels (rad/s) and gearbox: engaged outside a shift
  * and neutral, turned by the driven wheels' mean spin. */
 void kerb_driveline_couple(const kerb_car_model *m, kerb_gear_state gear, const double spin[KERB_WHEEL_COUNT],
-                           double throttle, double engine_rpm, double h, kerb_engine_coupling *out);
+                           double throttle, double engine_rpm, int was_locked, double h, kerb_engine_coupling *out);
+/* How far the engine's torque may drive the wheels within a step: the
+ * driven wheels' mean spin (rad/s) at which a slipping clutch turns with the
+ * engine, or a closed one brings the engine to its limiter; NaN while the
+ * engine does not drive them. Then whether a solve's end spin passed it the
+ * way the torque drives, and the share of the torque that brings the wheels
+ * just to it, from the end spins with all of it and with none. */
+double kerb_driveline_drive_limit_spin(const kerb_car_model *m, const kerb_engine_coupling *eng, kerb_gear_state gear);
+int kerb_driveline_drive_limit_passed(double axle_torque, double limit_spin, double end_spin);
+double kerb_driveline_drive_share(double limit_spin, double end_full, double end_none);
 
 /* Brakes (brakes.c): torque on each wheel from pedal and handbrake (N*m). */
 void kerb_brakes_wheel_torques(const kerb_brakes_def *brakes, double pedal, double handbrake,

@@ -252,6 +252,92 @@ static void sliding_car_never_downshifts_into_over_revs(void **state) {
     }
 }
 
+/* The engine's speed (rad/s): through a closed clutch, the driven wheels'
+ * at the step's end (car->engine_rpm is the speed the step began with). */
+static double engine_speed(const kerb_car *c) {
+    const kerb_car_model *m = c->model;
+    const double ratio = kerb_gearbox_ratio(&m->def.gearbox, c->gear) * m->def.gearbox.final_drive_ratio;
+    if (c->clutch_slip == 0.0 && c->shift_timer <= 0.0 && ratio != 0.0) {
+        const double spin = m->axle_drive_share[0] * 0.5 * (c->wheels[0].spin + c->wheels[1].spin) +
+                            m->axle_drive_share[1] * 0.5 * (c->wheels[2].spin + c->wheels[3].spin);
+        return spin * ratio;
+    }
+    return c->engine_rpm * 2.0 * KT_PI / 60.0;
+}
+
+/* The car's kinetic energy with its wheels' and engine's (J). */
+static double energy(const kerb_car *c) {
+    const kerb_car_def *d = &c->model->def;
+    const kerb_body_state *b = &c->body;
+    double e = 0.5 * d->body.mass * (b->velocity.x * b->velocity.x + b->velocity.y * b->velocity.y) +
+               0.5 * d->body.yaw_inertia * b->yaw_rate * b->yaw_rate;
+    for (int i = 0; i < KERB_WHEEL_COUNT; ++i) {
+        const double inertia = i < 2 ? d->front_tyre.wheel_inertia : d->rear_tyre.wheel_inertia;
+        e += 0.5 * inertia * c->wheels[i].spin * c->wheels[i].spin;
+    }
+    return e + 0.5 * d->engine.inertia * engine_speed(c) * engine_speed(c);
+}
+
+/* Random valid defs, light wheels and engines and torques up to 300 times
+ * the bundled cars' among them, at 30 to 240 Hz, on a held throttle and
+ * steer: the engine stays within its limiter band, nothing goes NaN, and
+ * at the clutch's lock-up the car's energy grows by no more than the
+ * engine's work over the step (the slipping clutch and the limiter once let
+ * light wheels throw the engine to ten times its limiter, taking 14 kJ to
+ * 5 MJ in one step). */
+static void clutch_and_limiter_never_add_energy(void **state) {
+    (void)state;
+    kt_rng_seed(17);
+    const double rates[4] = {30.0, 60.0, 120.0, 240.0};
+    long steps = 0, lockups = 0;
+    double worst_rpm = 0.0, worst_gain = 0.0;
+    for (int k = 0; k < 400; ++k) {
+        kerb_car_def d = k % 3 == 0 ? kerb_default_car_def() : load_car(car_files[k % CAR_FILES]);
+        d.front_tyre.wheel_inertia = d.rear_tyre.wheel_inertia = exp(kt_rng_range(log(0.01), log(3.0)));
+        d.engine.inertia = exp(kt_rng_range(log(0.02), log(1.0)));
+        const double torque_scale = exp(kt_rng_range(0.0, log(k % 10 == 0 ? 300.0 : 10.0)));
+        for (int i = 0; i < d.engine.torque_point_count; ++i) d.engine.torque_curve_nm[i] *= torque_scale;
+        d.engine.engine_braking_nm *= torque_scale;
+        const double hz = rates[kt_rng_int(4)];
+        d.max_substep = 1.0 / hz;
+        const kerb_car_model m = kt_model(d);
+        kerb_car c = kt_car(&m);
+        if (kt_rng_unit() < 0.5) assert_int_equal(kerb_car_set_rolling(&c, kt_rng_range(0.0, 30.0)), KERB_OK);
+        const kerb_car_input in = kt_input(kt_rng_range(0.05, 1.0), 0.0, kt_rng_range(-1.0, 1.0));
+        /* One step first: the held throttle sets the clutch's launch speed. */
+        assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
+        for (int s = 0; s < (int)(2.0 * hz); ++s, ++steps) {
+            const double before = energy(&c);
+            const int slipped = c.clutch_slip == 1.0;
+            const double w_before = engine_speed(&c);
+            assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
+            const double w_after = engine_speed(&c);
+            /* The engine's work: its torque over the step at its speed. */
+            const double work = fabs(c.engine_torque) * 0.5 * (fabs(w_before) + fabs(w_after)) / hz;
+            const double gain = energy(&c) - before - work;
+            if (slipped && c.clutch_slip == 0.0)
+                worst_gain = kerb_max_test(worst_gain, gain / kerb_max_test(before, 1.0));
+            /* The clutch's lock-up, where the energy came from nowhere. */
+            if (slipped && c.clutch_slip == 0.0) ++lockups;
+            if (slipped && c.clutch_slip == 0.0 && !(gain <= 0.01 * before + 50.0))
+                fail_msg("def %d at %.0f Hz, step %d: energy %.0f -> %.0f J, engine work %.0f J (rpm %.0f -> %.0f, "
+                         "clutch slip %.0f, gear %d, wheel inertia %.3f, engine inertia %.3f, torque x%.1f)",
+                         k, hz, s, before, energy(&c), work, w_before * 60.0 / (2.0 * KT_PI), c.engine_rpm,
+                         c.clutch_slip, c.gear, d.rear_tyre.wheel_inertia, d.engine.inertia, torque_scale);
+            worst_rpm = kerb_max_test(worst_rpm, c.engine_rpm / d.engine.limiter_rpm);
+            if (!(c.engine_rpm <= d.engine.limiter_rpm + d.engine.limiter_band_rpm))
+                fail_msg("def %d at %.0f Hz, step %d: engine at %.0f rpm (limiter %.0f + %.0f), gear %d, clutch %.0f, "
+                         "shift %.3f, road %.1f m/s, wheel inertia %.3f, engine inertia %.3f, torque x%.1f",
+                         k, hz, s, c.engine_rpm, d.engine.limiter_rpm, d.engine.limiter_band_rpm, c.gear, c.clutch_slip,
+                         c.shift_timer, kerb_car_speed(&c), d.rear_tyre.wheel_inertia, d.engine.inertia, torque_scale);
+        }
+    }
+    print_message("%ld steps, %ld clutch lock-ups: engine at most %.4f of its limiter; energy gain past the "
+                  "engine's work at a lock-up at most %.4f of the car's\n",
+                  steps, lockups, worst_rpm, worst_gain);
+    assert_true(lockups > 100);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(handbrake_turns_every_car),
@@ -261,6 +347,7 @@ int main(void) {
         cmocka_unit_test(skid_on_the_bundled_lap),
         cmocka_unit_test(heading_is_wrapped_everywhere),
         cmocka_unit_test(sliding_car_never_downshifts_into_over_revs),
+        cmocka_unit_test(clutch_and_limiter_never_add_energy),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
-  HEADERS kerb.h kerb_export.h kerb_track.h kerb_report.h kerb_loop.h
+  HEADERS kerb.h kerb_export.h kerb_track.h kerb_report.h kerb_loop.h kerb_driver.h
   SOURCES
   version.c
   def.c
@@ -22,6 +22,7 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   track.c
   track_line.c
   lap_timer.c
+  driver.c
   report.c
   loop.c
 )

@@ -6,6 +6,16 @@ if(TARGET kerb_box2d)
   # The adapter from C: walls, surfaces, contacts, agreement, API.
   kerb_add_test(test_box2d SOURCES test_box2d.c LIBS kerb::box2d m LABELS box2d)
 
+  # The driver on every bundled car and track, on both integrators.
+  file(GLOB kerb_driver_cars ${PROJECT_SOURCE_DIR}/assets/cars/*.ini)
+  file(GLOB kerb_driver_tracks ${PROJECT_SOURCE_DIR}/assets/tracks/*.ini)
+  list(JOIN kerb_driver_cars "|" kerb_driver_cars)
+  list(JOIN kerb_driver_tracks "|" kerb_driver_tracks)
+  kerb_add_test(test_driver SOURCES test_driver.c LIBS kerb::box2d kerb::io m LABELS box2d)
+  target_compile_definitions(test_driver PRIVATE "KERB_DRIVER_CARS=\"${kerb_driver_cars}\""
+                             "KERB_DRIVER_TRACKS=\"${kerb_driver_tracks}\"")
+  set_tests_properties(test_driver PROPERTIES TIMEOUT 600)
+
   # The header from C++, with typed access to the Box2D objects.
   find_package(box2d 2.4 CONFIG REQUIRED)
   add_executable(test_box2d_cxx test_box2d_cxx.cpp)

@@ -20,6 +20,10 @@ typedef struct envelope {
     double traction_friction; /* planned friction of the driven wheels times their share of the weight */
     double braking_decel;     /* planned braking deceleration before drag (m/s^2) */
     double drive_radius;      /* the driven wheels' radius (m) */
+    /* A locked driven axle's half track over its peak slip ratio (m): its
+     * wheels scrub through a corner (slip ratio +-track*k/2), which uses up
+     * friction the corner needs; 0 without one. */
+    double locked_scrub;
 } envelope;
 
 static double axle_friction(const kerb_car_def *def, int front, double axle_load) {
@@ -87,6 +91,13 @@ static envelope envelope_of(const kerb_car_model *m, double grip_share) {
     const double radius = 0.5 * (d->front_tyre.radius + d->rear_tyre.radius);
     a = kerb_min(a, d->brakes.max_torque_nm / radius / e.mass);
     e.braking_decel = grip_share * a;
+    e.locked_scrub = 0.0;
+    if (d->driveline.differential == KERB_DIFF_LOCKED)
+        for (int axle = 0; axle < 2; ++axle)
+            if (m->axle_drive_share[axle] > 0.0) {
+                const double track = axle == 0 ? d->body.track_front : d->body.track_rear;
+                e.locked_scrub = kerb_max(e.locked_scrub, 0.5 * track / m->peak_slip_ratio[axle]);
+            }
     return e;
 }
 
@@ -122,6 +133,14 @@ static double longitudinal_share(double lateral_use) {
     return kerb_max(sqrt(1.0 - u * u), 0.2);
 }
 
+/* The lateral friction planned for a curvature (1/m): a locked axle's scrub
+ * takes its share (1 - scrub^2, which also stands for the yaw moment the
+ * scrubbing wheels put against the turn). */
+static double lateral_friction_at(const envelope *e, double curvature) {
+    const double scrub = kerb_min(e->locked_scrub * fabs(curvature), 0.8);
+    return e->lateral_friction * (1.0 - scrub * scrub);
+}
+
 /* Plans the profile into speed[0..n) for a path offset from the line by
  * offset (m), with braking scaled by brake_margin. Returns the envelope's
  * lateral friction. */
@@ -136,7 +155,7 @@ static void plan_profile(const kerb_car_model *m, const kerb_track_line *line, c
     for (int i = 0; i < n; ++i) {
         /* A corner's limit v = sqrt(mu*g/|k|) holds on both segments meeting at a point. */
         const double k = kerb_max(fabs(SEG_CURV(i)), fabs(SEG_CURV((i + n - 1) % n)));
-        speed[i] = k > 1e-9 ? sqrt(e->lateral_friction * g / k) : 1e9;
+        speed[i] = k > 1e-9 ? sqrt(lateral_friction_at(e, k) * g / k) : 1e9;
     }
     /* Top speed: where the drive force no longer beats drag. */
     for (double v = 1.0; v < 200.0; v += 0.5) {
@@ -149,7 +168,7 @@ static void plan_profile(const kerb_car_model *m, const kerb_track_line *line, c
      * twice around the closed line so the wrap settles. */
     for (int pass = 0; pass < 2 * n; ++pass) {
         const int i = n - 1 - pass % n, j = (i + 1) % n;
-        const double v = speed[j], lat = v * v * fabs(SEG_CURV(i)) / (e->lateral_friction * g);
+        const double v = speed[j], lat = v * v * fabs(SEG_CURV(i)) / (lateral_friction_at(e, SEG_CURV(i)) * g);
         const double decel = brake_margin * e->braking_decel * longitudinal_share(lat) + resistance_at(m, v) / e->mass;
         const double reach = sqrt(v * v + 2.0 * decel * SEG_LEN(i));
         if (reach < speed[i]) speed[i] = reach;
@@ -157,7 +176,7 @@ static void plan_profile(const kerb_car_model *m, const kerb_track_line *line, c
     /* Forward passes: no faster than the engine and the driven tyres get it there. */
     for (int pass = 0; pass < 2 * n; ++pass) {
         const int i = pass % n, j = (i + 1) % n;
-        const double v = speed[i], lat = v * v * fabs(SEG_CURV(i)) / (e->lateral_friction * g);
+        const double v = speed[i], lat = v * v * fabs(SEG_CURV(i)) / (lateral_friction_at(e, SEG_CURV(i)) * g);
         const double share = longitudinal_share(lat);
         const double drive =
             kerb_min(drive_force_at(m, v, e->drive_radius), e->traction_friction * share * e->mass * g);
@@ -239,6 +258,7 @@ kerb_result kerb_driver_init(kerb_driver *driver, const kerb_car_model *model, c
     d->progress = (kerb_line_progress){0};
     d->target_offset = d->line_offset;
     d->throttle = d->brake = 0.0;
+    d->steer_trim = 0.0;
     d->time = 0.0;
     d->initialised = 1;
     return KERB_OK;
@@ -401,8 +421,10 @@ static double pursuit_steer(const kerb_driver *d, const kerb_car *car, double ah
     const double k = 2.0 * ly / (lx * lx + ly * ly);
     *path_curvature = k;
     double steer = kerb_atan(d->model->wheelbase * k) / lock;
-    /* Yaw-rate damping: steer against the yaw the path does not ask for. */
-    if (v > 5.0) steer -= 0.08 * (car->body.yaw_rate - v * k);
+    /* Yaw rate: steer for the yaw the path asks for and the car does not
+     * make (understeer), against what it makes beyond (oversteer), and trim
+     * out a lasting shortfall. */
+    if (v > 5.0) steer += 0.15 * (v * k - car->body.yaw_rate) + d->steer_trim;
     return kerb_clamp(steer, -1.0, 1.0);
 }
 
@@ -442,15 +464,17 @@ kerb_result kerb_driver_control(kerb_driver *driver, const kerb_car *car, const 
     d->target_offset += kerb_clamp(wanted - d->target_offset, -rate, rate);
 
     /* Recovery: slow and pointing far off the line, or not getting on. */
-    if (v < 1.5)
+    /* (A car on grass gathers speed slowly but steadily: only a car that
+     * hardly moves is stuck.) */
+    if (v < 0.5)
         d->stuck_time += dt;
-    else if (v > 3.0)
+    else if (v > 1.5)
         d->stuck_time = 0.0;
     if (d->mode == KERB_DRIVER_RACING) {
         if (fabs(heading_error) > 75.0 * PI / 180.0 && v < 8.0) {
             d->mode = KERB_DRIVER_RECOVERING;
             d->mode_time = 0.0;
-        } else if (d->stuck_time > 1.5) {
+        } else if (d->stuck_time > 2.0) {
             d->mode = KERB_DRIVER_REVERSING;
             d->mode_time = 0.0;
         }
@@ -465,7 +489,7 @@ kerb_result kerb_driver_control(kerb_driver *driver, const kerb_car *car, const 
             d->mode = KERB_DRIVER_RACING;
             d->mode_time = 0.0;
         } else if ((clear < 1.5 * turn_radius && fabs(heading_error) > 45.0 * PI / 180.0 && v < 2.0) ||
-                   (d->stuck_time > 1.5 && d->mode_time > 1.5)) {
+                   (d->stuck_time > 2.0 && d->mode_time > 1.5)) {
             d->mode = KERB_DRIVER_REVERSING;
             d->mode_time = 0.0;
             d->stuck_time = 0.0;
@@ -496,17 +520,23 @@ kerb_result kerb_driver_control(kerb_driver *driver, const kerb_car *car, const 
         double path_k = 0.0;
         const double ahead = d->lookahead_scale * (5.0 + 0.35 * v);
         in.steer = pursuit_steer(d, car, ahead, v, &path_k);
+        const double yaw_shortfall = v * path_k - car->body.yaw_rate;
+        if (v > 5.0 && d->mode == KERB_DRIVER_RACING)
+            d->steer_trim = kerb_clamp(d->steer_trim + 0.8 * dt * yaw_shortfall, -0.3, 0.3);
+        else
+            d->steer_trim = 0.0;
         double target = kerb_min(kerb_driver_profile_speed(d, p.distance),
                                  kerb_driver_profile_speed(d, p.distance + 0.3 * v + 1.0));
         target = kerb_min(target, traffic_limit);
         if (d->mode == KERB_DRIVER_RECOVERING) target = kerb_min(target, 6.0);
+        const double throttle_cap = d->mode == KERB_DRIVER_RECOVERING ? 0.5 : 1.0;
         if (v_long < -0.3) {
             /* Rolling backwards while it wants to go forwards: stop first. */
             brake = 1.0;
         } else {
             const double e = target - v_long;
             if (e > 0.0)
-                throttle = kerb_clamp(0.4 * e, 0.0, 1.0);
+                throttle = kerb_clamp(0.4 * e, 0.0, throttle_cap);
             else if (e < -0.3)
                 brake = kerb_clamp(0.4 * (-e - 0.3), 0.0, 1.0);
         }
@@ -516,10 +546,18 @@ kerb_result kerb_driver_control(kerb_driver *driver, const kerb_car *car, const 
         for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
             const int axle = w < 2 ? 0 : 1;
             const double ratio = car->wheels[w].slip_ratio / m->peak_slip_ratio[axle];
-            if (m->axle_drive_share[axle] > 0.0 && ratio > spin) spin = ratio;
+            if (m->axle_drive_share[axle] > 0.0) {
+                /* Below 3 m/s the slip ratio says little: the rim's speed over the road. */
+                const double radius = axle == 0 ? m->def.front_tyre.radius : m->def.rear_tyre.radius;
+                const double rim_slip = car->wheels[w].spin * radius - v_long;
+                if (ratio > spin && v > 3.0) spin = ratio;
+                if (v <= 3.0 && rim_slip > 1.0) spin = kerb_max(spin, 1.0);
+            }
             if (-ratio > lock_slip) lock_slip = -ratio;
         }
-        if (spin > 0.8 || (v > 5.0 && fabs(kerb_car_sideslip(car)) > 0.15))
+        /* Lifting also lets the front bite when the car runs wide. */
+        const int running_wide = v > 5.0 && yaw_shortfall * (path_k >= 0.0 ? 1.0 : -1.0) > 0.15;
+        if (spin > 0.8 || running_wide || (v > 5.0 && fabs(kerb_car_sideslip(car)) > 0.15))
             throttle = kerb_min(throttle, kerb_max(d->throttle - 4.0 * dt, 0.0));
         else
             throttle = kerb_min(throttle, d->throttle + 2.5 * dt);

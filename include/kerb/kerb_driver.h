@@ -84,6 +84,7 @@ typedef struct kerb_driver {
     kerb_line_progress progress; /**< where the car was at the last control call */
     double target_offset;        /**< the offset it steers for now (m), moving toward the wanted one */
     double throttle, brake;      /**< the last inputs given (0..1) */
+    double steer_trim;           /**< steering added for a lasting yaw-rate shortfall (-0.3..0.3) */
     double time;                 /**< time driven (s) */
     int initialised;             /**< 1 after kerb_driver_init() */
 } kerb_driver;

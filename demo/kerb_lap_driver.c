@@ -1,25 +1,27 @@
 /* SPDX-License-Identifier: MIT */
 /*
- * kerb-lap-driver: records an input script by driving a car around a track
- * with a simple closed-loop driver (pure-pursuit steering along the track's
- * line, a speed profile from the line's curvature, a handbrake flick at the
- * tightest corner). It made assets/inputs/lap_kerb_ring.csv:
+ * kerb-lap-driver: records an input script by letting kerb's driver
+ * (kerb_driver.h) drive a car one lap around a track from the pole slot,
+ * then brake to a stop past the line:
  *
  *   kerb-lap-driver --car assets/cars/corvette_c5.ini \
- *       --track assets/tracks/kerb_ring.ini \
- *       --out assets/inputs/lap_kerb_ring.csv
+ *       --track assets/tracks/kerb_ring.ini --out lap.csv
+ *
+ * (assets/inputs/lap_kerb_ring.csv was recorded by its predecessor, with a
+ * handbrake flick into the hairpin; its checksum is pinned, so it stays.)
  *
  * It steps the car exactly as kerb-replay does by default at 60 Hz (Box2D
  * when built with it, else kerb's own integrator with the track's surfaces)
  * and drives with the values as printed in the script, so replaying the
  * script at 60 Hz retraces the recorded lap bit for bit.
  */
-#include <math.h>
+#include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "kerb/kerb.h"
+#include "kerb/kerb_driver.h"
 #include "kerb/kerb_io.h"
 #include "kerb/kerb_track.h"
 #ifdef KERB_REPLAY_HAVE_BOX2D
@@ -29,101 +31,11 @@
 #include "output.h"
 
 #define HZ 60
-#define MAX_CL 4096
-#define LATERAL_G 0.75 /* share of the tyres' grip the speed profile uses */
-#define BRAKE_G 0.50   /* deceleration the profile plans with (g) */
-#define HAIRPIN_RADIUS 30.0
 
-static double cl_x[MAX_CL], cl_y[MAX_CL], cl_s[MAX_CL], cl_v[MAX_CL], cl_r[MAX_CL];
-static int cl_n;
-static double cl_length;
-
-/* The track's line, as the polyline through its points. */
-static int read_centreline(const kerb_track *track) {
-    for (int i = 0; i < track->line.point_count && cl_n < MAX_CL; ++i) {
-        cl_x[cl_n] = track->line.points[i].position.x;
-        cl_y[cl_n] = track->line.points[i].position.y;
-        ++cl_n;
-    }
-    if (cl_n < 3) return 0;
-    /* Resample to at most 2 m spacing, so the nearest sample is close to the
-     * car's projection onto the line. */
-    static double rx[MAX_CL], ry[MAX_CL];
-    int m = 0;
-    for (int i = 0; i < cl_n && m < MAX_CL; ++i) {
-        const int j = (i + 1) % cl_n;
-        const double seg = hypot(cl_x[j] - cl_x[i], cl_y[j] - cl_y[i]);
-        const int parts = (int)ceil(seg / 2.0);
-        for (int k = 0; k < parts && m < MAX_CL; ++k) {
-            rx[m] = cl_x[i] + (cl_x[j] - cl_x[i]) * k / parts;
-            ry[m] = cl_y[i] + (cl_y[j] - cl_y[i]) * k / parts;
-            ++m;
-        }
-    }
-    memcpy(cl_x, rx, sizeof rx);
-    memcpy(cl_y, ry, sizeof ry);
-    cl_n = m;
-    return 1;
-}
-
-/* Radius of the circle through three points (large on a straight). */
-static double radius3(int a, int b, int c) {
-    const double ax = cl_x[a], ay = cl_y[a], bx = cl_x[b], by = cl_y[b], cx = cl_x[c], cy = cl_y[c];
-    const double cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
-    const double ab = hypot(bx - ax, by - ay), bc = hypot(cx - bx, cy - by), ca = hypot(ax - cx, ay - cy);
-    if (fabs(cross) < 1e-9) return 1e9;
-    return ab * bc * ca / (2.0 * fabs(cross));
-}
-
-static void speed_profile(double mu, double g) {
-    cl_s[0] = 0.0;
-    for (int i = 1; i < cl_n; ++i) cl_s[i] = cl_s[i - 1] + hypot(cl_x[i] - cl_x[i - 1], cl_y[i] - cl_y[i - 1]);
-    cl_length = cl_s[cl_n - 1] + hypot(cl_x[0] - cl_x[cl_n - 1], cl_y[0] - cl_y[cl_n - 1]);
-    for (int i = 0; i < cl_n; ++i) {
-        cl_r[i] = radius3((i + cl_n - 4) % cl_n, i, (i + 4) % cl_n);
-        cl_v[i] = sqrt(LATERAL_G * mu * g * cl_r[i]);
-        if (cl_v[i] > 80.0) cl_v[i] = 80.0;
-    }
-    /* Backward passes: slow enough to brake for every corner ahead. */
-    for (int pass = 0; pass < 2; ++pass)
-        for (int k = cl_n - 1; k >= 0; --k) {
-            const int i = k, j = (k + 1) % cl_n;
-            const double ds = hypot(cl_x[j] - cl_x[i], cl_y[j] - cl_y[i]);
-            const double v = sqrt(cl_v[j] * cl_v[j] + 2.0 * BRAKE_G * g * ds);
-            if (v < cl_v[i]) cl_v[i] = v;
-        }
-}
-
-/* Nearest centreline segment to p, searched near the previous one. */
-static int nearest(double x, double y, int from) {
-    int best = from;
-    double bd = 1e300;
-    for (int k = -10; k <= 40; ++k) {
-        const int i = ((from + k) % cl_n + cl_n) % cl_n;
-        const double d = hypot(cl_x[i] - x, cl_y[i] - y);
-        if (d < bd) {
-            bd = d;
-            best = i;
-        }
-    }
-    return best;
-}
-
-/* Point `ahead` metres along the centreline after sample i. */
-static void point_ahead(int i, double ahead, double *x, double *y) {
-    int a = i;
-    for (;;) {
-        const int b = (a + 1) % cl_n;
-        const double seg = hypot(cl_x[b] - cl_x[a], cl_y[b] - cl_y[a]);
-        if (ahead <= seg || seg <= 0.0) {
-            const double u = seg > 0.0 ? ahead / seg : 0.0;
-            *x = cl_x[a] + (cl_x[b] - cl_x[a]) * u;
-            *y = cl_y[a] + (cl_y[b] - cl_y[a]) * u;
-            return;
-        }
-        ahead -= seg;
-        a = b;
-    }
+/* The last part of a path, for the script's comment. */
+static const char *file_name(const char *path) {
+    const char *slash = strrchr(path, '/');
+    return slash ? slash + 1 : path;
 }
 
 /* Rounds to the script's printed precision and reads it back, so the
@@ -134,22 +46,25 @@ static double printed(double v, char *buf, size_t size) {
     return strtod(buf, NULL);
 }
 
-static double clamp(double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); }
-
-static const char *const usage_text = "usage: kerb-lap-driver [--car FILE] [--track FILE] --out FILE\n"
-                                      "       kerb-lap-driver --help\n"
-                                      "\n"
-                                      "Drives a lap along a track's line with a simple speed profile and\n"
-                                      "records the inputs as an input script (how inputs/lap_kerb_ring.csv was\n"
-                                      "made). Files given by name are also looked up in the bundled assets.\n"
-                                      "\n"
-                                      "  --car FILE         car file (default corvette_c5.ini)\n"
-                                      "  --track FILE       track file with a [line] (default kerb_ring.ini)\n"
-                                      "  --out FILE         where to write the input script (written whole or not\n"
-                                      "                     at all, never over an input, a link or a device)\n";
+static const char *const usage_text =
+    "usage: kerb-lap-driver [--car FILE] [--track FILE] [--skill S] [--seed N] --out FILE\n"
+    "       kerb-lap-driver --help\n"
+    "\n"
+    "Lets kerb's driver (kerb_driver.h) drive a lap of a track from the pole\n"
+    "slot and stop past the line, and records the inputs as an input script\n"
+    "that kerb-replay retraces at 60 Hz. Files given by name are also looked\n"
+    "up in the bundled assets.\n"
+    "\n"
+    "  --car FILE         car file (default corvette_c5.ini)\n"
+    "  --track FILE       track file with a [line] (default kerb_ring.ini)\n"
+    "  --skill S          the driver's skill, 0 to 1 (default 1)\n"
+    "  --seed N           the driver's seed, 0 to 2^64-1 (default 0: on the line)\n"
+    "  --out FILE         where to write the input script (written whole or not\n"
+    "                     at all, never over an input, a link or a device)\n";
 
 int main(int argc, char **argv) {
     const char *car_path = "corvette_c5.ini", *track_path = "kerb_ring.ini", *out_path = NULL;
+    const char *skill_text = "1", *seed_text = "0";
     for (int i = 1; i < argc; ++i) {
         const char **target = NULL;
         if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) {
@@ -161,12 +76,28 @@ int main(int argc, char **argv) {
             target = &track_path;
         else if (strcmp(argv[i], "--out") == 0)
             target = &out_path;
+        else if (strcmp(argv[i], "--skill") == 0)
+            target = &skill_text;
+        else if (strcmp(argv[i], "--seed") == 0)
+            target = &seed_text;
         if (!target || i + 1 >= argc) {
             fprintf(stderr, "kerb-lap-driver: %s '%s'\n%s", target ? "no value for" : "unknown option", argv[i],
                     usage_text);
             return 2;
         }
         *target = argv[++i];
+    }
+    char *end = NULL;
+    const double skill = strtod(skill_text, &end);
+    if (!end || *end || end == skill_text || !(skill >= 0.0 && skill <= 1.0)) {
+        fprintf(stderr, "kerb-lap-driver: --skill %s: expected a number from 0 to 1\n", skill_text);
+        return 2;
+    }
+    errno = 0;
+    const unsigned long long seed = strtoull(seed_text, &end, 10);
+    if (!end || *end || end == seed_text || errno || seed_text[0] == '-') {
+        fprintf(stderr, "kerb-lap-driver: --seed %s: expected an integer 0 to 2^64-1\n", seed_text);
+        return 2;
     }
     if (!out_path) {
         fprintf(stderr, "kerb-lap-driver: --out FILE is required\n%s", usage_text);
@@ -190,17 +121,17 @@ int main(int argc, char **argv) {
         fprintf(stderr, "%s\n", kerb_io_error_format(&err, msg, sizeof msg));
         return 1;
     }
-    if (!read_centreline(&track)) {
-        fprintf(stderr, "%s: the track has no [line]\n", track_path);
-        return 1;
-    }
     kerb_car_model model;
     kerb_error kerr;
     if (kerb_car_model_init(&model, &def, &kerr) != KERB_OK) {
         fprintf(stderr, "%s: %s %s\n", car_path, kerr.field, kerr.message);
         return 1;
     }
-    speed_profile(def.rear_tyre.friction, def.body.gravity);
+    static kerb_driver driver;
+    if (kerb_driver_init(&driver, &model, &track, skill, (uint64_t)seed) != KERB_OK) {
+        fprintf(stderr, "%s: the track has no [line]\n", track_path);
+        return 1;
+    }
 
     kerb_vec2 start = {0.0, 0.0};
     double heading = 0.0;
@@ -222,94 +153,44 @@ int main(int argc, char **argv) {
     if (!kerb_demo_output_open(&output, "kerb-lap-driver", out_path)) return 1;
     FILE *out = output.f;
     fprintf(out,
-            "# A full lap of the Kerb Ring (assets/tracks/kerb_ring.ini) in the Corvette\n"
-            "# C5, from the pole slot, anticlockwise, with a handbrake flick into the\n"
-            "# hairpin, then braking to a stop past the line. Recorded at %d Hz by\n"
-            "# kerb-lap-driver (demo/kerb_lap_driver.c), one row per step, automatic\n"
-            "# gearbox (empty gear cells). Replay it at 60 Hz to retrace the lap.\n",
-            HZ);
+            "# A lap of %s in %s by kerb's driver (kerb_driver.h, skill %g,\n"
+            "# seed %llu), from the pole slot, then braking to a stop past the line.\n"
+            "# Recorded at %d Hz by kerb-lap-driver, one row per step; an empty gear\n"
+            "# cell is the automatic gearbox. Replay it at 60 Hz to retrace the lap.\n",
+            file_name(track_path), file_name(car_path), skill, seed, HZ);
     fprintf(out, "t,throttle,brake,steer,handbrake,gear\n");
 
     const double dt = 1.0 / HZ;
-    const double lock = def.steering.max_angle;
-    const double wheelbase = model.wheelbase;
-    int idx = nearest(start.x, start.y, 0);
-    double travelled = 0.0, last_s = cl_s[idx];
-    double last_throttle = 0.0;
-    int handbrake_steps = 0, hairpin_done = 0, finished_step = -1;
+    kerb_lap_timer timer;
+    kerb_lap_timer_init(&timer, NULL, &track, car.body.position, 0.0);
+    int finished_step = -1;
     long k = 0;
     for (k = 0; k < 200L * HZ; ++k) {
-        idx = nearest(car.body.position.x, car.body.position.y, idx);
-        double ds = cl_s[idx] - last_s;
-        if (ds < -cl_length / 2) ds += cl_length;
-        travelled += ds;
-        last_s = cl_s[idx];
-        const double v = kerb_car_speed(&car);
-
-        /* Pure pursuit. */
-        double tx, ty;
-        point_ahead(idx, 5.0 + 0.35 * v, &tx, &ty);
-        const double c = cos(car.body.heading), s = sin(car.body.heading);
-        const double lx = c * (tx - car.body.position.x) + s * (ty - car.body.position.y);
-        const double ly = -s * (tx - car.body.position.x) + c * (ty - car.body.position.y);
-        const double ld2 = lx * lx + ly * ly;
-        const double curvature = ld2 > 1e-6 ? 2.0 * ly / ld2 : 0.0;
-        double steer = atan(curvature * wheelbase) / lock;
-        steer -= 0.08 * (car.body.yaw_rate - v * curvature) * (v > 5.0 ? 1.0 : 0.0);
-        steer = clamp(steer, -1.0, 1.0);
-
-        /* Speed: aim at the profile a little ahead. */
-        int look = idx;
-        for (int n = 0; n < 5; ++n) look = (look + 1) % cl_n;
-        double target = cl_v[look] < cl_v[idx] ? cl_v[look] : cl_v[idx];
-        double throttle = 0.0, brake = 0.0, handbrake = 0.0;
+        kerb_car_input driven;
+        if (kerb_driver_control(&driver, &car, NULL, 0, dt, &driven) != KERB_OK) {
+            fprintf(stderr, "the driver cannot drive the car\n");
+            kerb_demo_output_discard(&output);
+            return 1;
+        }
+        double throttle = driven.throttle, brake = driven.brake, steer = driven.steer, handbrake = driven.handbrake;
+        if (finished_step < 0 && timer.laps >= 1) finished_step = (int)k;
         if (finished_step >= 0) {
-            target = 0.0;
-        }
-        const double e = target - v;
-        if (e > 0.0)
-            throttle = clamp(0.35 * e, 0.0, 1.0);
-        else
-            brake = clamp(-0.5 * e, 0.0, 1.0);
-        /* Feed the throttle in, and back off as the driven wheels near their
-         * peak slip: a lap driven on the stable side of the peak replays the
-         * same at any step rate (past it, wheelspin starts or not on a hair). */
-        double spin = 0.0;
-        for (int w = 0; w < KERB_WHEEL_COUNT; ++w) {
-            const int driven = w < 2 ? model.axle_drive_share[0] > 0.0 : model.axle_drive_share[1] > 0.0;
-            if (driven && car.wheels[w].slip_ratio > spin) spin = car.wheels[w].slip_ratio;
-        }
-        const double spin_limit = 0.6 * model.peak_slip_ratio[model.axle_drive_share[1] > 0.0 ? 1 : 0];
-        if (spin > spin_limit)
-            throttle = clamp(last_throttle - 4.0 * dt, 0.0, throttle);
-        else
-            throttle = clamp(throttle, 0.0, last_throttle + 1.2 * dt);
-        last_throttle = throttle;
-
-        /* Handbrake flick on entry to the hairpin. */
-        if (!hairpin_done && finished_step < 0 && cl_r[look] < HAIRPIN_RADIUS && travelled > 0.5 * cl_length &&
-            v < 16.0) {
-            hairpin_done = 1;
-            handbrake_steps = (int)(0.15 * HZ);
-        }
-        if (handbrake_steps > 0) {
-            --handbrake_steps;
-            handbrake = 1.0;
+            /* The lap is done: straight on, braking to a stop. */
             throttle = 0.0;
-            brake = 0.0;
+            brake = 1.0;
+            if (kerb_car_speed(&car) < 0.05 && k > finished_step + HZ) break;
         }
-        if (travelled >= cl_length && finished_step < 0) finished_step = (int)k;
-        if (finished_step >= 0 && v < 0.05 && k > finished_step + HZ) break;
-
         char b1[32], b2[32], b3[32], b4[32];
         kerb_car_input in = kerb_default_input();
         in.throttle = printed(throttle, b1, sizeof b1);
         in.brake = printed(brake, b2, sizeof b2);
         in.steer = printed(steer, b3, sizeof b3);
         in.handbrake = printed(handbrake, b4, sizeof b4);
-        in.gear = KERB_GEAR_AUTOMATIC;
+        in.gear = driven.gear;
         /* Full precision: the replay picks the row with t <= step time + 1e-9. */
-        fprintf(out, "%.17g,%s,%s,%s,%s,\n", (double)k / HZ, b1, b2, b3, b4);
+        char gear[16] = "";
+        if (in.gear != KERB_GEAR_AUTOMATIC) snprintf(gear, sizeof gear, "%d", in.gear);
+        fprintf(out, "%.17g,%s,%s,%s,%s,%s\n", (double)k / HZ, b1, b2, b3, b4, gear);
         kerb_result r;
 #ifdef KERB_REPLAY_HAVE_BOX2D
         r = kerb_b2_world_step(world, &in, dt, KERB_B2_WORLD_SUBSTEPS);
@@ -323,10 +204,11 @@ int main(int argc, char **argv) {
             kerb_demo_output_discard(&output);
             return 1;
         }
+        kerb_lap_timer_update_car(&timer, &track, &car, (double)(k + 1) / HZ, NULL);
     }
     if (!kerb_demo_output_commit(&output, "kerb-lap-driver")) return 1;
-    printf("lap %s after %.2f s, stopped at %.2f s, %ld rows\n", finished_step >= 0 ? "done" : "NOT done",
-           finished_step / (double)HZ, (double)k / HZ, k);
+    printf("lap %s after %.2f s (lap time %.2f s from the line), stopped at %.2f s, %ld rows\n",
+           finished_step >= 0 ? "done" : "NOT done", finished_step / (double)HZ, timer.last_lap, (double)k / HZ, k);
 #ifdef KERB_REPLAY_HAVE_BOX2D
     kerb_b2_world_destroy(world);
 #endif

@@ -23,6 +23,7 @@
 
 #include "kerb/kerb.h"
 #include "kerb/kerb_io.h"
+#include "kerb/kerb_driver.h"
 #include "kerb/kerb_report.h"
 #include "kerb/kerb_track.h"
 #ifdef KERB_REPLAY_HAVE_BOX2D
@@ -46,7 +47,7 @@
 static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FILE [--track FILE] [--hz N]\n"
                                       "                   [--duration S] [--out trajectory.csv] [--svg plot.svg]\n"
                                       "                   [--html page.html] [--integrator standalone|box2d]\n"
-                                      "       kerb-replay --report --car FILE\n"
+                                      "       kerb-replay --report --car FILE [--track FILE]\n"
                                       "       kerb-replay --help\n"
                                       "\n"
                                       "  --car FILE          car file (assets/cars/*.ini)\n"
@@ -73,7 +74,9 @@ static const char *const usage_text = "usage: kerb-replay --car FILE --inputs FI
                                       "  --integrator NAME   standalone (kerb_car_step) or box2d (walls); the\n"
                                       "                      default is box2d with a track if built with Box2D\n"
                                       "  --report            measure the car's spec sheet and compare it with\n"
-                                      "                      the car file's [published] figures\n";
+                                      "                      the car file's [published] figures; with --track,\n"
+                                      "                      also the estimated lap time (kerb_driver.h) of the\n"
+                                      "                      track's line at skill 1 and skill 0\n";
 
 typedef struct options {
     const char *car, *inputs, *track, *out, *svg, *html, *integrator;
@@ -230,6 +233,20 @@ static int run_report(const options *o) {
         fprintf(stderr, "kerb-replay: %s: %s %s\n", o->car, kerr.field, kerr.message);
         return 1;
     }
+    /* The track first, so that a bad one is refused before anything is printed. */
+    static kerb_track track;
+    double best_lap = 0.0, easy_lap = 0.0;
+    if (o->track) {
+        if (kerb_io_track_load(o->track, &track, &err) != KERB_IO_OK) {
+            print_io_error(&err);
+            return 1;
+        }
+        if (kerb_driver_lap_time_estimate(&model, &track, 1.0, &best_lap) != KERB_OK ||
+            kerb_driver_lap_time_estimate(&model, &track, 0.0, &easy_lap) != KERB_OK) {
+            fprintf(stderr, "kerb-replay: %s: the track has no [line] to estimate a lap on\n", o->track);
+            return 1;
+        }
+    }
     kerb_spec_sheet sheet;
     const kerb_result r = kerb_spec_sheet_measure(&model, &sheet);
     if (r != KERB_OK) {
@@ -250,6 +267,9 @@ static int run_report(const options *o) {
     figure("braking 100-0 km/h", sheet.braking_100kmh, pub.braking_100kmh_m, "m", "m");
     figure("braking 60-0 mph", sheet.braking_60mph, pub.braking_60mph_m, "m", "m");
     figure("skidpad (300 ft circle)", sheet.skidpad_g, pub.skidpad_g, "g", "g");
+    if (o->track)
+        printf("  %-26s %18.2f s (%s, %.0f m; skill 0: %.2f s)\n", "lap time estimate", best_lap,
+               track.name[0] ? track.name : o->track, track.line.length, easy_lap);
 
     printf("\ntorque (N*m) and power (kW) at the driven wheels per gear\n");
     printf("  %7s", "rpm");

@@ -75,6 +75,12 @@ if(TARGET kerb-replay)
     PASS_REGULAR_EXPRESSION "on asphalt (9[5-9]|100)\\.[0-9] %"
     FAIL_REGULAR_EXPRESSION "wall hits  [1-9]")
 
+  # The spec sheet with a track: the lap-time estimate of its line.
+  add_test(NAME io_report_lap_estimate
+           COMMAND kerb-replay --report --car ${kerb_io_c5} --track ${kerb_io_ring})
+  set_tests_properties(io_report_lap_estimate PROPERTIES LABELS io
+    PASS_REGULAR_EXPRESSION "lap time estimate +[1-9][0-9]\\.[0-9][0-9] s \\(Kerb Ring, 1129 m; skill 0: ")
+
   add_test(NAME io_replay_same_checksum
            COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=same
                    -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/slalom.csv

@@ -25,6 +25,11 @@
  * Box2D's share is total - force - surface; it includes the adapter's own
  * glue (reading and writing body states, applying forces, hit reports).
  *
+ * Driver: 100 cars spread along the track's line, each with its own
+ * kerb_driver (skills and seeds spread), at 60 Hz on kerb's integrator:
+ * kerb_driver_control() and kerb_car_step_on() timed on their own clocks,
+ * per car-step, side by side (CSV rows "driver" and "driven_car").
+ *
  * Each configuration runs --repeat times (3 by default) and the fastest
  * run is reported: other work on the machine can only slow a run down.
  *
@@ -46,6 +51,7 @@
 #include <time.h>
 
 #include "kerb/kerb.h"
+#include "kerb/kerb_driver.h"
 #include "kerb/kerb_track.h"
 #ifdef KERB_BENCH_HAVE_IO
 #include "kerb/kerb_io.h"
@@ -315,6 +321,53 @@ done:
 
 /* ---- output -------------------------------------------------------------- */
 
+/* ---- driver -------------------------------------------------------------- */
+
+#ifdef KERB_BENCH_HAVE_IO
+/* n cars on the track's line, each with its own driver (skills and seeds
+ * spread), stepped at 60 Hz on kerb's integrator with the track's surfaces.
+ * Each step times the n kerb_driver_control() calls and then the n
+ * kerb_car_step_on() calls on their own clocks (ns per car-step each). */
+static int bench_driver(const kerb_car_def *def, const kerb_track *track, long n, long steps, double *driver_ns,
+                        double *car_ns) {
+    kerb_car_model model;
+    if (kerb_car_model_init(&model, def, NULL) != KERB_OK) return 0;
+    kerb_driver *drivers = calloc((size_t)n, sizeof *drivers);
+    kerb_car *cars = calloc((size_t)n, sizeof *cars);
+    kerb_car_input *inputs = calloc((size_t)n, sizeof *inputs);
+    kerb_surface_contact *contacts = calloc((size_t)n, sizeof *contacts);
+    int ok = drivers && cars && inputs && contacts;
+    for (long i = 0; ok && i < n; ++i) {
+        kerb_vec2 p;
+        double heading;
+        kerb_track_line_point_at(&track->line, track->line.length * (double)i / (double)n, &p, &heading, NULL);
+        ok = kerb_driver_init(&drivers[i], &model, track, (double)(i % 5) / 4.0, (uint64_t)i + 1) == KERB_OK &&
+             kerb_car_init(&cars[i], &model, p, heading) == KERB_OK && kerb_car_set_rolling(&cars[i], 15.0) == KERB_OK;
+    }
+    double td = 0.0, tc = 0.0;
+    const double dt = 1.0 / 60.0;
+    for (long k = 0; ok && k < steps; ++k) {
+        for (long i = 0; i < n; ++i) kerb_track_surface_contact(track, &cars[i], &contacts[i], NULL);
+        const double t0 = bench_now_seconds();
+        for (long i = 0; i < n; ++i)
+            if (kerb_driver_control(&drivers[i], &cars[i], NULL, 0, dt, &inputs[i]) != KERB_OK) ok = 0;
+        const double t1 = bench_now_seconds();
+        for (long i = 0; i < n; ++i)
+            if (kerb_car_step_on(&cars[i], &inputs[i], &contacts[i], dt) != KERB_OK) ok = 0;
+        const double t2 = bench_now_seconds();
+        td += t1 - t0;
+        tc += t2 - t1;
+    }
+    *driver_ns = td * 1e9 / (double)(n * steps);
+    *car_ns = tc * 1e9 / (double)(n * steps);
+    free(drivers);
+    free(cars);
+    free(inputs);
+    free(contacts);
+    return ok && isfinite(*driver_ns) && isfinite(*car_ns) && *driver_ns > 0.0 && *car_ns > 0.0;
+}
+#endif
+
 static void print_result(output_format fmt, const bench_result *r, size_t state_bytes, size_t model_bytes) {
     if (fmt == OUT_CSV) {
         printf("%s,%ld,%ld,%.3f,%.9g,%.2f,%.0f,%.2f,%.0f,%.0f,%.0f,%.0f,%.4f,%zu,%zu,%ld\n", r->mode, r->cars, r->steps,
@@ -470,6 +523,41 @@ int main(int argc, char **argv) {
             }
         }
     }
+
+#ifdef KERB_BENCH_HAVE_IO
+    {
+        /* The driver beside the car it drives: 100 cars on the track. */
+        kerb_track *track = calloc(1, sizeof *track);
+        kerb_io_error ierr;
+        if (!track || kerb_io_track_load(track_path, track, &ierr) != KERB_IO_OK || !track->line.valid) {
+            fprintf(stderr, "kerb-bench: %s: cannot read the track or it has no [line]\n", track_path);
+            free(track);
+            return 1;
+        }
+        const long n = 100, steps = quick ? 30 : 1200;
+        double best_driver = 0.0, best_car = 0.0;
+        for (int k = 0; k < repeat; ++k) {
+            double driver_ns = 0.0, car_ns = 0.0;
+            if (!bench_driver(&def, track, n, steps, &driver_ns, &car_ns)) ok = 0;
+            if (k == 0 || driver_ns < best_driver) best_driver = driver_ns;
+            if (k == 0 || car_ns < best_car) best_car = car_ns;
+        }
+        if (fmt == OUT_TABLE)
+            printf("\ndriver     %8ld %7ld   kerb_driver_control %.1f ns/car-step, kerb_car_step_on %.1f ns/car-step "
+                   "(driver/car %.2f)\n",
+                   n, steps, best_driver, best_car, best_car > 0.0 ? best_driver / best_car : 0.0);
+        else if (fmt == OUT_CSV)
+            printf("driver,%ld,%ld,1,%.9g,%.2f,%.0f,,,,,,,%zu,%zu,0\ndriven_car,%ld,%ld,1,%.9g,%.2f,%.0f,,,,,,,%zu,%zu,"
+                   "0\n",
+                   n, steps, def.max_substep, best_driver, 1e9 / best_driver, sizeof(kerb_driver), model_bytes, n,
+                   steps, def.max_substep, best_car, 1e9 / best_car, state_bytes, model_bytes);
+        else
+            printf("{\"mode\":\"driver\",\"cars\":%ld,\"steps\":%ld,\"driver_ns_per_car_step\":%.2f,"
+                   "\"car_ns_per_car_step\":%.2f,\"driver_over_car\":%.4f}\n",
+                   n, steps, best_driver, best_car, best_car > 0.0 ? best_driver / best_car : 0.0);
+        free(track);
+    }
+#endif
 
 #ifdef KERB_BENCH_HAVE_BOX2D
     {

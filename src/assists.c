@@ -37,11 +37,11 @@ double kerb_assist_peak_force(double mu_n, double force_lat) {
     return sqrt(kerb_max(mu_n * mu_n - force_lat * force_lat, 0.1 * mu_n * mu_n));
 }
 
-double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupling *eng,
-                                const double peak[KERB_WHEEL_COUNT], double driven_peak,
-                                const double slip_ratio[KERB_WHEEL_COUNT]) {
+double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_assists_def *assists,
+                                const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                                double driven_peak, const double slip_ratio[KERB_WHEEL_COUNT]) {
     const kerb_car_def *d = &m->def;
-    if (!(d->assists.traction_control > 0.0 && eng->axle_torque != 0.0)) return 1.0;
+    if (!(assists->traction_control > 0.0 && eng->axle_torque != 0.0)) return 1.0;
     /* Trims engine torque to what each driven axle can pass on: with an
      * open differential, twice its weaker tyre (equal torque); locked, both
      * tyres together; limited-slip, the weaker tyre plus what the
@@ -66,20 +66,20 @@ double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupl
         else if (d->driveline.differential == KERB_DIFF_LIMITED_SLIP)
             axle_grip =
                 kerb_min(grip[0] + grip[1], 2.0 * (weaker + kerb_differential_lsd_limit(&d->driveline, axle_torque)));
-        cut = kerb_min(cut, kerb_assist_torque_factor(d->assists.traction_control, axle_torque, axle_grip));
+        cut = kerb_min(cut, kerb_assist_torque_factor(assists->traction_control, axle_torque, axle_grip));
     }
     return cut;
 }
 
-double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double pedal, double lever, double peak,
-                             double inertia, double all_peak, double slip_ratio) {
+double kerb_assist_abs_brake(const kerb_car_model *m, const kerb_assists_def *assists, int wheel, double pedal,
+                             double lever, double peak, double inertia, double all_peak, double slip_ratio) {
     const kerb_car_def *d = &m->def;
-    if (!(d->assists.abs > 0.0 && pedal > 0.0)) return pedal;
+    if (!(assists->abs > 0.0 && pedal > 0.0)) return pedal;
     /* Holds the wheel's brakes to what its tyre can take, by releasing the
      * pedal's share only: what the lever takes is gone from the target. */
     const int axle = wheel / 2;
     const kerb_tyre_def *tyre = axle == 0 ? &d->front_tyre : &d->rear_tyre;
     const int past = slip_ratio < -1.5 * m->peak_slip_ratio[axle];
     const double grip = kerb_assist_grip_torque(peak, tyre->radius, inertia, all_peak / d->body.mass, past);
-    return pedal * kerb_assist_torque_factor(d->assists.abs, pedal, kerb_max(grip - lever, 0.0));
+    return pedal * kerb_assist_torque_factor(assists->abs, pedal, kerb_max(grip - lever, 0.0));
 }

@@ -16,6 +16,9 @@ kerb_car_input kerb_input_clamped(const kerb_car_input *raw) {
     in.brake = kerb_clamp(in.brake, 0.0, 1.0);
     in.steer = kerb_clamp(in.steer, -1.0, 1.0);
     in.handbrake = kerb_clamp(in.handbrake, 0.0, 1.0);
+    in.abs = kerb_clamp(in.abs, 0.0, 1.0);
+    in.traction_control = kerb_clamp(in.traction_control, 0.0, 1.0);
+    in.stability = kerb_clamp(in.stability, 0.0, 1.0);
     return in;
 }
 
@@ -109,6 +112,11 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
     st->h = h;
     st->telemetry = telemetry;
     st->body = *body;
+    /* The model's assists, unless the driver chose others for this step. */
+    st->assists = d->assists;
+    if (in->assists & KERB_ASSIST_ABS) st->assists.abs = in->abs;
+    if (in->assists & KERB_ASSIST_TRACTION) st->assists.traction_control = in->traction_control;
+    if (in->assists & KERB_ASSIST_STABILITY) st->assists.stability = in->stability;
     if (!(body->heading > -KERB_PI && body->heading <= KERB_PI)) st->body.heading = kerb_wrap_angle(body->heading);
     kerb_sincos(st->body.heading, &st->heading_s, &st->heading_c);
     const kerb_vec2 v_local = st->v_local = kerb_v2_unrotate(body->velocity, st->heading_c, st->heading_s);
@@ -149,7 +157,7 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
         all_peak += peak[i];
         if (m->axle_drive_share[i / 2] > 0.0) driven_peak += peak[i];
     }
-    eng->axle_torque *= kerb_assist_traction_cut(m, eng, peak, driven_peak, slip_ratio);
+    eng->axle_torque *= kerb_assist_traction_cut(m, &st->assists, eng, peak, driven_peak, slip_ratio);
 
     /* The pedal's hydraulic brakes, which ABS modulates, and the handbrake's
      * lever on the rear ones, which it cannot. */
@@ -180,7 +188,8 @@ void kerb_substep_prepare(const kerb_car *car, const kerb_body_state *body, cons
         /* The assists' estimate: the wheel with its share of the engine. */
         const double inertia = wn->inertia + eng->reflected_inertia * 0.5 * share;
         wn->brake_torque =
-            kerb_assist_abs_brake(m, i, pedal[i], lever[i], peak[i], inertia, all_peak, slip_ratio[i]) + lever[i];
+            kerb_assist_abs_brake(m, &st->assists, i, pedal[i], lever[i], peak[i], inertia, all_peak, slip_ratio[i]) +
+            lever[i];
         wn->v_long0 = vw0.x;
         wn->v_lat0 = vw0.y;
         wn->v_long = vw.x;
@@ -242,7 +251,7 @@ static void substep_finish(const kerb_car *car, kerb_substep *st) {
     double friction = 0.5 * (d->front_tyre.friction + d->rear_tyre.friction), surface_grip = 0.0;
     for (int i = 0; i < KERB_WHEEL_COUNT; ++i) surface_grip += 0.25 * st->surface_grip[i];
     friction = friction * d->assists.grip_multiplier * surface_grip;
-    const double yaw_assist = kerb_assist_stability_torque(m, d->assists.stability, st->v_local.x, st->body.yaw_rate,
+    const double yaw_assist = kerb_assist_stability_torque(m, st->assists.stability, st->v_local.x, st->body.yaw_rate,
                                                            st->steer_angle, friction, h);
     total_torque += yaw_assist;
 

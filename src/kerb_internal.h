@@ -174,19 +174,19 @@ double kerb_assist_stability_torque(const kerb_car_model *model, double strength
 /* What the friction circle leaves each tyre for driving or braking once the
  * last step's cornering force is served (N), from its mu*N (N). */
 double kerb_assist_peak_force(double mu_n, double force_lat);
-/* The share traction control leaves of the engine's torque (1 when off),
+/* The share traction control (at assists' strength) leaves of the engine's torque (1 when off),
  * from each tyre's peak force (kerb_assist_peak_force), their sum over the
  * driven wheels, and each wheel's slip ratio of the last step. */
-double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_engine_coupling *eng,
-                                const double peak[KERB_WHEEL_COUNT], double driven_peak,
-                                const double slip_ratio[KERB_WHEEL_COUNT]);
+double kerb_assist_traction_cut(const kerb_car_model *m, const kerb_assists_def *assists,
+                                const kerb_engine_coupling *eng, const double peak[KERB_WHEEL_COUNT],
+                                double driven_peak, const double slip_ratio[KERB_WHEEL_COUNT]);
 /* The pedal's brake torque ABS leaves on wheel i (N*m), from the pedal's
  * and the handbrake lever's torques on it (ABS modulates the hydraulic
  * brakes only), its peak force, its inertia with its share of the engine
  * (kg*m^2), the sum of every tyre's peak force (N) and its slip ratio of
  * the last step. */
-double kerb_assist_abs_brake(const kerb_car_model *m, int wheel, double pedal, double lever, double peak,
-                             double inertia, double all_peak, double slip_ratio);
+double kerb_assist_abs_brake(const kerb_car_model *m, const kerb_assists_def *assists, int wheel, double pedal,
+                             double lever, double peak, double inertia, double all_peak, double slip_ratio);
 
 /* Body (body.c): kerb's integrator over h, semi-implicit Euler. */
 void kerb_body_integrate(kerb_body_state *body, double mass, double yaw_inertia, kerb_vec2 force, double torque,
@@ -275,6 +275,7 @@ typedef struct kerb_substep {
     double h;                       /* the sub-step (s) */
     int telemetry;                  /* fill the telemetry fields */
     kerb_body_state body;           /* the body the step starts from (and, integrated, ends with) */
+    kerb_assists_def assists;       /* the model's, or the driver's for this step */
     double heading_c, heading_s;    /* cos and sin of the heading at the start */
     kerb_vec2 v_local;              /* velocity in car axes at the start (m/s) */
     double steer_angle;             /* the steering's new mid-axle angle (rad) */

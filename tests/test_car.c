@@ -167,8 +167,9 @@ static kerb_car steady_turn(int hz) {
     const kerb_car_model m = kt_model(def);
     kerb_car c = kt_car(&m);
     assert_int_equal(kerb_car_set_rolling(&c, 30.0), KERB_OK);
-    kt_run(&c, &(kerb_car_input){0.3, 0.0, 0.0, 0.0, KERB_GEAR_AUTOMATIC}, hz, 1.0);
-    kt_run(&c, &(kerb_car_input){0.3, 0.0, 0.3, 0.0, KERB_GEAR_AUTOMATIC}, hz, 9.0);
+    const kerb_car_input straight = kt_input(0.3, 0.0, 0.0), turning = kt_input(0.3, 0.0, 0.3);
+    kt_run(&c, &straight, hz, 1.0);
+    kt_run(&c, &turning, hz, 9.0);
     c.model = NULL; /* the model is local: only the state is returned */
     return c;
 }

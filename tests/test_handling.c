@@ -338,6 +338,50 @@ static void clutch_and_limiter_never_add_energy(void **state) {
     assert_true(lockups > 100);
 }
 
+/* The driver's assists, chosen per step on one shared model: a switch
+ * flipped mid-run gives exactly what a model built with that assist gives,
+ * and choosing the model's own strengths changes nothing. */
+static void assists_switch_per_step(void **state) {
+    (void)state;
+    kerb_car_def with = kerb_corvette_c5_def(), without = with;
+    with.assists.abs = with.assists.traction_control = with.assists.stability = 1.0;
+    without.assists.abs = without.assists.traction_control = without.assists.stability = 0.0;
+    const kerb_car_model m_with = kt_model(with), m_without = kt_model(without);
+    kerb_car a = kt_car(&m_with), b = kt_car(&m_without), same = kt_car(&m_with), plain = kt_car(&m_with);
+    for (int k = 0; k < 600; ++k) {
+        const double t = k / 60.0;
+        /* Launch, a slalom, hard braking. */
+        kerb_car_input in = kt_input(t < 6.0 ? 1.0 : 0.0, t > 6.0 ? 1.0 : 0.0, t > 2.0 ? sin(2.0 * t) : 0.0);
+        kerb_car_input in_a = in, in_b = in, in_same = in;
+        if (t >= 3.0) { /* the player switches all three off */
+            in_a.assists = KERB_ASSIST_ABS | KERB_ASSIST_TRACTION | KERB_ASSIST_STABILITY;
+        } else { /* the other car's driver switches them on, to the first model's strengths */
+            in_b.assists = KERB_ASSIST_ABS | KERB_ASSIST_TRACTION | KERB_ASSIST_STABILITY;
+            in_b.abs = in_b.traction_control = in_b.stability = 1.0;
+        }
+        in_same.assists = KERB_ASSIST_ABS | KERB_ASSIST_TRACTION | KERB_ASSIST_STABILITY;
+        in_same.abs = in_same.traction_control = in_same.stability = 1.0;
+        assert_int_equal(kerb_car_step(&a, &in_a, 1.0 / 60.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&b, &in_b, 1.0 / 60.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&same, &in_same, 1.0 / 60.0), KERB_OK);
+        assert_int_equal(kerb_car_step(&plain, &in, 1.0 / 60.0), KERB_OK);
+        /* Same state, but the model pointer: compare the states' hashes. */
+        assert_true(kerb_car_checksum(&a) == kerb_car_checksum(&b));
+        assert_true(kerb_car_checksum(&same) == kerb_car_checksum(&plain));
+    }
+    /* And the assists did something: without them the car ends elsewhere. */
+    kerb_car off = kt_car(&m_without);
+    for (int k = 0; k < 600; ++k) {
+        const double t = k / 60.0;
+        const kerb_car_input in = kt_input(t < 6.0 ? 1.0 : 0.0, t > 6.0 ? 1.0 : 0.0, t > 2.0 ? sin(2.0 * t) : 0.0);
+        assert_int_equal(kerb_car_step(&off, &in, 1.0 / 60.0), KERB_OK);
+    }
+    assert_true(kerb_car_checksum(&off) != kerb_car_checksum(&plain));
+    kerb_car_input bad = kerb_default_input();
+    bad.abs = NAN;
+    assert_int_equal(kerb_car_step(&off, &bad, 1.0 / 60.0), KERB_ERROR_INVALID_INPUT);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(handbrake_turns_every_car),
@@ -348,6 +392,7 @@ int main(void) {
         cmocka_unit_test(heading_is_wrapped_everywhere),
         cmocka_unit_test(sliding_car_never_downshifts_into_over_revs),
         cmocka_unit_test(clutch_and_limiter_never_add_energy),
+        cmocka_unit_test(assists_switch_per_step),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -374,7 +374,7 @@ static size_t read_script(const char *text, script_row *rows, size_t max_rows) {
         p += len + (end ? 1 : 0);
         if (line[0] == '#' || line[0] == '\0') continue;
         if (!header) {
-            assert_string_equal(line, "t,throttle,brake,steer,handbrake,gear");
+            assert_string_equal(line, "t,throttle,brake,steer,handbrake,gear,abs,traction_control,stability");
             header = 1;
             continue;
         }
@@ -389,11 +389,12 @@ static size_t read_script(const char *text, script_row *rows, size_t max_rows) {
             q = after + 1;
         }
         r->t = v[0];
+        r->in = kerb_default_input();
         r->in.throttle = v[1];
         r->in.brake = v[2];
         r->in.steer = v[3];
         r->in.handbrake = v[4];
-        r->in.gear = *q == '\0' ? KERB_GEAR_AUTOMATIC : (int)strtol(q, NULL, 10);
+        r->in.gear = *q == '\0' || *q == ',' ? KERB_GEAR_AUTOMATIC : (int)strtol(q, NULL, 10);
     }
     assert_true(header);
     return count;
@@ -538,16 +539,24 @@ static void test_record_format(void **state) {
     in.steer = -1.0;
     in.gear = 99; /* clamped to KERB_MAX_GEARS */
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
-    assert_int_equal(rec.steps, 5);
-    assert_int_equal(rec.rows, 3);
+    /* The driver switches ABS off and sets traction control past full
+     * (clamped); stability stays the model's (an empty cell). */
+    in.assists = KERB_ASSIST_ABS | KERB_ASSIST_TRACTION;
+    in.abs = 0.0;
+    in.traction_control = 2.0;
+    in.stability = 0.5; /* not chosen: not written */
+    assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_OK);
+    assert_int_equal(rec.steps, 6);
+    assert_int_equal(rec.rows, 4);
     assert_string_equal(buf, "# kerb input script\n"
                              "# hz = 60\n"
-                             "t,throttle,brake,steer,handbrake,gear\n"
-                             "0,0.10000000000000001,0,0,0,\n"
-                             "0.033333333333333333,0.10000000000000001,0,-1,0,-1\n"
-                             "0.066666666666666666,0.10000000000000001,0,-1,0,10\n");
+                             "t,throttle,brake,steer,handbrake,gear,abs,traction_control,stability\n"
+                             "0,0.10000000000000001,0,0,0,,,,\n"
+                             "0.033333333333333333,0.10000000000000001,0,-1,0,-1,,,\n"
+                             "0.066666666666666666,0.10000000000000001,0,-1,0,10,,,\n"
+                             "0.083333333333333329,0.10000000000000001,0,-1,0,10,0,1,\n");
     assert_int_equal(kerb_input_recorder_finish(&rec), KERB_RECORD_OK);
-    assert_non_null(strstr(buf, "# steps = 5, duration = 0.083333333333333329\n"));
+    assert_non_null(strstr(buf, "# steps = 6, duration = 0.10000000000000001\n"));
     assert_int_equal(rec.length, strlen(buf));
 
     assert_int_equal(kerb_input_recorder_init(&rec, 0.0, buf, sizeof buf, NULL, 1), KERB_RECORD_INVALID_RATE);
@@ -557,10 +566,10 @@ static void test_record_format(void **state) {
 
 static void test_record_buffer_full(void **state) {
     (void)state;
-    char buf[160];
+    char buf[200];
     memset(buf, 'x', sizeof buf);
     kerb_input_recorder rec;
-    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, buf, 120, NULL, 0), KERB_RECORD_OK);
+    assert_int_equal(kerb_input_recorder_init(&rec, 60.0, buf, 160, NULL, 0), KERB_RECORD_OK);
     kerb_car_input in = kerb_default_input();
     in.throttle = 0.123456789;
     kerb_record_result r = KERB_RECORD_OK;
@@ -569,9 +578,9 @@ static void test_record_buffer_full(void **state) {
     assert_int_equal(r, KERB_RECORD_BUFFER_FULL);
     assert_int_equal(rec.steps, ok);
     assert_true(ok >= 1);
-    assert_true(rec.length < 120);
+    assert_true(rec.length < 160);
     assert_int_equal(strlen(buf), rec.length);
-    assert_true(buf[120] == 'x'); /* nothing past the capacity */
+    assert_true(buf[160] == 'x'); /* nothing past the capacity */
     /* Sticky: later rows fail too, and what is there is a whole script. */
     assert_int_equal(kerb_input_recorder_record(&rec, &in), KERB_RECORD_BUFFER_FULL);
     assert_true(buf[rec.length - 1] == '\n');

@@ -409,9 +409,24 @@ typedef struct kerb_car_input {
      *  neutral it engages first; a game with an automatic selects
      *  KERB_GEAR_REVERSE itself (kerb_car_sequential_gear() for paddles). */
     int gear;
+    /** Which of the assists below replace the model's for this step
+     *  (KERB_ASSIST_ABS | KERB_ASSIST_TRACTION | KERB_ASSIST_STABILITY; 0,
+     *  as kerb_default_input() and a zeroed input have it: the model's own).
+     *  A player switches ABS, traction control or stability on and off, or
+     *  a difficulty level sets them, on a model other cars share. */
+    unsigned assists;
+    double abs;              /**< ABS strength 0..1 (clamped) with KERB_ASSIST_ABS */
+    double traction_control; /**< traction control 0..1 (clamped) with KERB_ASSIST_TRACTION */
+    double stability;        /**< stability assist 0..1 (clamped) with KERB_ASSIST_STABILITY */
 } kerb_car_input;
 
-/** No throttle, no brake, straight, automatic gearbox. */
+/** kerb_car_input.assists: the input's abs, traction_control, stability
+ *  replace the model's. */
+#define KERB_ASSIST_ABS 1u
+#define KERB_ASSIST_TRACTION 2u
+#define KERB_ASSIST_STABILITY 4u
+
+/** No throttle, no brake, straight, automatic gearbox, the model's assists. */
 KERB_API kerb_car_input kerb_default_input(void);
 
 /** Sequential shifting: the gear to request for one paddle pull, up (+1) or

@@ -6,8 +6,9 @@
 
 #include "io_internal.h"
 
-enum { COL_T, COL_THROTTLE, COL_BRAKE, COL_STEER, COL_HANDBRAKE, COL_GEAR, COL_COUNT };
-static const char *const column_names[COL_COUNT] = {"t", "throttle", "brake", "steer", "handbrake", "gear"};
+enum { COL_T, COL_THROTTLE, COL_BRAKE, COL_STEER, COL_HANDBRAKE, COL_GEAR, COL_ABS, COL_TC, COL_STABILITY, COL_COUNT };
+static const char *const column_names[COL_COUNT] = {"t",   "throttle",         "brake",    "steer", "handbrake", "gear",
+                                                    "abs", "traction_control", "stability"};
 #define MAX_CELLS 16
 
 /* Splits one line (without its line break) at commas into trimmed cells. */
@@ -97,7 +98,7 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                 if (col < 0)
                     res = kerb_io_fail(err, file, line_no, cells[c],
                                        "unknown column '%s' (expected t, throttle, brake, steer, "
-                                       "handbrake, gear)",
+                                       "handbrake, gear, abs, traction_control, stability)",
                                        cells[c]);
                 else if (have[col])
                     res = kerb_io_fail(err, file, line_no, cells[c], "column named twice");
@@ -139,6 +140,8 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                     row.input.gear = g;
                 continue;
             }
+            /* An empty assist cell leaves the model's. */
+            if (col >= COL_ABS && cells[c][0] == '\0') continue;
             double v;
             if (!kerb_io_parse_double(cells[c], &v)) {
                 res = kerb_io_fail(err, file, line_no, cname, "'%s' %s", cells[c], kerb_io_number_problem(cells[c]));
@@ -170,6 +173,18 @@ kerb_io_result kerb_input_script_parse(const char *text, size_t length, const ch
                 break;
             case COL_HANDBRAKE:
                 row.input.handbrake = v;
+                break;
+            case COL_ABS:
+                row.input.abs = v;
+                row.input.assists |= KERB_ASSIST_ABS;
+                break;
+            case COL_TC:
+                row.input.traction_control = v;
+                row.input.assists |= KERB_ASSIST_TRACTION;
+                break;
+            case COL_STABILITY:
+                row.input.stability = v;
+                row.input.assists |= KERB_ASSIST_STABILITY;
                 break;
             default:
                 break;

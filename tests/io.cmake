@@ -75,6 +75,19 @@ if(TARGET kerb-replay)
     PASS_REGULAR_EXPRESSION "on asphalt (9[5-9]|100)\\.[0-9] %"
     FAIL_REGULAR_EXPRESSION "wall hits  [1-9]")
 
+  # The demo driver gets round Kerb Park, and the lap it records replays
+  # without a wall hit, on the asphalt.
+  if(TARGET kerb-lap-driver)
+    file(MAKE_DIRECTORY ${kerb_io_work}/park_lap)
+    add_test(NAME io_replay_lap_driver_kerb_park
+             COMMAND sh -c "\"$0\" --car \"$2\" --track \"$3\" --out \"$4\" && \"$1\" --car \"$2\" --inputs \"$4\" --track \"$3\""
+                     $<TARGET_FILE:kerb-lap-driver> $<TARGET_FILE:kerb-replay> ${kerb_io_c5}
+                     ${PROJECT_SOURCE_DIR}/assets/tracks/kerb_park.ini ${kerb_io_work}/park_lap/lap.csv)
+    set_tests_properties(io_replay_lap_driver_kerb_park PROPERTIES LABELS io
+      PASS_REGULAR_EXPRESSION "on asphalt (9[5-9]|100)\\.[0-9] %"
+      FAIL_REGULAR_EXPRESSION "NOT done;wall hits  [1-9]")
+  endif()
+
   add_test(NAME io_replay_same_checksum
            COMMAND ${CMAKE_COMMAND} -DREPLAY=$<TARGET_FILE:kerb-replay> -DMODE=same
                    -DCAR=${kerb_io_c5} -DINPUTS=${PROJECT_SOURCE_DIR}/assets/inputs/slalom.csv

@@ -347,6 +347,78 @@ static void test_script_errors_name_line_and_column(void **state) {
 
 /* ---- tracks --------------------------------------------------------------- */
 
+/* ---- geometry for the bundled tracks' checks ---- */
+
+static double cross2(kerb_vec2 o, kerb_vec2 a, kerb_vec2 b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+/* 1 if segments ab and cd cross at a point inside both. */
+static int segments_cross(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c, kerb_vec2 d) {
+    return cross2(a, b, c) * cross2(a, b, d) < 0.0 && cross2(c, d, a) * cross2(c, d, b) < 0.0;
+}
+
+static double point_segment_distance(kerb_vec2 p, kerb_vec2 a, kerb_vec2 b) {
+    const double vx = b.x - a.x, vy = b.y - a.y, l2 = vx * vx + vy * vy;
+    double u = l2 > 0.0 ? ((p.x - a.x) * vx + (p.y - a.y) * vy) / l2 : 0.0;
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    return hypot(p.x - a.x - u * vx, p.y - a.y - u * vy);
+}
+
+/* Between two segments: 0 if they cross, else the nearest of their ends to
+ * the other segment. */
+static double segment_distance(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c, kerb_vec2 d) {
+    if (segments_cross(a, b, c, d)) return 0.0;
+    return fmin(fmin(point_segment_distance(a, c, d), point_segment_distance(b, c, d)),
+                fmin(point_segment_distance(c, a, b), point_segment_distance(d, a, b)));
+}
+
+/* What every bundled track keeps: its start slots and every point of its
+ * line on asphalt; the line closed (its last segment no longer than the
+ * longest other, the heading continuous through the start/finish) and
+ * never crossing itself; no wall segment nearer to any of the line's
+ * segments than the track's width at either end of it. Returns the least
+ * clearance from a wall to the track's edge (m). */
+static double assert_bundled_track_sound(const kerb_track *t) {
+    const kerb_track_line *line = &t->line;
+    const int n = line->point_count;
+    assert_true(line->valid);
+    for (int g = 0; g < t->grid_count; ++g)
+        assert_int_equal(kerb_track_surface_at(t, t->grid[g].position), KERB_SURFACE_ASPHALT);
+    double longest = 0.0;
+    for (int i = 0; i < n; ++i) {
+        assert_int_equal(kerb_track_surface_at(t, line->points[i].position), KERB_SURFACE_ASPHALT);
+        if (i < n - 1) longest = fmax(longest, line->arc_length[i]);
+    }
+    assert_true(line->arc_length[n - 1] <= longest * 1.0001);
+    /* The heading at the end of the last segment is the heading at the start. */
+    const double end_heading = line->heading[n - 1] + 2.0 * line->half_turn[n - 1];
+    assert_near(remainder(end_heading - line->heading[0], 2.0 * KT_PI), 0.0, 0.05);
+    for (int i = 0; i < n; ++i)
+        for (int j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue; /* neighbours through the start/finish */
+            assert_false(segments_cross(line->points[i].position, line->points[(i + 1) % n].position,
+                                        line->points[j].position, line->points[(j + 1) % n].position));
+        }
+    double clearance = 1e300;
+    for (int w = 0; w < t->wall_count; ++w) {
+        const kerb_track_wall *wall = &t->walls[w];
+        const int segments = wall->closed ? wall->span.count : wall->span.count - 1;
+        for (int k = 0; k < segments; ++k) {
+            const kerb_vec2 a = t->points[wall->span.first + k];
+            const kerb_vec2 b = t->points[wall->span.first + (k + 1) % wall->span.count];
+            for (int i = 0; i < n; ++i) {
+                const kerb_track_line_point *p = &line->points[i], *q = &line->points[(i + 1) % n];
+                const double width = fmax(fmax(p->width_left, p->width_right), fmax(q->width_left, q->width_right));
+                const double d = segment_distance(a, b, p->position, q->position) - width;
+                if (d < clearance) clearance = d;
+            }
+        }
+    }
+    assert_true(clearance > 0.0);
+    return clearance;
+}
+
 static void test_bundled_track_loads(void **state) {
     (void)state;
     static kerb_track t;
@@ -368,6 +440,7 @@ static void test_bundled_track_loads(void **state) {
     /* Its line: a valid closed curve in three sectors, its widths the
      * asphalt's, every start slot on it and behind the start/finish. */
     assert_true(t.line.valid);
+    assert_bundled_track_sound(&t);
     assert_int_equal(t.line.sector_count, 3);
     assert_true(t.line.length > 1000.0 && t.line.length < 1300.0);
     for (int i = 0; i < t.line.point_count; ++i) {
@@ -385,6 +458,78 @@ static void test_bundled_track_loads(void **state) {
         assert_true(p.distance > t.line.length - 100.0);
         assert_int_equal(p.sector, 2);
     }
+}
+
+/* Kerb Park, made for races: twelve staggered start slots behind the
+ * start/finish, at least ten corners of different radii (a hairpin under
+ * 20 m among them) and a straight of at least 800 m, three sectors. */
+static void test_kerb_park_loads(void **state) {
+    (void)state;
+    static kerb_track t;
+    kerb_io_error err;
+    char msg[600];
+    const kerb_io_result r = kerb_io_track_load(ASSET("tracks/kerb_park.ini"), &t, &err);
+    if (r != KERB_IO_OK) print_error("%s\n", kerb_io_error_format(&err, msg, sizeof msg));
+    assert_int_equal(r, KERB_IO_OK);
+    assert_string_equal(t.name, "Kerb Park");
+    const double clearance = assert_bundled_track_sound(&t);
+    print_message("Kerb Park: line %.1f m, walls at least %.2f m past the track's edge\n", t.line.length, clearance);
+    assert_true(clearance >= 3.0);
+    assert_true(t.line.sector_count >= 3);
+    assert_int_equal(t.grid_count, 12);
+    for (int g = 0; g < t.grid_count; ++g) {
+        int hint = -1;
+        kerb_line_progress p;
+        assert_int_equal(kerb_track_progress(&t, t.grid[g].position, &hint, &p), KERB_OK);
+        assert_true(p.on_track);
+        /* Behind the start/finish, each row further back, alternating sides. */
+        const double behind = t.line.length - p.distance;
+        assert_true(behind > 5.0 && behind < 150.0);
+        if (g > 0) {
+            int h0 = -1;
+            kerb_line_progress before;
+            assert_int_equal(kerb_track_progress(&t, t.grid[g - 1].position, &h0, &before), KERB_OK);
+            assert_true(before.distance > p.distance + 4.0);
+            assert_true(before.offset * p.offset < 0.0);
+        }
+        assert_near(remainder(t.grid[g].heading - p.heading, 2.0 * KT_PI), 0.0, 1e-6);
+    }
+    /* Corners: runs of segments curving one way (tighter than 500 m), with
+     * the tightest radius of each; straights: runs of straight segments. */
+    double radii[64], longest_straight = 0.0, straight = 0.0;
+    int corners = 0, sign = 0;
+    /* Start counting where a straight holds the start/finish. */
+    assert_true(fabs(t.line.curvature[0]) < 1e-9);
+    for (int i = 0; i <= t.line.point_count; ++i) {
+        const double k = t.line.curvature[i % t.line.point_count];
+        const int s = fabs(k) < 1.0 / 500.0 ? 0 : (k > 0.0 ? 1 : -1);
+        if (s == 0) {
+            straight += t.line.arc_length[i % t.line.point_count];
+            longest_straight = fmax(longest_straight, straight);
+        } else {
+            straight = 0.0;
+            if (s != sign) {
+                assert_true(corners < 64);
+                radii[corners++] = 1e300;
+            }
+            radii[corners - 1] = fmin(radii[corners - 1], 1.0 / fabs(k));
+        }
+        sign = s;
+    }
+    int distinct = 0;
+    double tightest = 1e300;
+    for (int c = 0; c < corners; ++c) {
+        int seen = 0;
+        for (int d = 0; d < c; ++d) seen |= fabs(radii[d] - radii[c]) < 1.0;
+        distinct += !seen;
+        tightest = fmin(tightest, radii[c]);
+    }
+    print_message("Kerb Park: %d corners of %d radii from %.1f m, longest straight %.0f m\n", corners, distinct,
+                  tightest, longest_straight);
+    assert_true(corners >= 10);
+    assert_true(distinct >= 6);
+    assert_true(tightest < 20.0);
+    assert_true(longest_straight >= 800.0);
 }
 
 static void test_track_parses_from_memory(void **state) {
@@ -461,6 +606,7 @@ int main(void) {
         cmocka_unit_test(test_long_script_samples_like_a_linear_search),
         cmocka_unit_test(test_script_errors_name_line_and_column),
         cmocka_unit_test(test_bundled_track_loads),
+        cmocka_unit_test(test_kerb_park_loads),
         cmocka_unit_test(test_track_parses_from_memory),
         cmocka_unit_test(test_track_line_parses_from_memory),
         cmocka_unit_test(test_error_format_names_file_line_key),

@@ -53,6 +53,56 @@ static int skid_level(const kerb_car_model *m, const replay_sample *s, int w) {
     return n <= 1.5 ? 1 : (n <= 3.0 ? 2 : 3);
 }
 
+/* ---- laps ----------------------------------------------------------------- */
+
+static int laps_keep(replay_laps *laps, double t) {
+    if (laps->count == laps->capacity) {
+        const size_t capacity = laps->capacity ? 2 * laps->capacity : 16;
+        replay_lap_event *grown = realloc(laps->events, capacity * sizeof *grown);
+        if (!grown) return -1;
+        laps->events = grown;
+        laps->capacity = capacity;
+    }
+    laps->events[laps->count].t = t;
+    laps->events[laps->count].timer = laps->timer;
+    ++laps->count;
+    return 0;
+}
+
+int replay_laps_start(replay_laps *laps, const kerb_track *track, const kerb_car *car, double time) {
+    if (!laps || !car) return -1;
+    memset(laps, 0, sizeof *laps);
+    if (!track || !track->line.valid) return 0;
+    if (kerb_lap_timer_init(&laps->timer, NULL, track, car->body.position, time) != KERB_OK) return -1;
+    laps->track = track;
+    return laps_keep(laps, time);
+}
+
+int replay_laps_update(replay_laps *laps, const kerb_car *car, double time) {
+    if (!laps || !car) return -1;
+    if (!laps->track) return 0;
+    const kerb_lap_timer before = laps->timer;
+    if (kerb_lap_timer_update_car(&laps->timer, laps->track, car, time, NULL) != KERB_OK) return -1;
+    const kerb_lap_timer *after = &laps->timer;
+    /* The change holds from the latest crossing in the step; a lap taken
+     * back or broken by the track limits, from the step's end. */
+    double from = -1.0;
+    for (int k = 0; k <= laps->track->line.sector_count; ++k)
+        if (after->crossed_at[k] != before.crossed_at[k] && after->crossed_at[k] > from) from = after->crossed_at[k];
+    const int changed = from >= 0.0 || after->laps != before.laps || after->next_sector != before.next_sector ||
+                        after->lap_running != before.lap_running ||
+                        after->current_lap_valid != before.current_lap_valid;
+    if (!changed) return 0;
+    return laps_keep(laps, from >= 0.0 ? from : time);
+}
+
+void replay_laps_free(replay_laps *laps) {
+    if (!laps) return;
+    free(laps->events);
+    laps->events = NULL;
+    laps->count = laps->capacity = 0;
+}
+
 static void json_string(FILE *f, const char *s) {
     fputc('"', f);
     for (const unsigned char *c = (const unsigned char *)(s ? s : ""); *c; ++c) {
@@ -110,10 +160,60 @@ static void track_json(FILE *f, const kerb_track *track) {
         points(f, track, track->walls[w].span);
         fputc('}', f);
     }
-    fputs("],\"grid\":[", f);
+    if (track->line.valid) {
+        /* The line's points, and where each sector starts: its point,
+         * heading and the track's width either side there. */
+        const kerb_track_line *line = &track->line;
+        fputs("],\"line\":{\"p\":[", f);
+        for (int i = 0; i < line->point_count; ++i)
+            fprintf(f, i ? ",%.2f,%.2f" : "%.2f,%.2f", line->points[i].position.x, line->points[i].position.y);
+        fprintf(f, "],\"length\":%.3f,\"sectors\":[", line->length);
+        for (int k = 0; k < line->sector_count; ++k) {
+            kerb_vec2 at = line->points[0].position;
+            double heading = line->heading[0];
+            kerb_line_progress p;
+            int hint = kerb_track_line_point_at(line, line->sector_start[k], &at, &heading, NULL);
+            p.width_left = line->points[0].width_left;
+            p.width_right = line->points[0].width_right;
+            if (hint >= 0) kerb_track_progress(track, at, &hint, &p);
+            fprintf(f, "%s[%.3f,%.3f,%.3f,%.4f,%.3f,%.3f]", k ? "," : "", line->sector_start[k], at.x, at.y, heading,
+                    p.width_left, p.width_right);
+        }
+        fputs("]}", f);
+        fputs(",\"grid\":[", f);
+    } else
+        fputs("],\"grid\":[", f);
     for (int g = 0; g < track->grid_count; ++g)
         fprintf(f, "%s[%.3f,%.3f,%.4f]", g ? "," : "", track->grid[g].position.x, track->grid[g].position.y,
                 track->grid[g].heading);
+    fputs("]}", f);
+}
+
+static void times_json(FILE *f, const char *name, const double *times, int count) {
+    fprintf(f, ",\"%s\":[", name);
+    for (int k = 0; k < count; ++k) fprintf(f, k ? ",%.17g" : "%.17g", times[k]);
+    fputc(']', f);
+}
+
+/* The lap timer's changes, each with what the page shows from then on: the
+ * running lap's number and crossings of its sectors' starts, the last lap
+ * and its splits, the best lap and best splits (0: none yet). */
+static void laps_json(FILE *f, const replay_laps *laps) {
+    if (!laps || !laps->track) return;
+    const int sectors = laps->track->line.sector_count;
+    fprintf(f, ",\"laps\":{\"sectors\":%d,\"e\":[", sectors);
+    for (size_t i = 0; i < laps->count; ++i) {
+        const replay_lap_event *e = &laps->events[i];
+        const kerb_lap_timer *t = &e->timer;
+        fprintf(f, "%s{\"t\":%.17g,\"run\":%d,\"lap\":%d,\"next\":%d,\"valid\":%d", i ? "," : "", e->t, t->lap_running,
+                t->laps + 1, t->next_sector, t->current_lap_valid);
+        times_json(f, "at", t->crossed_at, sectors);
+        fprintf(f, ",\"last\":%.17g,\"lastValid\":%d", t->last_lap, t->last_lap_valid);
+        times_json(f, "lastSplits", t->last_sectors, sectors);
+        fprintf(f, ",\"best\":%.17g", t->best_lap);
+        times_json(f, "bestSplits", t->best_sectors, sectors);
+        fputc('}', f);
+    }
     fputs("]}", f);
 }
 
@@ -168,7 +268,9 @@ static void car_json(FILE *f, const replay_html_car *car, int index, double hz, 
     fputs(",\"skid\":\"", f);
     for (size_t k = 0; k < n; ++k)
         for (int w = 0; w < KERB_WHEEL_COUNT; ++w) fputc('0' + skid_level(m, &s[k], w), f);
-    fputs("\"}", f);
+    fputc('"', f);
+    laps_json(f, car->laps);
+    fputc('}', f);
 }
 
 int replay_html_write(FILE *f, const kerb_track *track, const replay_html_car *cars, int car_count, double hz,

@@ -266,6 +266,24 @@ static int run_report(const options *o) {
 
 /* ---- replay -------------------------------------------------------------- */
 
+/* Each completed lap: its time, when it ran, its sector times. */
+static void print_laps(const replay_laps *laps) {
+    if (!laps->track) return;
+    int done = 0;
+    for (size_t i = 0; i < laps->count; ++i) {
+        const kerb_lap_timer *t = &laps->events[i].timer;
+        if (t->laps == done) continue;
+        done = t->laps;
+        printf("lap %-6d %.9f s, t = %.9f to %.9f s%s, sectors", done, t->last_lap, t->last_line_time - t->last_lap,
+               t->last_line_time, t->last_lap_valid ? "" : " (invalid: all four wheels off the track)");
+        for (int k = 0; k < laps->track->line.sector_count; ++k) printf(" %.3f", t->last_sectors[k]);
+        printf("\n");
+    }
+    printf("laps       %d", laps->timer.laps);
+    if (laps->timer.best_lap > 0.0) printf(", best %.9f s", laps->timer.best_lap);
+    printf("\n");
+}
+
 static int run_replay(const options *o) {
     int status = 1;
     kerb_car_def def;
@@ -274,6 +292,8 @@ static int run_replay(const options *o) {
     memset(&script, 0, sizeof script);
     kerb_track *track = NULL;
     replay_sample *samples = NULL;
+    replay_laps laps;
+    memset(&laps, 0, sizeof laps);
     kerb_demo_output csv, svg, html;
     memset(&csv, 0, sizeof csv);
     memset(&svg, 0, sizeof svg);
@@ -399,6 +419,10 @@ static int run_replay(const options *o) {
     for (int w = 0; w < KERB_WHEEL_COUNT; ++w) types[w] = KERB_SURFACE_ASPHALT;
     if (track) kerb_track_surface_contact(track, &car, &contact, types);
     kerb_car_input input = kerb_default_input();
+    if (replay_laps_start(&laps, track, &car, 0.0) != 0) {
+        fprintf(stderr, "kerb-replay: cannot start the lap timer\n");
+        goto done;
+    }
 
     double distance = 0.0, top_speed = 0.0;
     long wheel_samples = 0, on_asphalt = 0, hits = 0;
@@ -425,6 +449,10 @@ static int run_replay(const options *o) {
             }
             if (r != KERB_OK) {
                 fprintf(stderr, "kerb-replay: step at t = %.9g s: %s\n", t0, kerb_result_string(r));
+                goto done;
+            }
+            if (replay_laps_update(&laps, &car, (double)k / hz) != 0) {
+                fprintf(stderr, "kerb-replay: lap timer at t = %.9g s failed\n", (double)k / hz);
                 goto done;
             }
             const double dx = car.body.position.x - before.x, dy = car.body.position.y - before.y;
@@ -473,7 +501,7 @@ static int run_replay(const options *o) {
     }
     if (html.f) {
         /* The samples are every sample_stride-th step. */
-        const replay_html_car run = {o->car, &model, samples, sample_count};
+        const replay_html_car run = {o->car, &model, samples, sample_count, &laps};
         if (replay_html_write(html.f, track, &run, 1, hz / (double)sample_stride, title) != 0) {
             fprintf(stderr, "kerb-replay: write error on %s\n", html.temp);
             goto done;
@@ -496,6 +524,7 @@ static int run_replay(const options *o) {
         printf("on asphalt %.1f %% of wheel-steps\n",
                wheel_samples ? 100.0 * (double)on_asphalt / (double)wheel_samples : 100.0);
     if (use_box2d) printf("wall hits  %ld\n", hits);
+    print_laps(&laps);
     printf("checksum 0x%016llx\n", (unsigned long long)kerb_car_checksum(&car));
     status = 0;
 
@@ -507,6 +536,7 @@ done:
     if (world) kerb_b2_world_destroy(world);
 #endif
     free(samples);
+    replay_laps_free(&laps);
     free(track);
     kerb_input_script_free(&script);
     return status;

@@ -6,9 +6,9 @@ Kerb Park is a 3 km circuit for races of up to 12 cars. Its centreline is
 a closed polygon of corner points, each rounded by a circular arc of its
 own radius (as roads are laid out): straights between the arcs' tangent
 points, so the curve closes by construction. Driven anticlockwise: a long
-start/finish straight east into a hairpin, a right-left pair, a fast
-sweeper, a chicane on the back straight, a double-apex left and the final
-sweepers back onto the straight.
+start/finish straight east into a hairpin, a right, a fast left sweeper, a
+chicane on the back straight, a double-apex left, a fast right sweeper and
+the last corner onto the straight.
 
 Each wall is an offset of the centreline, kept nearer than the radius of
 every corner whose inside it lies on, and the script checks that no wall
@@ -40,6 +40,8 @@ CORNERS = [
     (120.0, 150.0, 120.0),   # T10: fast right sweeper
     (-60.0, 0.0, 50.0),      # T11: last corner onto the straight
 ]
+# Each corner point's name in the file's comments.
+NAMES = ["T1 entry", "T1 exit", "T2", "T3", "T4", "T5", "T6", "T7", "T8", "T9", "T10", "T11"]
 START_X = 200.0              # the start/finish line crosses the straight here (m)
 HALF_WIDTH = 6.5             # asphalt either side of the line (m)
 HAIRPIN_HALF_WIDTH = 7.5     # wider through the hairpin (m)
@@ -276,12 +278,12 @@ def main():
     w("# metres, x east, y north. Lists continue on indented lines.")
     w("#")
     w("# Layout: a long start/finish straight along y = 0 driven east into a")
-    w("# 16 m hairpin (T1), a 45 m right (T2), a 90 m left (T3), a fast 160 m")
-    w("# right sweeper (T4), a right-left-left-right chicane of 32 m corners")
-    w("# (T5-T8), a double-apex left of 28 m (T9-T10), a 120 m right sweeper")
-    w("# (T11) and a 60 m left (T12) onto the straight. Asphalt 13 m wide (15 m")
-    w("# through the hairpin), kerbs at every apex, gravel outside the slow")
-    w("# corners, grass to the walls.")
+    w("# 16 m hairpin (T1), a 45 m right (T2), a fast 150 m left (T3), a")
+    w("# left-right-right-left chicane of 30 and 36 m corners (T4-T7), a")
+    w("# double-apex left of 28 and 24 m (T8-T9), a fast 120 m right (T10) and")
+    w("# a 50 m left (T11) onto the straight. Asphalt 13 m wide (15 m through")
+    w("# the hairpin), kerbs at every apex, gravel outside the slow corners,")
+    w("# grass to the walls.")
     w("")
     w("[track]")
     w("name = Kerb Park")
@@ -330,7 +332,7 @@ def main():
         near = [offset(coarse[i], side * c_width[i]) for i in idx]
         far = [offset(coarse[i], side * min(c_width[i] + GRAVEL_DEPTH, limit[i] - 1.0)) for i in reversed(idx)]
         w("")
-        w("# Gravel outside T%d." % (p[5] + 1))
+        w("# Gravel outside %s." % NAMES[p[5]])
         w("[zone]")
         w("surface = gravel")
         w(fmt_points(near + far))
@@ -342,7 +344,7 @@ def main():
         left = [offset(coarse[i], c_width[i]) for i in idx]
         right = [offset(coarse[i], -c_width[i]) for i in reversed(idx)]
         w("")
-        w("# Asphalt, %s." % ("T%d" % (p[5] + 1) if p[0] == "arc" else "straight"))
+        w("# Asphalt, %s." % (NAMES[p[5]] if p[0] == "arc" else "straight"))
         w("[zone]")
         w("surface = asphalt")
         w(fmt_points(left + right))
@@ -359,7 +361,7 @@ def main():
         a = [offset(coarse[i], side * c_width[i]) for i in idx]
         b = [offset(coarse[i], side * (c_width[i] + KERB_WIDTH)) for i in reversed(idx)]
         w("")
-        w("# Kerb, T%d apex." % (p[5] + 1))
+        w("# Kerb, %s apex." % NAMES[p[5]])
         w("[zone]")
         w("surface = kerb")
         w(fmt_points(a + b))

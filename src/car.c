@@ -254,7 +254,7 @@ static void substep_commit(kerb_car *car, const kerb_substep *st) {
 static kerb_result check_call(const kerb_car *car, const kerb_car_input *input, double dt) {
     if (!car || !input) return KERB_ERROR_NULL_ARGUMENT;
     if (!kerb_car_ok(car)) return KERB_ERROR_UNINITIALIZED;
-    if (!kerb_is_finite(dt) || dt <= 0.0 || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
+    if (!kerb_is_finite(dt) || dt < KERB_MIN_DT || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
     return kerb_check_input(input);
 }
 

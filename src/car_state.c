@@ -36,7 +36,9 @@ kerb_vec2 kerb_model_wheel_offset(const kerb_car_model *model, int wheel) {
 kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, kerb_vec2 position, double heading) {
     if (!car || !model) return KERB_ERROR_NULL_ARGUMENT;
     if (!kerb_model_ok(model)) return KERB_ERROR_UNINITIALIZED;
-    if (!kerb_is_finite(position.x) || !kerb_is_finite(position.y) || !kerb_is_finite(heading))
+    /* Beyond KERB_MAX_POSITION Box2D's float loses centimetres: refuse it. */
+    if (!kerb_is_finite(position.x) || !kerb_is_finite(position.y) || !kerb_is_finite(heading) ||
+        fabs(position.x) > KERB_MAX_POSITION || fabs(position.y) > KERB_MAX_POSITION)
         return KERB_ERROR_INVALID_STATE;
     memset(car, 0, sizeof *car);
     car->model = model;

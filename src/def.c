@@ -20,38 +20,49 @@ static kerb_result fail(kerb_error *error, const char *field, const char *messag
         if (!(cond)) return fail(error, field, msg);                                                                   \
     } while (0)
 #define FINITE(x) kerb_is_finite(x)
-#define POSITIVE(x, name) CHECK(FINITE(x) && (x) > 0.0, name, "must be a finite number > 0")
-#define NON_NEGATIVE(x, name) CHECK(FINITE(x) && (x) >= 0.0, name, "must be a finite number >= 0")
 #define UNIT(x, name) CHECK(FINITE(x) && (x) >= 0.0 && (x) <= 1.0, name, "must be between 0 and 1")
+/* lo <= x <= hi, the bound named in the message (kerb.h's KERB_MIN_/MAX_). */
+#define RANGE(x, lo, hi, name)                                                                                         \
+    do {                                                                                                               \
+        if (!(FINITE(x) && (x) >= (lo) && (x) <= (hi))) return fail_range(error, name, lo, hi, #lo, #hi);              \
+    } while (0)
+
+static kerb_result fail_range(kerb_error *error, const char *field, double lo, double hi, const char *lo_name,
+                              const char *hi_name) {
+    char message[160];
+    snprintf(message, sizeof message, "must be a finite number between %g (%s) and %g (%s)", lo, lo_name, hi, hi_name);
+    return fail(error, field, message);
+}
 
 static kerb_result validate_tyre(const kerb_tyre_def *t, const char *prefix, kerb_error *error) {
     char name[64];
 #define TNAME(f) (snprintf(name, sizeof name, "%s.%s", prefix, f), name)
     CHECK(t->model == KERB_TYRE_SIMPLE || t->model == KERB_TYRE_PACEJKA, TNAME("model"),
           "must be KERB_TYRE_SIMPLE or KERB_TYRE_PACEJKA");
-    POSITIVE(t->friction, TNAME("friction"));
+    RANGE(t->friction, KERB_MIN_FRICTION, KERB_MAX_FRICTION, TNAME("friction"));
     CHECK(FINITE(t->peak_slip_ratio) && t->peak_slip_ratio > 0.0 && t->peak_slip_ratio < 1.0, TNAME("peak_slip_ratio"),
           "must be between 0 and 1 (exclusive)");
     CHECK(FINITE(t->peak_slip_angle) && t->peak_slip_angle > 0.0 && t->peak_slip_angle < 1.0, TNAME("peak_slip_angle"),
           "must be between 0 and 1 rad (exclusive)");
     UNIT(t->slide_friction_ratio, TNAME("slide_friction_ratio"));
     if (t->model == KERB_TYRE_PACEJKA) {
-        POSITIVE(t->pacejka_longitudinal.b, TNAME("pacejka_longitudinal.b"));
+        CHECK(FINITE(t->pacejka_longitudinal.b) && t->pacejka_longitudinal.b > 0.0 &&
+                  t->pacejka_longitudinal.b <= KERB_MAX_PACEJKA_B,
+              TNAME("pacejka_longitudinal.b"), "must be > 0 and <= KERB_MAX_PACEJKA_B (1000)");
         CHECK(FINITE(t->pacejka_longitudinal.c) && t->pacejka_longitudinal.c > 0.0 && t->pacejka_longitudinal.c < 2.0,
               TNAME("pacejka_longitudinal.c"), "must be between 0 and 2 (exclusive)");
-        CHECK(FINITE(t->pacejka_longitudinal.e) && t->pacejka_longitudinal.e <= 1.0, TNAME("pacejka_longitudinal.e"),
-              "must be a finite number <= 1");
-        POSITIVE(t->pacejka_lateral.b, TNAME("pacejka_lateral.b"));
+        RANGE(t->pacejka_longitudinal.e, -KERB_MAX_PACEJKA_E, 1.0, TNAME("pacejka_longitudinal.e"));
+        CHECK(FINITE(t->pacejka_lateral.b) && t->pacejka_lateral.b > 0.0 && t->pacejka_lateral.b <= KERB_MAX_PACEJKA_B,
+              TNAME("pacejka_lateral.b"), "must be > 0 and <= KERB_MAX_PACEJKA_B (1000)");
         CHECK(FINITE(t->pacejka_lateral.c) && t->pacejka_lateral.c > 0.0 && t->pacejka_lateral.c < 2.0,
               TNAME("pacejka_lateral.c"), "must be between 0 and 2 (exclusive)");
-        CHECK(FINITE(t->pacejka_lateral.e) && t->pacejka_lateral.e <= 1.0, TNAME("pacejka_lateral.e"),
-              "must be a finite number <= 1");
+        RANGE(t->pacejka_lateral.e, -KERB_MAX_PACEJKA_E, 1.0, TNAME("pacejka_lateral.e"));
     }
     CHECK(FINITE(t->load_sensitivity) && t->load_sensitivity >= 0.0 && t->load_sensitivity < 1.0,
           TNAME("load_sensitivity"), "must be between 0 and 1");
-    POSITIVE(t->nominal_load, TNAME("nominal_load"));
-    POSITIVE(t->radius, TNAME("radius"));
-    POSITIVE(t->wheel_inertia, TNAME("wheel_inertia"));
+    RANGE(t->nominal_load, KERB_MIN_NOMINAL_LOAD, KERB_MAX_NOMINAL_LOAD, TNAME("nominal_load"));
+    RANGE(t->radius, KERB_MIN_LENGTH, KERB_MAX_LENGTH, TNAME("radius"));
+    RANGE(t->wheel_inertia, KERB_MIN_ROTATING_INERTIA, KERB_MAX_ROTATING_INERTIA, TNAME("wheel_inertia"));
 #undef TNAME
     return KERB_OK;
 }
@@ -66,24 +77,24 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
         return KERB_ERROR_NULL_ARGUMENT;
     }
     const kerb_body_def *b = &def->body;
-    POSITIVE(b->mass, "body.mass");
-    POSITIVE(b->yaw_inertia, "body.yaw_inertia");
-    POSITIVE(b->cg_to_front_axle, "body.cg_to_front_axle");
-    POSITIVE(b->cg_to_rear_axle, "body.cg_to_rear_axle");
-    NON_NEGATIVE(b->cg_height, "body.cg_height");
-    POSITIVE(b->track_front, "body.track_front");
-    POSITIVE(b->track_rear, "body.track_rear");
+    RANGE(b->mass, KERB_MIN_MASS, KERB_MAX_MASS, "body.mass");
+    RANGE(b->yaw_inertia, KERB_MIN_YAW_INERTIA, KERB_MAX_YAW_INERTIA, "body.yaw_inertia");
+    RANGE(b->cg_to_front_axle, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.cg_to_front_axle");
+    RANGE(b->cg_to_rear_axle, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.cg_to_rear_axle");
+    RANGE(b->cg_height, 0.0, KERB_MAX_LENGTH, "body.cg_height");
+    RANGE(b->track_front, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.track_front");
+    RANGE(b->track_rear, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.track_rear");
     UNIT(b->roll_stiffness_front_share, "body.roll_stiffness_front_share");
-    POSITIVE(b->length, "body.length");
-    POSITIVE(b->width, "body.width");
-    POSITIVE(b->load_transfer_time, "body.load_transfer_time");
-    POSITIVE(b->gravity, "body.gravity");
+    RANGE(b->length, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.length");
+    RANGE(b->width, KERB_MIN_LENGTH, KERB_MAX_LENGTH, "body.width");
+    RANGE(b->load_transfer_time, KERB_MIN_TIME, KERB_MAX_TIME, "body.load_transfer_time");
+    RANGE(b->gravity, KERB_MIN_GRAVITY, KERB_MAX_GRAVITY, "body.gravity");
 
     const kerb_resistance_def *r = &def->resistance;
-    NON_NEGATIVE(r->drag_coefficient, "resistance.drag_coefficient");
-    NON_NEGATIVE(r->frontal_area, "resistance.frontal_area");
-    NON_NEGATIVE(r->air_density, "resistance.air_density");
-    NON_NEGATIVE(r->rolling_resistance, "resistance.rolling_resistance");
+    RANGE(r->drag_coefficient, 0.0, KERB_MAX_DRAG_COEFFICIENT, "resistance.drag_coefficient");
+    RANGE(r->frontal_area, 0.0, KERB_MAX_FRONTAL_AREA, "resistance.frontal_area");
+    RANGE(r->air_density, 0.0, KERB_MAX_AIR_DENSITY, "resistance.air_density");
+    RANGE(r->rolling_resistance, 0.0, KERB_MAX_ROLLING_RESISTANCE, "resistance.rolling_resistance");
     CHECK(FINITE(r->rolling_coefficient) && r->rolling_coefficient >= 0.0 && r->rolling_coefficient < 1.0,
           "resistance.rolling_coefficient", "must be between 0 and 1");
 
@@ -93,21 +104,22 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     for (int i = 0; i < e->torque_point_count; ++i) {
         char name[64];
         snprintf(name, sizeof name, "engine.torque_curve_rpm[%d]", i);
-        CHECK(FINITE(e->torque_curve_rpm[i]) && e->torque_curve_rpm[i] >= 0.0, name, "must be a finite number >= 0");
+        RANGE(e->torque_curve_rpm[i], 0.0, KERB_MAX_RPM, name);
         if (i > 0)
             CHECK(e->torque_curve_rpm[i] > e->torque_curve_rpm[i - 1], name,
                   "must be greater than the previous point (the curve must be sorted)");
         snprintf(name, sizeof name, "engine.torque_curve_nm[%d]", i);
-        NON_NEGATIVE(e->torque_curve_nm[i], name);
+        RANGE(e->torque_curve_nm[i], 0.0, KERB_MAX_TORQUE, name);
     }
-    POSITIVE(e->idle_rpm, "engine.idle_rpm");
-    CHECK(FINITE(e->limiter_rpm) && e->limiter_rpm > e->idle_rpm, "engine.limiter_rpm",
-          "must be greater than engine.idle_rpm");
+    CHECK(FINITE(e->idle_rpm) && e->idle_rpm > 0.0 && e->idle_rpm < KERB_MAX_RPM, "engine.idle_rpm",
+          "must be > 0 and below KERB_MAX_RPM (1e5)");
+    CHECK(FINITE(e->limiter_rpm) && e->limiter_rpm > e->idle_rpm && e->limiter_rpm <= KERB_MAX_RPM,
+          "engine.limiter_rpm", "must be greater than engine.idle_rpm and at most KERB_MAX_RPM (1e5)");
     CHECK(FINITE(e->limiter_band_rpm) && e->limiter_band_rpm > 0.0 &&
               e->limiter_band_rpm < e->limiter_rpm - e->idle_rpm,
           "engine.limiter_band_rpm", "must be > 0 and narrower than idle..limiter");
-    NON_NEGATIVE(e->engine_braking_nm, "engine.engine_braking_nm");
-    POSITIVE(e->inertia, "engine.inertia");
+    RANGE(e->engine_braking_nm, 0.0, KERB_MAX_TORQUE, "engine.engine_braking_nm");
+    RANGE(e->inertia, KERB_MIN_ROTATING_INERTIA, KERB_MAX_ROTATING_INERTIA, "engine.inertia");
     CHECK(FINITE(e->launch_rpm) && e->launch_rpm >= e->idle_rpm && e->launch_rpm < e->limiter_rpm, "engine.launch_rpm",
           "must be between engine.idle_rpm and engine.limiter_rpm");
 
@@ -117,18 +129,18 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     for (int i = 0; i < g->gear_count; ++i) {
         char name[64];
         snprintf(name, sizeof name, "gearbox.gear_ratios[%d]", i);
-        POSITIVE(g->gear_ratios[i], name);
+        RANGE(g->gear_ratios[i], KERB_MIN_RATIO, KERB_MAX_RATIO, name);
     }
-    POSITIVE(g->reverse_ratio, "gearbox.reverse_ratio");
-    POSITIVE(g->final_drive_ratio, "gearbox.final_drive_ratio");
+    RANGE(g->reverse_ratio, KERB_MIN_RATIO, KERB_MAX_RATIO, "gearbox.reverse_ratio");
+    RANGE(g->final_drive_ratio, KERB_MIN_RATIO, KERB_MAX_RATIO, "gearbox.final_drive_ratio");
     CHECK(FINITE(g->efficiency) && g->efficiency > 0.0 && g->efficiency <= 1.0, "gearbox.efficiency",
           "must be > 0 and <= 1");
-    NON_NEGATIVE(g->shift_time, "gearbox.shift_time");
-    CHECK(FINITE(g->upshift_rpm) && g->upshift_rpm > e->idle_rpm, "gearbox.upshift_rpm",
-          "must be greater than engine.idle_rpm");
+    RANGE(g->shift_time, 0.0, KERB_MAX_TIME, "gearbox.shift_time");
+    CHECK(FINITE(g->upshift_rpm) && g->upshift_rpm > e->idle_rpm && g->upshift_rpm <= KERB_MAX_RPM,
+          "gearbox.upshift_rpm", "must be greater than engine.idle_rpm and at most KERB_MAX_RPM (1e5)");
     CHECK(FINITE(g->downshift_rpm) && g->downshift_rpm >= 0.0 && g->downshift_rpm < g->upshift_rpm,
           "gearbox.downshift_rpm", "must be >= 0 and below gearbox.upshift_rpm");
-    NON_NEGATIVE(g->auto_hysteresis_rpm, "gearbox.auto_hysteresis_rpm");
+    RANGE(g->auto_hysteresis_rpm, 0.0, KERB_MAX_RPM, "gearbox.auto_hysteresis_rpm");
 
     const kerb_driveline_def *dl = &def->driveline;
     CHECK(dl->layout == KERB_DRIVE_REAR || dl->layout == KERB_DRIVE_FRONT || dl->layout == KERB_DRIVE_ALL,
@@ -136,8 +148,8 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     CHECK(dl->differential == KERB_DIFF_OPEN || dl->differential == KERB_DIFF_LOCKED ||
               dl->differential == KERB_DIFF_LIMITED_SLIP,
           "driveline.differential", "must be KERB_DIFF_OPEN, _LOCKED or _LIMITED_SLIP");
-    NON_NEGATIVE(dl->lsd_max_torque_nm, "driveline.lsd_max_torque_nm");
-    NON_NEGATIVE(dl->lsd_preload_nm, "driveline.lsd_preload_nm");
+    RANGE(dl->lsd_max_torque_nm, 0.0, KERB_MAX_TORQUE, "driveline.lsd_max_torque_nm");
+    RANGE(dl->lsd_preload_nm, 0.0, KERB_MAX_TORQUE, "driveline.lsd_preload_nm");
     UNIT(dl->lsd_locking, "driveline.lsd_locking");
     UNIT(dl->awd_front_share, "driveline.awd_front_share");
 
@@ -146,20 +158,20 @@ kerb_result kerb_car_def_validate(const kerb_car_def *def, kerb_error *error) {
     res = validate_tyre(&def->rear_tyre, "rear_tyre", error);
     if (res != KERB_OK) return res;
 
-    NON_NEGATIVE(def->brakes.max_torque_nm, "brakes.max_torque_nm");
+    RANGE(def->brakes.max_torque_nm, 0.0, KERB_MAX_TORQUE, "brakes.max_torque_nm");
     UNIT(def->brakes.front_bias, "brakes.front_bias");
-    NON_NEGATIVE(def->brakes.handbrake_torque_nm, "brakes.handbrake_torque_nm");
+    RANGE(def->brakes.handbrake_torque_nm, 0.0, KERB_MAX_TORQUE, "brakes.handbrake_torque_nm");
 
     CHECK(FINITE(def->steering.max_angle) && def->steering.max_angle > 0.0 && def->steering.max_angle < 1.5,
           "steering.max_angle", "must be between 0 and 1.5 rad (exclusive)");
-    POSITIVE(def->steering.rate, "steering.rate");
-    NON_NEGATIVE(def->steering.speed_sensitivity, "steering.speed_sensitivity");
+    RANGE(def->steering.rate, KERB_MIN_STEERING_RATE, KERB_MAX_STEERING_RATE, "steering.rate");
+    RANGE(def->steering.speed_sensitivity, 0.0, KERB_MAX_SPEED_SENSITIVITY, "steering.speed_sensitivity");
     UNIT(def->steering.ackermann, "steering.ackermann");
 
     UNIT(def->assists.abs, "assists.abs");
     UNIT(def->assists.traction_control, "assists.traction_control");
     UNIT(def->assists.stability, "assists.stability");
-    POSITIVE(def->assists.grip_multiplier, "assists.grip_multiplier");
+    RANGE(def->assists.grip_multiplier, KERB_MIN_FRICTION, KERB_MAX_FRICTION, "assists.grip_multiplier");
 
     /* The floor bounds the work of one step (at most 2,500 sub-steps). */
     CHECK(FINITE(def->max_substep) && def->max_substep >= KERB_MIN_SUBSTEP && def->max_substep <= KERB_MAX_DT,

@@ -18,7 +18,8 @@ const char *kerb_result_string(kerb_result result) {
         return "invalid car definition";
     case KERB_ERROR_INVALID_INPUT:
         /* Also what a negative car count or a bad number of substeps gives. */
-        return "invalid input (a control that is NaN or infinite, or a count or number of substeps out of range)";
+        return "invalid input (a control that is not a finite number, a negative car count, or a number of substeps "
+               "out of range)";
     case KERB_ERROR_INVALID_DT:
         return "invalid time step";
     case KERB_ERROR_INVALID_STATE:

@@ -129,7 +129,7 @@ if(TARGET kerb-replay)
   # alone must keep it. A physics change that moves it re-records it here
   # (README, "Changing the physics").
   set(KERB_GOLDEN_LAP_standalone 0x58fef00aaf371c52)
-  set(KERB_GOLDEN_LAP_box2d 0x85c5c11e61023c8f)
+  set(KERB_GOLDEN_LAP_box2d 0xb5a9172a8c31f772)
   foreach(integrator IN LISTS _integrators)
     add_test(NAME determinism_golden_lap_${integrator}
       COMMAND kerb-replay --car ${KERB_LAP_CAR} --inputs ${KERB_LAP_INPUTS} --track ${KERB_LAP_TRACK}

@@ -661,6 +661,131 @@ static void test_bad_arguments(void **state) {
     kerb_b2_world_destroy(w);
 }
 
+/* Distance a C5 covers in 10 s at full throttle from p, heading 0.3 rad. */
+static double launch_distance(kerb_vec2 p) {
+    kerb_b2_world *w = new_world();
+    kerb_car car;
+    assert_int_equal(kerb_car_init(&car, &g_c5, p, 0.3), KERB_OK);
+    assert_non_null(kerb_b2_car_add(w, &car));
+    kerb_car_input in = kerb_default_input();
+    in.throttle = 1.0;
+    for (int i = 0; i < 600; ++i) assert_int_equal(kerb_b2_world_step(w, &in, DT, KERB_B2_WORLD_SUBSTEPS), KERB_OK);
+    const double d = hypot(car.body.position.x - p.x, car.body.position.y - p.y);
+    kerb_b2_world_destroy(w);
+    return d;
+}
+
+/* At the position bound float's spacing is 8 mm: a launch there must cover
+ * what it covers at the origin (about 200 m) within centimetres, and a car
+ * past the bound is refused. */
+static void test_far_from_origin_launch_matches(void **state) {
+    (void)state;
+    const double at_origin = launch_distance(v2(0.0, 0.0));
+    assert_lt(150.0, at_origin);
+    const double far_points[3][2] = {{KERB_MAX_POSITION, 0.5 * KERB_MAX_POSITION},
+                                     {-KERB_MAX_POSITION, KERB_MAX_POSITION},
+                                     {0.1 * KERB_MAX_POSITION, -0.05 * KERB_MAX_POSITION}};
+    for (int k = 0; k < 3; ++k) {
+        const double d = launch_distance(v2(far_points[k][0], far_points[k][1]));
+        assert_lt(fabs(d - at_origin), 0.02);
+    }
+    kerb_car car;
+    assert_int_equal(kerb_car_init(&car, &g_c5, v2(1.0001 * KERB_MAX_POSITION, 0.0), 0.0), KERB_ERROR_INVALID_STATE);
+    assert_int_equal(kerb_car_init(&car, &g_c5, v2(0.0, -1e39), 0.0), KERB_ERROR_INVALID_STATE);
+}
+
+/* Positions and velocities that Box2D cannot carry are refused before they
+ * reach it, with nothing changed. */
+static void test_placement_is_bounded(void **state) {
+    (void)state;
+    kerb_b2_world *w = new_world();
+    kerb_car car;
+    assert_int_equal(kerb_car_init(&car, &g_c5, v2(0.0, 0.0), 0.0), KERB_OK);
+    kerb_b2_car *body = kerb_b2_car_add(w, &car);
+    assert_non_null(body);
+    const kerb_body_state before = kerb_b2_car_state(body);
+    kerb_body_state s = before;
+    s.position.x = 1e39;
+    assert_int_equal(kerb_b2_car_set_state(body, &s), KERB_ERROR_INVALID_STATE);
+    s = before;
+    s.position.y = -1.0001 * KERB_MAX_POSITION;
+    assert_int_equal(kerb_b2_car_set_state(body, &s), KERB_ERROR_INVALID_STATE);
+    s = before;
+    s.velocity.x = 1e39;
+    assert_int_equal(kerb_b2_car_set_state(body, &s), KERB_ERROR_INVALID_STATE);
+    s = before;
+    s.yaw_rate = 2.0 * KERB_B2_MAX_STATE_YAW_RATE;
+    assert_int_equal(kerb_b2_car_set_state(body, &s), KERB_ERROR_INVALID_STATE);
+    const kerb_body_state after = kerb_b2_car_state(body);
+    assert_memory_equal(&after, &before, sizeof before);
+    s = before;
+    s.position = v2(KERB_MAX_POSITION, -KERB_MAX_POSITION);
+    assert_int_equal(kerb_b2_car_set_state(body, &s), KERB_OK);
+
+    /* A car whose own state was set past the bound is not added. */
+    kerb_car far;
+    assert_int_equal(kerb_car_init(&far, &g_c5, v2(0.0, 0.0), 0.0), KERB_OK);
+    far.body.position.x = 1e39;
+    assert_null(kerb_b2_car_add(w, &far));
+
+    /* A wall point at 1e39 m, or a zone vertex past the bound: refused. */
+    clear_track(&g_track);
+    const double wall[] = {0.0, 0.0, 10.0, 0.0, 20.0, 1e39};
+    add_wall(&g_track, wall, 3, 0);
+    assert_int_equal(kerb_b2_world_set_track(w, &g_track), KERB_ERROR_INVALID_INPUT);
+    clear_track(&g_track);
+    add_zone(&g_track, KERB_SURFACE_GRASS, 0.0, 0.0, 1.0001 * KERB_MAX_POSITION, 10.0);
+    assert_int_equal(kerb_b2_world_set_track(w, &g_track), KERB_ERROR_INVALID_INPUT);
+    assert_null(kerb_b2_world_track(w));
+    kerb_b2_world_destroy(w);
+}
+
+/* Each def at the corners of validation's bounds (lightest and smallest,
+ * heaviest and largest), driven for one second into walls at the position
+ * bound: Box2D must not abort, and the state stays finite. */
+static void test_defs_at_the_bounds_run(void **state) {
+    (void)state;
+    for (int corner = 0; corner < 2; ++corner) {
+        kerb_car_def d = kerb_corvette_c5_def();
+        const int small = corner == 0;
+        d.body.mass = small ? KERB_MIN_MASS : KERB_MAX_MASS;
+        d.body.yaw_inertia = small ? KERB_MIN_YAW_INERTIA : KERB_MAX_YAW_INERTIA;
+        d.body.length = d.body.width = small ? KERB_MIN_LENGTH : KERB_MAX_LENGTH;
+        d.body.cg_to_front_axle = d.body.cg_to_rear_axle = small ? KERB_MIN_LENGTH : KERB_MAX_LENGTH;
+        d.body.track_front = d.body.track_rear = small ? KERB_MIN_LENGTH : KERB_MAX_LENGTH;
+        d.body.gravity = small ? KERB_MIN_GRAVITY : KERB_MAX_GRAVITY;
+        d.front_tyre.friction = d.rear_tyre.friction = small ? KERB_MIN_FRICTION : KERB_MAX_FRICTION;
+        d.resistance.frontal_area = small ? 0.0 : KERB_MAX_FRONTAL_AREA;
+        for (int i = 0; i < d.engine.torque_point_count; ++i)
+            d.engine.torque_curve_nm[i] = small ? 0.0 : KERB_MAX_TORQUE;
+        d.gearbox.final_drive_ratio = small ? KERB_MIN_RATIO : KERB_MAX_RATIO;
+        kerb_car_model model;
+        kerb_error e;
+        assert_int_equal(kerb_car_model_init(&model, &d, &e), KERB_OK);
+        kerb_b2_world *w = new_world();
+        clear_track(&g_track);
+        const double m = KERB_MAX_POSITION;
+        const double ring[] = {-m, -m, m, -m, m, m, -m, m};
+        add_wall(&g_track, ring, 4, 1);
+        const double near_wall[] = {m - 60.0, m - 200.0, m - 60.0, m};
+        add_wall(&g_track, near_wall, 2, 0);
+        assert_int_equal(kerb_b2_world_set_track(w, &g_track), KERB_OK);
+        kerb_car car;
+        assert_int_equal(kerb_car_init(&car, &model, v2(m - 120.0, m - 100.0), 0.0), KERB_OK);
+        car.body.velocity = v2(KERB_B2_MAX_STATE_SPEED, 0.0);
+        assert_non_null(kerb_b2_car_add(w, &car));
+        kerb_car_input in = kerb_default_input();
+        in.throttle = 1.0;
+        in.steer = 0.3;
+        for (int i = 0; i < 60; ++i) {
+            const kerb_result r = kerb_b2_world_step(w, &in, DT, KERB_B2_WORLD_SUBSTEPS);
+            assert_true(r == KERB_OK || r == KERB_ERROR_INVALID_STATE);
+            assert_true(isfinite(car.body.position.x) && isfinite(car.body.position.y));
+        }
+        kerb_b2_world_destroy(w);
+    }
+}
+
 static void test_remove_renumbers(void **state) {
     (void)state;
     kerb_b2_world *w = new_world();
@@ -711,6 +836,9 @@ int main(void) {
         cmocka_unit_test(test_many_cars_are_deterministic),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_remove_renumbers),
+        cmocka_unit_test(test_far_from_origin_launch_matches),
+        cmocka_unit_test(test_placement_is_bounded),
+        cmocka_unit_test(test_defs_at_the_bounds_run),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

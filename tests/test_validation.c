@@ -60,6 +60,115 @@ static void bad_fields_are_named(void **state) {
     expect_field(d, "driveline.layout");
 }
 
+/* Each bound refuses a value just past it and accepts the bound itself;
+ * the values the issue found (1e39, 1e300, 1e-300) are named. */
+static void bounds_are_enforced(void **state) {
+    (void)state;
+    struct {
+        const char *field;
+        size_t offset;
+        double lo, hi;
+    } const bounds[] = {
+#define B(member, lo, hi) {#member, offsetof(kerb_car_def, member), lo, hi}
+        B(body.mass, KERB_MIN_MASS, KERB_MAX_MASS),
+        B(body.yaw_inertia, KERB_MIN_YAW_INERTIA, KERB_MAX_YAW_INERTIA),
+        B(body.cg_to_front_axle, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.cg_to_rear_axle, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.cg_height, 0.0, KERB_MAX_LENGTH),
+        B(body.track_front, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.track_rear, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.length, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.width, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(body.load_transfer_time, KERB_MIN_TIME, KERB_MAX_TIME),
+        B(body.gravity, KERB_MIN_GRAVITY, KERB_MAX_GRAVITY),
+        B(resistance.drag_coefficient, 0.0, KERB_MAX_DRAG_COEFFICIENT),
+        B(resistance.frontal_area, 0.0, KERB_MAX_FRONTAL_AREA),
+        B(resistance.air_density, 0.0, KERB_MAX_AIR_DENSITY),
+        B(resistance.rolling_resistance, 0.0, KERB_MAX_ROLLING_RESISTANCE),
+        B(engine.torque_curve_nm[2], 0.0, KERB_MAX_TORQUE),
+        B(engine.engine_braking_nm, 0.0, KERB_MAX_TORQUE),
+        B(engine.inertia, KERB_MIN_ROTATING_INERTIA, KERB_MAX_ROTATING_INERTIA),
+        B(gearbox.gear_ratios[1], KERB_MIN_RATIO, KERB_MAX_RATIO),
+        B(gearbox.reverse_ratio, KERB_MIN_RATIO, KERB_MAX_RATIO),
+        B(gearbox.final_drive_ratio, KERB_MIN_RATIO, KERB_MAX_RATIO),
+        B(gearbox.shift_time, 0.0, KERB_MAX_TIME),
+        B(driveline.lsd_max_torque_nm, 0.0, KERB_MAX_TORQUE),
+        B(driveline.lsd_preload_nm, 0.0, KERB_MAX_TORQUE),
+        B(front_tyre.friction, KERB_MIN_FRICTION, KERB_MAX_FRICTION),
+        B(rear_tyre.nominal_load, KERB_MIN_NOMINAL_LOAD, KERB_MAX_NOMINAL_LOAD),
+        B(rear_tyre.radius, KERB_MIN_LENGTH, KERB_MAX_LENGTH),
+        B(front_tyre.wheel_inertia, KERB_MIN_ROTATING_INERTIA, KERB_MAX_ROTATING_INERTIA),
+        B(brakes.max_torque_nm, 0.0, KERB_MAX_TORQUE),
+        B(brakes.handbrake_torque_nm, 0.0, KERB_MAX_TORQUE),
+        B(steering.rate, KERB_MIN_STEERING_RATE, KERB_MAX_STEERING_RATE),
+        B(steering.speed_sensitivity, 0.0, KERB_MAX_SPEED_SENSITIVITY),
+        B(assists.grip_multiplier, KERB_MIN_FRICTION, KERB_MAX_FRICTION),
+#undef B
+    };
+    for (size_t k = 0; k < sizeof bounds / sizeof bounds[0]; ++k) {
+        const double values[] = {bounds[k].lo, bounds[k].hi};
+        for (int i = 0; i < 2; ++i) {
+            kerb_car_def d = kerb_default_car_def();
+            *(double *)((char *)&d + bounds[k].offset) = values[i];
+            kerb_error e;
+            if (kerb_car_def_validate(&d, &e) != KERB_OK) {
+                print_error("%s = %g (its bound) refused: %s\n", bounds[k].field, values[i], e.message);
+                fail();
+            }
+        }
+        const double outside[] = {bounds[k].lo > 0.0 ? 0.999 * bounds[k].lo : -1e-300, 1.001 * bounds[k].hi, 1e39,
+                                  1e300};
+        for (int i = 0; i < 4; ++i) {
+            kerb_car_def d = kerb_default_car_def();
+            *(double *)((char *)&d + bounds[k].offset) = outside[i];
+            expect_field(d, bounds[k].field);
+        }
+    }
+    kerb_car_def d = kerb_default_car_def();
+    d.body.mass = 1e-300;
+    expect_field(d, "body.mass");
+    d = kerb_default_car_def();
+    d.engine.limiter_rpm = 2.0 * KERB_MAX_RPM;
+    expect_field(d, "engine.limiter_rpm");
+    d = kerb_default_car_def();
+    d.front_tyre.model = KERB_TYRE_PACEJKA;
+    d.front_tyre.pacejka_lateral.e = -1e300;
+    expect_field(d, "front_tyre.pacejka_lateral.e");
+    d.front_tyre.pacejka_lateral.e = 0.5;
+    d.front_tyre.pacejka_lateral.b = 1e300;
+    expect_field(d, "front_tyre.pacejka_lateral.b");
+    /* The message names the bound. */
+    d = kerb_default_car_def();
+    d.body.mass = 1e39;
+    kerb_error e;
+    assert_int_equal(kerb_car_def_validate(&d, &e), KERB_ERROR_INVALID_DEF);
+    assert_non_null(strstr(e.message, "KERB_MAX_MASS"));
+}
+
+/* The shortest step (KERB_MIN_DT) runs; a denormal one is an invalid time
+ * step, not a NaN state; a negative count does not claim NaN. */
+static void tiny_steps_and_counts(void **state) {
+    (void)state;
+    kerb_car_def d = kerb_default_car_def();
+    kerb_car_model m;
+    assert_int_equal(kerb_car_model_init(&m, &d, NULL), KERB_OK);
+    kerb_car car;
+    assert_int_equal(kerb_car_init(&car, &m, (kerb_vec2){0.0, 0.0}, 0.0), KERB_OK);
+    kerb_car_input in = kerb_default_input();
+    in.throttle = 1.0;
+    const kerb_car before = car;
+    assert_int_equal(kerb_car_step(&car, &in, 5e-324), KERB_ERROR_INVALID_DT);
+    assert_int_equal(kerb_car_step(&car, &in, 0.5 * KERB_MIN_DT), KERB_ERROR_INVALID_DT);
+    assert_memory_equal(&car, &before, sizeof car);
+    assert_int_equal(kerb_car_step(&car, &in, KERB_MIN_DT), KERB_OK);
+    assert_true(car.time > 0.0);
+    kerb_car *cars[1] = {&car};
+    const kerb_result r = kerb_cars_step(cars, &in, NULL, -1, 1.0 / 60.0, NULL);
+    assert_int_not_equal(r, KERB_OK);
+    assert_null(strstr(kerb_result_string(r), "NaN"));
+    assert_non_null(strstr(kerb_result_string(r), "count"));
+}
+
 static void null_and_uninitialised(void **state) {
     (void)state;
     kerb_error e;
@@ -132,10 +241,9 @@ static void bad_steps_leave_car_untouched(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(presets_are_valid),
-        cmocka_unit_test(bad_fields_are_named),
-        cmocka_unit_test(null_and_uninitialised),
-        cmocka_unit_test(bad_steps_leave_car_untouched),
+        cmocka_unit_test(presets_are_valid),      cmocka_unit_test(bad_fields_are_named),
+        cmocka_unit_test(bounds_are_enforced),    cmocka_unit_test(tiny_steps_and_counts),
+        cmocka_unit_test(null_and_uninitialised), cmocka_unit_test(bad_steps_leave_car_untouched),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -60,7 +60,7 @@ typedef enum kerb_result {
     KERB_ERROR_NULL_ARGUMENT, /**< a required pointer was NULL */
     KERB_ERROR_INVALID_DEF,   /**< a car def field is out of range or NaN */
     KERB_ERROR_INVALID_INPUT, /**< a control input is NaN or infinite */
-    KERB_ERROR_INVALID_DT,    /**< time step not finite, <= 0, or > KERB_MAX_DT */
+    KERB_ERROR_INVALID_DT,    /**< time step not finite or outside [KERB_MIN_DT, KERB_MAX_DT] */
     KERB_ERROR_INVALID_STATE, /**< a body state holds NaN or infinity */
     KERB_ERROR_UNINITIALIZED  /**< a model or car that was never initialised */
 } kerb_result;
@@ -83,6 +83,12 @@ typedef struct kerb_error {
 
 /** Shortest accepted kerb_car_def.max_substep (s): bounds one step's work. */
 #define KERB_MIN_SUBSTEP 1e-4
+
+/** Shortest accepted time step for one call (s): dt must be in
+ *  [KERB_MIN_DT, KERB_MAX_DT]. A 1 MHz step is finer than any game or
+ *  test needs; shorter ones (down to the denormal 5e-324) only make the
+ *  step's divisions by dt overflow. */
+#define KERB_MIN_DT 1e-6
 
 /* ------------------------------------------------------------------------ */
 /* Small math                                                               */
@@ -333,6 +339,79 @@ typedef struct kerb_car_def {
     double max_substep;
 } kerb_car_def;
 
+/* Validation's bounds (kerb_car_def_validate()). Besides each field's own
+ * rule (> 0, 0..1, ...) every value must lie within these: what is
+ * physically meaningful for a wheeled vehicle from a toy car to a mining
+ * truck, and what both integrators can carry (kerb's in double, Box2D's in
+ * float, whose collision box needs an area well above FLT_EPSILON). Every
+ * bundled car and preset lies well inside. A def outside is refused with
+ * the field named. */
+
+/** body.mass (kg). */
+#define KERB_MIN_MASS 1.0
+#define KERB_MAX_MASS 1e6
+/** body.yaw_inertia (kg*m^2). */
+#define KERB_MIN_YAW_INERTIA 1e-3
+#define KERB_MAX_YAW_INERTIA 1e8
+/** Lengths of the body and wheels: body.cg_to_front_axle,
+ *  cg_to_rear_axle, track_front, track_rear, length, width, tyre radius
+ *  (m); body.cg_height may also be 0. */
+#define KERB_MIN_LENGTH 0.01
+#define KERB_MAX_LENGTH 50.0
+/** body.gravity (m/s^2): from a small moon to beyond Jupiter. */
+#define KERB_MIN_GRAVITY 0.1
+#define KERB_MAX_GRAVITY 100.0
+/** Time constants and times: body.load_transfer_time (>= KERB_MIN_TIME)
+ *  and gearbox.shift_time (>= 0) (s). */
+#define KERB_MIN_TIME 1e-3
+#define KERB_MAX_TIME 10.0
+/** resistance.drag_coefficient (dimensionless, >= 0). */
+#define KERB_MAX_DRAG_COEFFICIENT 10.0
+/** resistance.frontal_area (m^2, >= 0). */
+#define KERB_MAX_FRONTAL_AREA 100.0
+/** resistance.air_density (kg/m^3, >= 0): denser than any atmosphere. */
+#define KERB_MAX_AIR_DENSITY 100.0
+/** resistance.rolling_resistance (N per m/s, >= 0). */
+#define KERB_MAX_ROLLING_RESISTANCE 1e6
+/** Every torque: engine.torque_curve_nm, engine_braking_nm,
+ *  brakes.max_torque_nm, handbrake_torque_nm, driveline.lsd_max_torque_nm,
+ *  lsd_preload_nm (N*m, >= 0). */
+#define KERB_MAX_TORQUE 1e6
+/** Every engine speed: engine.torque_curve_rpm, idle_rpm, limiter_rpm,
+ *  launch_rpm, gearbox.upshift_rpm, downshift_rpm (rpm). */
+#define KERB_MAX_RPM 1e5
+/** Rotating inertias: engine.inertia and each tyre's wheel_inertia
+ *  (kg*m^2). */
+#define KERB_MIN_ROTATING_INERTIA 1e-5
+#define KERB_MAX_ROTATING_INERTIA 1e4
+/** Every ratio: gearbox.gear_ratios, reverse_ratio, final_drive_ratio. */
+#define KERB_MIN_RATIO 0.01
+#define KERB_MAX_RATIO 100.0
+/** Tyre friction and assists.grip_multiplier (dimensionless). */
+#define KERB_MIN_FRICTION 1e-3
+#define KERB_MAX_FRICTION 10.0
+/** Pacejka coefficients: b in (0, KERB_MAX_PACEJKA_B], e in
+ *  [-KERB_MAX_PACEJKA_E, 1]. */
+#define KERB_MAX_PACEJKA_B 1000.0
+#define KERB_MAX_PACEJKA_E 100.0
+/** Each tyre's nominal_load (N). */
+#define KERB_MIN_NOMINAL_LOAD 1.0
+#define KERB_MAX_NOMINAL_LOAD 1e7
+/** steering.rate (rad/s) and steering.speed_sensitivity (s/m, >= 0). */
+#define KERB_MIN_STEERING_RATE 1e-3
+#define KERB_MAX_STEERING_RATE 100.0
+#define KERB_MAX_SPEED_SENSITIVITY 100.0
+
+/** Largest coordinate of a position (m): |x| and |y| of a car placed by
+ *  kerb_car_init() or kerb_b2_car_set_state(), and of every track point,
+ *  zone vertex, grid slot and line point, must be at most this; farther
+ *  positions are refused (KERB_ERROR_INVALID_STATE for a car). Box2D keeps
+ *  positions in float, whose spacing there is 8 mm: centimetres still
+ *  hold, and a launch at 1e5 m covers what it covers at the origin within
+ *  a few millimetres. A car that drives beyond it keeps going; a world
+ *  larger than 200 km across must shift its origin itself. */
+#define KERB_MAX_POSITION 1e5
+
 /** A complete, valid def: the seed's Corvette C5. */
 KERB_API kerb_car_def kerb_default_car_def(void);
 
@@ -496,7 +575,7 @@ KERB_API kerb_result kerb_car_init(kerb_car *car, const kerb_car_model *model, k
  *  a race at speed. */
 KERB_API kerb_result kerb_car_set_rolling(kerb_car *car, double speed);
 
-/** Advances the car by dt (0 < dt <= KERB_MAX_DT) on kerb's own integrator,
+/** Advances the car by dt (KERB_MIN_DT <= dt <= KERB_MAX_DT) on kerb's own integrator,
  *  on uniform asphalt. On error nothing in *car changes. */
 KERB_API kerb_result kerb_car_step(kerb_car *car, const kerb_car_input *input, double dt);
 

@@ -41,10 +41,17 @@
  *     largest count over the cars in the world) unless the def overrides it.
  *   - Integration. Box2D 2.4 integrates v += h*F/m, then x += h*v
  *     (semi-implicit Euler), like kerb. The adapter sets linear and angular
- *     damping to zero and applies each wheel's force at its contact patch
- *     (kerb_car_forces), the resistance at the centre of mass and the
- *     assists' yaw torque. Box2D stores state in float: expect differences
- *     from kerb_car_step() of the order of 1e-6 relative.
+ *     damping to zero and applies kerb's total force at the centre of mass
+ *     and its total torque about it (kerb_car_forces, both summed in
+ *     double: a wheel's force applied at its world point would take its
+ *     lever arm from float coordinates, which far from the origin turned a
+ *     straight launch into a spin). Box2D stores state in float: expect
+ *     differences from kerb_car_step() of the order of 1e-6 relative.
+ *   - Far from the origin. Positions are bounded, not shifted: cars and
+ *     tracks must lie within |x|, |y| <= KERB_MAX_POSITION (1e5 m), where
+ *     float's spacing is 8 mm; a launch there covers the distance it
+ *     covers at the origin within millimetres. The adapter has no movable
+ *     world origin.
  *   - Speed cap. Box2D limits a body's travel to b2_maxTranslation = 2 m per
  *     Box2D step and its rotation to pi/2 per step; faster motion is
  *     silently clipped. So the top speed a Box2D step can carry is
@@ -89,6 +96,12 @@ extern "C" {
 
 /** Largest number of sub-steps one kerb_b2_world_step() runs. */
 #define KERB_B2_MAX_SUBSTEPS 64
+
+/** Fastest linear speed (m/s) and yaw rate (rad/s) a car may be added or
+ *  placed with (kerb_b2_car_add(), kerb_b2_car_set_state()): far beyond
+ *  any car, within what Box2D's float carries. */
+#define KERB_B2_MAX_STATE_SPEED 1e4
+#define KERB_B2_MAX_STATE_YAW_RATE 1e3
 
 /** Settings of an adapter world. Start from kerb_b2_default_world_def(). */
 typedef struct kerb_b2_world_def {
@@ -152,7 +165,7 @@ KERB_API void kerb_b2_world_destroy(kerb_b2_world *world);
  *  removes the walls and makes every surface asphalt.
  *  Returns KERB_ERROR_NULL_ARGUMENT without a world, KERB_ERROR_INVALID_INPUT
  *  (and changes nothing) if a wall's span lies outside the points or a point
- *  is not finite. */
+ *  is not finite or has |x| or |y| past KERB_MAX_POSITION. */
 KERB_API kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *track);
 
 /** The track set with kerb_b2_world_set_track() (NULL if none). */
@@ -166,7 +179,8 @@ KERB_API const kerb_track *kerb_b2_world_track(const kerb_b2_world *world);
  *  are set to exactly body.mass and body.yaw_inertia with the centre of mass
  *  at the body origin. The car's index (for inputs and hits) is the number
  *  of cars before it. Returns NULL on a NULL or uninitialised car, a car
- *  already in this world, or out of memory. */
+ *  already in this world, one whose car->body kerb_b2_car_set_state() would
+ *  refuse, or out of memory. */
 KERB_API kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car);
 
 /** Removes a car and its body. The cars after it move down one index.
@@ -187,7 +201,9 @@ KERB_API kerb_car *kerb_b2_car_kerb(const kerb_b2_car *car);
 
 /** Moves the body to a new state (teleport: pose, velocity, yaw rate) and
  *  copies it into the kerb_car. Wheel spins are left alone.
- *  KERB_ERROR_INVALID_STATE for a non-finite state. */
+ *  KERB_ERROR_INVALID_STATE (and nothing moves) for a non-finite state, a
+ *  position with |x| or |y| past KERB_MAX_POSITION, a speed past
+ *  KERB_B2_MAX_STATE_SPEED or a yaw rate past KERB_B2_MAX_STATE_YAW_RATE. */
 KERB_API kerb_result kerb_b2_car_set_state(kerb_b2_car *car, const kerb_body_state *state);
 
 /** The body's current state read from Box2D (the same as car->body after a
@@ -202,7 +218,7 @@ KERB_API void kerb_b2_car_surfaces(const kerb_b2_car *car, kerb_surface_type typ
 
 /** Advances the world by dt (s) in `substeps` equal sub-steps
  *  (1..KERB_B2_MAX_SUBSTEPS, or KERB_B2_WORLD_SUBSTEPS for the def's rule);
- *  each sub-step must be 0 < dt/substeps <= KERB_MAX_DT. The count is raised
+ *  each sub-step must be KERB_MIN_DT <= dt/substeps <= KERB_MAX_DT. The count is raised
  *  for this step when a car would otherwise come within
  *  KERB_B2_SPEED_MARGIN of Box2D's speed or rotation cap (see the top of
  *  this header). inputs holds one input per car in index order (may be NULL

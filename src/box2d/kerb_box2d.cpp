@@ -36,6 +36,19 @@ bool state_ok(const kerb_body_state &s) {
            is_finite(s.velocity.y) && is_finite(s.yaw_rate);
 }
 
+bool position_ok(kerb_vec2 p) {
+    return is_finite(p.x) && is_finite(p.y) && std::fabs(p.x) <= KERB_MAX_POSITION &&
+           std::fabs(p.y) <= KERB_MAX_POSITION;
+}
+
+// What a caller may place a body at: within the float-safe position bound,
+// and velocities that float carries (Box2D asserts on an infinite one).
+bool placeable(const kerb_body_state &s) {
+    return state_ok(s) && position_ok(s.position) &&
+           std::hypot(s.velocity.x, s.velocity.y) <= KERB_B2_MAX_STATE_SPEED &&
+           std::fabs(s.yaw_rate) <= KERB_B2_MAX_STATE_YAW_RATE;
+}
+
 class HitListener : public b2ContactListener {
   public:
     explicit HitListener(kerb_b2_world *world) : world_(world) {}
@@ -297,6 +310,8 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
         if (track->point_count < 0 || track->point_count > KERB_TRACK_MAX_POINTS || track->wall_count < 0 ||
             track->wall_count > KERB_TRACK_MAX_WALLS)
             return KERB_ERROR_INVALID_INPUT;
+        for (int i = 0; i < track->point_count; ++i)
+            if (!position_ok(track->points[i])) return KERB_ERROR_INVALID_INPUT;
         for (int i = 0; i < track->wall_count; ++i) {
             const kerb_track_span s = track->walls[i].span;
             if (s.first < 0 || s.count < 0 || s.first + s.count > track->point_count) return KERB_ERROR_INVALID_INPUT;
@@ -339,7 +354,7 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
 const kerb_track *kerb_b2_world_track(const kerb_b2_world *world) { return world ? world->track : NULL; }
 
 kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car) {
-    if (!world || !car || !car->model) return NULL;
+    if (!world || !car || !car->model || !placeable(car->body)) return NULL;
     for (size_t i = 0; i < world->cars.size(); ++i)
         if (world->cars[i]->car == car) return NULL;
     {
@@ -425,7 +440,7 @@ kerb_car *kerb_b2_car_kerb(const kerb_b2_car *car) { return car ? car->car : NUL
 
 kerb_result kerb_b2_car_set_state(kerb_b2_car *car, const kerb_body_state *state) {
     if (!car || !state) return KERB_ERROR_NULL_ARGUMENT;
-    if (!state_ok(*state)) return KERB_ERROR_INVALID_STATE;
+    if (!placeable(*state)) return KERB_ERROR_INVALID_STATE;
     car->body->SetTransform(to_b2(state->position), static_cast<float>(kerb_wrap_angle(state->heading)));
     car->body->SetLinearVelocity(to_b2(state->velocity));
     car->body->SetAngularVelocity(static_cast<float>(state->yaw_rate));
@@ -470,13 +485,13 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
     if (!world) return KERB_ERROR_NULL_ARGUMENT;
     const size_t count = world->cars.size();
     if (count > 0 && !inputs) return KERB_ERROR_NULL_ARGUMENT;
-    if (!is_finite(dt) || dt <= 0.0 || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
+    if (!is_finite(dt) || dt < KERB_MIN_DT || dt > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
     if (substeps < 0 || substeps > KERB_B2_MAX_SUBSTEPS) return KERB_ERROR_INVALID_INPUT;
     for (size_t i = 0; i < count; ++i)
         if (!input_ok(inputs[i])) return KERB_ERROR_INVALID_INPUT;
     const int n = substeps_for(world, dt, substeps);
     const double h = dt / n;
-    if (h > KERB_MAX_DT) return KERB_ERROR_INVALID_DT;
+    if (h > KERB_MAX_DT || h < KERB_MIN_DT) return KERB_ERROR_INVALID_DT;
 
     world->hits.clear();
     world->hit_contacts.clear();
@@ -499,7 +514,7 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
             c->car->body = world->bodies[i]; // the surface lookup reads the wheels' places from here
             if (world->track) kerb_track_surface_contact(world->track, c->car, &world->contacts[i], c->surfaces);
         }
-        // Every car's forces in one call: cars of one model share SIMD lanes.
+        // Every car's forces in one call (kerb_cars_compute_forces()).
         if (count > 0)
             kerb_cars_compute_forces(world->car_ptrs.data(), world->bodies.data(), inputs,
                                      world->track ? world->contacts.data() : NULL, static_cast<int>(count), h,
@@ -512,12 +527,10 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
             }
             const kerb_car_forces &f = world->forces[i];
             c->forces = f;
-            // Each tyre's force at its contact patch (waking the body), the
-            // resistance at the centre of mass, the assists' yaw torque.
-            for (int w = 0; w < KERB_WHEEL_COUNT; ++w)
-                c->body->ApplyForce(to_b2(f.wheel_force[w]), to_b2(f.wheel_point[w]), true);
-            c->body->ApplyForceToCenter(to_b2(f.resistance_force), true);
-            c->body->ApplyTorque(static_cast<float>(f.yaw_torque), true);
+            // kerb's sums in double: lever arms from float world points lose
+            // their precision far from the origin.
+            c->body->ApplyForceToCenter(to_b2(f.total_force), true);
+            c->body->ApplyTorque(static_cast<float>(f.total_torque), true);
         }
         world->world.Step(static_cast<float>(h), world->def.velocity_iterations, world->def.position_iterations);
         for (size_t i = 0; i < count; ++i) {

@@ -263,6 +263,17 @@ static int tuple_item(kerb_io_ini *ini, const char *qkey, const char *text, void
         kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s' is not %s", buf, shapes[arity - 2]);
         return 0;
     }
+    /* Box2D keeps positions in float: past KERB_MAX_POSITION it loses centimetres. */
+    if (fabs(v[0]) > KERB_MAX_POSITION || fabs(v[1]) > KERB_MAX_POSITION) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey,
+                     "'%s' lies past KERB_MAX_POSITION (|x| and |y| at most %g m)", buf, KERB_MAX_POSITION);
+        return 0;
+    }
+    if (arity == 4 && (v[2] > KERB_MAX_POSITION || v[3] > KERB_MAX_POSITION)) {
+        kerb_io_fail(ini->error, ini->file, ini->line, qkey, "'%s': a width is past KERB_MAX_POSITION (%g m)", buf,
+                     KERB_MAX_POSITION);
+        return 0;
+    }
     if (arity == 4) return add_line_point(ini, list->p, qkey, v);
     if (arity == 2) {
         if (t->point_count >= KERB_TRACK_MAX_POINTS) {

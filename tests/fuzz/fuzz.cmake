@@ -3,10 +3,12 @@
 #
 # Always (with kerb_io): fuzz_<parser>_replay runs a fuzz target's checks on
 # every saved input in tests/data/fuzz/<parser>/ and on the bundled assets
-# (ctest fuzz_regressions_<parser>), with any compiler.
+# (ctest fuzz_regressions_<parser>), with any compiler. With kerb_box2d
+# too: the drive target (a car and a track, one second on both
+# integrators), fuzz_drive_replay and fuzz_regressions_drive.
 #
 # With KERB_BUILD_FUZZERS=ON and clang (the `fuzz` preset): libFuzzer
-# targets fuzz_car, fuzz_script and fuzz_track, seeded at build time from
+# targets fuzz_car, fuzz_script, fuzz_track and fuzz_drive, seeded at build time from
 # assets/, and one ctest each (label fuzz) that runs a bounded session
 # (KERB_FUZZ_SECONDS, default 20 s) on a fresh copy of the seeds. The preset
 # builds everything with -fsanitize=fuzzer-no-link,address,undefined so that
@@ -47,6 +49,45 @@ foreach(parser IN LISTS _fuzz_parsers)
   set(_fuzz_seeds_${parser} ${_seeds} ${_saved})
 endforeach()
 
+# The drive target: a car and a track in one input, driven for one second
+# on both integrators (tests/fuzz/fuzz_drive.c). Its seeds are each bundled
+# car, alone and followed by "%%track" and each bundled track, written at
+# configure time (re-run when an asset changes).
+if(TARGET kerb_box2d)
+  file(GLOB _drive_cars CONFIGURE_DEPENDS ${_fuzz_seed_glob_car})
+  file(GLOB _drive_tracks CONFIGURE_DEPENDS ${_fuzz_seed_glob_track})
+  file(GLOB _drive_saved CONFIGURE_DEPENDS ${_fuzz_data}/drive/*)
+  list(FILTER _drive_saved EXCLUDE REGEX "/README[^/]*$")
+  set(_drive_seed_dir ${CMAKE_CURRENT_BINARY_DIR}/fuzz_drive_seeds)
+  file(REMOVE_RECURSE ${_drive_seed_dir})
+  set(_drive_seeds)
+  foreach(car IN LISTS _drive_cars)
+    get_filename_component(_c ${car} NAME_WE)
+    file(READ ${car} _car_text)
+    file(WRITE ${_drive_seed_dir}/${_c}.ini "${_car_text}")
+    list(APPEND _drive_seeds ${_drive_seed_dir}/${_c}.ini)
+    foreach(track IN LISTS _drive_tracks)
+      get_filename_component(_t ${track} NAME_WE)
+      file(READ ${track} _track_text)
+      file(WRITE ${_drive_seed_dir}/${_c}_on_${_t}.ini "${_car_text}\n%%track\n${_track_text}")
+      list(APPEND _drive_seeds ${_drive_seed_dir}/${_c}_on_${_t}.ini)
+    endforeach()
+  endforeach()
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_drive_cars} ${_drive_tracks})
+
+  add_executable(fuzz_drive_replay ${_fuzz_dir}/fuzz_drive.c ${_fuzz_dir}/fuzz_replay_main.c)
+  target_link_libraries(fuzz_drive_replay PRIVATE kerb::box2d kerb::io kerb::kerb kerb_build_flags)
+  if(KERB_TESTS_LIBM)
+    target_link_libraries(fuzz_drive_replay PRIVATE ${KERB_TESTS_LIBM})
+  endif()
+  set_target_properties(fuzz_drive_replay PROPERTIES
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  add_test(NAME fuzz_regressions_drive COMMAND fuzz_drive_replay ${_drive_saved} ${_drive_seeds})
+  set_tests_properties(fuzz_regressions_drive PROPERTIES LABELS "fuzz;regression;box2d"
+    PASS_REGULAR_EXPRESSION "inputs replayed without a failure")
+  set(_fuzz_seeds_drive ${_drive_seeds} ${_drive_saved})
+endif()
+
 if(NOT KERB_BUILD_FUZZERS)
   return()
 endif()
@@ -58,9 +99,16 @@ endif()
 
 set(_fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all)
 add_custom_target(fuzz_seeds)
-foreach(parser IN LISTS _fuzz_parsers)
+set(_fuzz_targets ${_fuzz_parsers})
+if(TARGET kerb_box2d)
+  list(APPEND _fuzz_targets drive)
+endif()
+foreach(parser IN LISTS _fuzz_targets)
   add_executable(fuzz_${parser} ${_fuzz_dir}/fuzz_${parser}.c)
   target_link_libraries(fuzz_${parser} PRIVATE kerb::io kerb::kerb kerb_build_flags)
+  if(parser STREQUAL "drive")
+    target_link_libraries(fuzz_${parser} PRIVATE kerb::box2d)
+  endif()
   if(KERB_TESTS_LIBM)
     target_link_libraries(fuzz_${parser} PRIVATE ${KERB_TESTS_LIBM})
   endif()

@@ -786,6 +786,121 @@ static void test_defs_at_the_bounds_run(void **state) {
     }
 }
 
+/* A car driven along a wall at a shallow angle, pressed into it, then
+ * steered away: the scrape is one contact, with one BEGIN, a PERSIST for
+ * each step in between and one END, however many of the wall's 2 m edges
+ * it slides over. */
+static void test_wall_scrape_is_one_contact(void **state) {
+    (void)state;
+    clear_track(&g_track);
+    double wall[2 * 201];
+    for (int i = 0; i <= 200; ++i) {
+        wall[2 * i] = -10.0 + 2.0 * i;
+        wall[2 * i + 1] = 0.0;
+    }
+    add_wall(&g_track, wall, 201, 0);
+    kerb_b2_world *w = new_world();
+    assert_int_equal(kerb_b2_world_set_track(w, &g_track), KERB_OK);
+    kerb_car car;
+    const double angle = -2.0 * PI / 180.0;
+    place(&car, &g_c5, v2(0.0, 0.5 * g_c5.def.body.width + 0.1), angle, 25.0, 3);
+    assert_non_null(kerb_b2_car_add(w, &car));
+    kerb_car_input in = kerb_default_input();
+    in.throttle = 0.4;
+    int begins = 0, persists = 0, ends = 0, hits = 0, id = -1, begin_step = -1, end_step = -1;
+    double end_duration = 0.0, scrape_speed_min = 1e9, impulse = 0.0;
+    for (int k = 0; k < 240; ++k) {
+        in.steer = k < 150 ? -0.02 : 0.6; /* pressed into the wall, then away */
+        assert_int_equal(kerb_b2_world_step(w, &in, DT, KERB_B2_WORLD_SUBSTEPS), KERB_OK);
+        hits += kerb_b2_world_hit_count(w);
+        assert_int_equal(kerb_b2_world_contact_events_dropped(w), 0);
+        for (int i = 0; i < kerb_b2_world_contact_event_count(w); ++i) {
+            const kerb_b2_contact_event e = kerb_b2_world_contact_event(w, i);
+            assert_int_equal(e.car, 0);
+            assert_int_equal(e.other_car, -1);
+            assert_int_equal(e.wall, 0);
+            assert_true(fabs(hypot(e.normal.x, e.normal.y) - 1.0) < 1e-5);
+            assert_true(e.normal.y > 0.9); /* pushes the car off the wall, up */
+            assert_true(e.tangential_speed >= 0.0 && e.normal_impulse >= 0.0);
+            if (e.phase == KERB_B2_CONTACT_BEGIN) {
+                ++begins;
+                id = e.id;
+                begin_step = k;
+                /* 25 m/s at 2 degrees is 0.87 m/s across (the corner,
+                 * turning with the car, meets it a little faster): slow
+                 * enough not to bounce off. */
+                assert_true(e.approach_speed > 0.5 * 25.0 * sin(-angle));
+                assert_true(e.approach_speed < 2.0 * 25.0 * sin(-angle));
+            } else {
+                assert_int_equal(e.id, id);
+            }
+            if (e.phase == KERB_B2_CONTACT_PERSIST) {
+                ++persists;
+                /* n persists: one per step since the begin, the duration
+                 * growing by dt each. */
+                assert_true(fabs(e.duration - (k - begin_step) * DT) < 1e-9);
+                if (e.tangential_speed < scrape_speed_min) scrape_speed_min = e.tangential_speed;
+                impulse += e.normal_impulse;
+                assert_true(e.normal_speed < 1.0); /* sliding along, not closing */
+            }
+            if (e.phase == KERB_B2_CONTACT_END) {
+                ++ends;
+                end_step = k;
+                end_duration = e.duration;
+            }
+        }
+    }
+    assert_int_equal(begins, 1);
+    assert_int_equal(ends, 1);
+    assert_true(persists >= 60);
+    assert_int_equal(persists, end_step - begin_step - 1);
+    assert_true(end_duration > (persists - 1) * DT && end_duration <= (persists + 1) * DT);
+    /* Scraping along at speed, pressed on by the steering. */
+    assert_true(scrape_speed_min > 10.0);
+    assert_true(impulse > 0.0);
+    print_message("scrape: %d persists over %.2f s, %d Box2D hits\n", persists, end_duration, hits);
+    kerb_b2_world_destroy(w);
+}
+
+/* Two cars pushed together and apart: one contact, seen from each car. */
+static void test_car_contact_begins_and_ends(void **state) {
+    (void)state;
+    kerb_b2_world *w = new_world();
+    kerb_car a, b;
+    place(&a, &g_c5, v2(0.0, 0.0), 0.0, 8.0, 1);
+    place(&b, &g_c5, v2(8.0, 0.0), 0.0, 0.0, 1);
+    assert_non_null(kerb_b2_car_add(w, &a));
+    assert_non_null(kerb_b2_car_add(w, &b));
+    kerb_car_input in[2] = {kerb_default_input(), kerb_default_input()};
+    int begins[2] = {0, 0}, ends[2] = {0, 0};
+    int ids[2] = {-1, -1};
+    for (int k = 0; k < 240; ++k) {
+        in[0].throttle = k < 60 ? 0.3 : 0.0;
+        in[0].brake = k < 60 ? 0.0 : 1.0;
+        assert_int_equal(kerb_b2_world_step(w, in, DT, KERB_B2_WORLD_SUBSTEPS), KERB_OK);
+        for (int i = 0; i < kerb_b2_world_contact_event_count(w); ++i) {
+            const kerb_b2_contact_event e = kerb_b2_world_contact_event(w, i);
+            assert_true(e.car == 0 || e.car == 1);
+            assert_int_equal(e.other_car, 1 - e.car);
+            assert_int_equal(e.wall, -1);
+            if (e.phase == KERB_B2_CONTACT_BEGIN) {
+                ++begins[e.car];
+                ids[e.car] = e.id;
+                /* Pushed backwards (a) and forwards (b). */
+                assert_true(e.car == 0 ? e.normal.x < -0.9 : e.normal.x > 0.9);
+            }
+            if (e.phase == KERB_B2_CONTACT_END) ++ends[e.car];
+        }
+    }
+    for (int c = 0; c < 2; ++c) {
+        assert_int_equal(begins[c], 1);
+        assert_int_equal(ends[c], 1);
+    }
+    assert_int_not_equal(ids[0], ids[1]);
+    assert_true(b.body.velocity.x > 1.0); /* b was pushed */
+    kerb_b2_world_destroy(w);
+}
+
 static void test_remove_renumbers(void **state) {
     (void)state;
     kerb_b2_world *w = new_world();
@@ -836,6 +951,8 @@ int main(void) {
         cmocka_unit_test(test_many_cars_are_deterministic),
         cmocka_unit_test(test_bad_arguments),
         cmocka_unit_test(test_remove_renumbers),
+        cmocka_unit_test(test_wall_scrape_is_one_contact),
+        cmocka_unit_test(test_car_contact_begins_and_ends),
         cmocka_unit_test(test_far_from_origin_launch_matches),
         cmocka_unit_test(test_placement_is_bounded),
         cmocka_unit_test(test_defs_at_the_bounds_run),

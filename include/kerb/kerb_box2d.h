@@ -24,6 +24,7 @@
  *         kerb_car_input in[1] = {...};             // one per car, in add order
  *         kerb_b2_world_step(world, in, 1.0 / 60.0, KERB_B2_WORLD_SUBSTEPS);
  *         for (int i = 0; i < kerb_b2_world_hit_count(world); ++i) ...;
+ *         for (int i = 0; i < kerb_b2_world_contact_event_count(world); ++i) ...;
  *         // draw car.body (updated every step)
  *     }
  *     kerb_b2_world_destroy(world);
@@ -130,8 +131,11 @@ typedef struct kerb_b2_world_def {
     /** Flag cars as Box2D bullets: continuous collision between cars too
      *  (0 or 1; default 1). Car-versus-wall is always continuous. */
     int bullet_cars;
-    /** Capacity of the hit buffer per kerb_b2_world_step() (>= 1; default
-     *  256). Hits beyond it are counted in kerb_b2_world_hits_dropped(). */
+    /** Capacity of the hit buffer per kerb_b2_world_step(), and of the
+     *  contact-event buffer, and the most contacts followed at once (>= 1;
+     *  default 256). Hits and events beyond it are counted in
+     *  kerb_b2_world_hits_dropped() and
+     *  kerb_b2_world_contact_events_dropped(). */
     int max_hits;
     /** Contacts that begin with a closing speed below this are not reported
      *  as hits: a car scraping along a wall touches edge after edge at about
@@ -241,9 +245,12 @@ KERB_API double kerb_b2_max_speed(double h);
 /* Hits: new contacts of a car with a wall or another car                   */
 /* ------------------------------------------------------------------------ */
 
-/** One new contact of a car during the last kerb_b2_world_step(). A
- *  car-versus-car contact gives one hit for each car. A contact that stays
- *  touching is reported once, when it begins. */
+/** One new Box2D contact of a car during the last kerb_b2_world_step(),
+ *  for impacts: a car-versus-car contact gives one hit for each car. A
+ *  Box2D contact that stays touching is reported once, when it begins; a
+ *  car sliding along a wall meets edge after edge, each a new Box2D
+ *  contact, so for scrapes use the contact events below, which follow a
+ *  contact with a wall or car from its begin to its end. */
 typedef struct kerb_b2_hit {
     int car;               /**< index of the car that was hit */
     int other_car;         /**< index of the other car, or -1 for a wall */
@@ -267,6 +274,60 @@ KERB_API kerb_b2_hit kerb_b2_world_hit(const kerb_b2_world *world, int i);
 
 /** Hits of the last step that did not fit into def.max_hits. */
 KERB_API int kerb_b2_world_hits_dropped(const kerb_b2_world *world);
+
+/* ------------------------------------------------------------------------ */
+/* Contact events: begin, persist and end of a car's contact                */
+/* ------------------------------------------------------------------------ */
+
+/** What a contact event reports. */
+typedef enum kerb_b2_contact_phase {
+    KERB_B2_CONTACT_BEGIN = 0,   /**< the car started touching the wall or car */
+    KERB_B2_CONTACT_PERSIST = 1, /**< still touching at the end of this step */
+    KERB_B2_CONTACT_END = 2      /**< no longer touching at the end of this step */
+} kerb_b2_contact_phase;
+
+/** One event of a contact between a car and one wall (all of that wall's
+ *  edges, on both sides) or another car. Unlike a hit, a contact is the
+ *  whole touch: a car scraping along a wall from edge to edge is one
+ *  contact, with one BEGIN, a PERSIST for every later step that ends
+ *  touching, and one END. Every kerb_b2_world_step() reports each contact
+ *  that touched during it once: BEGIN in the step it began (and END as well
+ *  if it also ended then), PERSIST or END in the steps after. A
+ *  car-versus-car contact gives events for each car. Speeds and the
+ *  contact's geometry are read at the end of the step (at the last
+ *  sub-step that touched, for END). */
+typedef struct kerb_b2_contact_event {
+    kerb_b2_contact_phase phase; /**< begin, persist or end */
+    int id;                      /**< the same for every event of one contact; unique in the world */
+    int car;                     /**< index of the car */
+    int other_car;               /**< index of the other car, or -1 for a wall */
+    int wall;                    /**< index of the wall in the track, or -1 for a car */
+    kerb_vec2 point;             /**< mean contact point, world (m) */
+    kerb_vec2 normal;            /**< unit normal, world, pointing into this car */
+    /** BEGIN: closing speed along the normal when it began (m/s, >= 0);
+     *  0 for the other phases. */
+    double approach_speed;
+    /** Relative speed along the normal, positive closing (m/s). */
+    double normal_speed;
+    /** Sliding speed along the contact, across the normal (m/s, >= 0): a
+     *  scrape's speed, for sparks and scraping sound. */
+    double tangential_speed;
+    double normal_impulse; /**< normal impulse on this car during this step (N*s, >= 0) */
+    double duration;       /**< time since the contact began (s); END: its whole length */
+    double time;           /**< time since the start of the step at the sub-step it refers to (s) */
+} kerb_b2_contact_event;
+
+/** Number of contact events of the last kerb_b2_world_step() (at most
+ *  def.max_hits; the rest are counted in
+ *  kerb_b2_world_contact_events_dropped()). */
+KERB_API int kerb_b2_world_contact_event_count(const kerb_b2_world *world);
+
+/** Contact event i (0..count-1) of the last step, contacts in the order
+ *  they began; out of range a zeroed event with car = -1. */
+KERB_API kerb_b2_contact_event kerb_b2_world_contact_event(const kerb_b2_world *world, int i);
+
+/** Contact events of the last step that did not fit into def.max_hits. */
+KERB_API int kerb_b2_world_contact_events_dropped(const kerb_b2_world *world);
 
 /* ------------------------------------------------------------------------ */
 /* Box2D access (C++)                                                       */

@@ -70,10 +70,29 @@ struct kerb_b2_car {
     kerb_surface_type surfaces[KERB_WHEEL_COUNT];
 };
 
+// One contact followed from begin to end: a car with one wall (any of its
+// edges and sides) or with another car.
+struct kerb_b2_contact_track {
+    kerb_b2_car *car;
+    kerb_b2_car *other; // NULL for a wall
+    int wall;           // -1 for a car
+    int id;
+    bool active;         // its BEGIN has been reported
+    bool touched;        // touched during the current step
+    bool touching;       // touching after the latest sub-step
+    double begin_time;   // world time of the sub-step it began in (s)
+    double last_time;    // world time of the latest sub-step it touched in (s)
+    double approach;     // closing speed at its first touch (m/s)
+    double impulse;      // normal impulse during the current step (N*s)
+    double substep_time; // time since the step's start of the latest sub-step it touched in (s)
+    kerb_vec2 point, normal;
+    double normal_speed, tangential_speed;
+};
+
 struct kerb_b2_world {
     explicit kerb_b2_world(const kerb_b2_world_def &d)
         : def(d), world(b2Vec2(0.0f, 0.0f)), listener(this), track_body(NULL), track(NULL), dropped(0),
-          last_substeps(0), substep_time(0.0) {}
+          last_substeps(0), substep_time(0.0), time(0.0), next_contact_id(0), events_dropped(0) {}
 
     kerb_b2_world_def def;
     b2World world;
@@ -94,6 +113,12 @@ struct kerb_b2_world {
     int dropped;
     int last_substeps;
     double substep_time;
+    double time; // world time at the end of the latest sub-step (s)
+    // Contacts followed, and the events of the last step.
+    std::vector<kerb_b2_contact_track> contact_tracks;
+    std::vector<kerb_b2_contact_event> events;
+    int next_contact_id;
+    int events_dropped;
 
     kerb_b2_car *car_of(b2Body *body) const {
         const uintptr_t p = body->GetUserData().pointer;
@@ -103,6 +128,33 @@ struct kerb_b2_world {
         for (size_t i = 0; i < cars.size(); ++i)
             if (reinterpret_cast<uintptr_t>(cars[i]) == p) return cars[i];
         return NULL;
+    }
+
+    // The followed contact of car with other (NULL: wall `wall`), made if
+    // new; NULL when def.max_hits contacts are already followed.
+    kerb_b2_contact_track *contact_track(kerb_b2_car *car, kerb_b2_car *other, int wall) {
+        for (size_t i = 0; i < contact_tracks.size(); ++i) {
+            kerb_b2_contact_track &t = contact_tracks[i];
+            if (t.car == car && t.other == other && t.wall == wall) return &t;
+        }
+        if (contact_tracks.size() >= static_cast<size_t>(def.max_hits)) return NULL;
+        kerb_b2_contact_track t;
+        t.car = car;
+        t.other = other;
+        t.wall = wall;
+        t.id = -1;
+        t.active = t.touched = t.touching = false;
+        t.begin_time = t.last_time = t.approach = t.impulse = t.substep_time = 0.0;
+        t.point.x = t.point.y = t.normal.x = t.normal.y = 0.0;
+        t.normal_speed = t.tangential_speed = 0.0;
+        contact_tracks.push_back(t); // capacity reserved at creation: never allocates
+        return &contact_tracks.back();
+    }
+
+    // The wall a track fixture belongs to, or -1 for any other fixture.
+    int wall_of(b2Fixture *f) const {
+        if (f->GetBody() != track_body) return -1;
+        return static_cast<int>(f->GetUserData().pointer) - 1;
     }
 
     void add_hit(const b2Contact *contact, const kerb_b2_hit &hit) {
@@ -141,6 +193,15 @@ void HitListener::PreSolve(b2Contact *contact, const b2Manifold *old_manifold) {
         if (-vn > approach) approach = -vn;
     }
     point *= 1.0f / static_cast<float>(manifold->pointCount);
+    // A followed contact's closing speed at its first touch, before the
+    // solver takes it away.
+    const int wall_a = world_->wall_of(contact->GetFixtureA());
+    const int wall_b = world_->wall_of(contact->GetFixtureB());
+    kerb_b2_contact_track *tracks[2] = {NULL, NULL};
+    if (car_a && (car_b || wall_b >= 0)) tracks[0] = world_->contact_track(car_a, car_b, car_b ? -1 : wall_b);
+    if (car_b && (car_a || wall_a >= 0)) tracks[1] = world_->contact_track(car_b, car_a, car_a ? -1 : wall_a);
+    for (int i = 0; i < 2; ++i)
+        if (tracks[i] && !tracks[i]->active) tracks[i]->approach = std::max(tracks[i]->approach, approach);
     if (approach < world_->def.min_hit_speed) return;
 
     kerb_b2_hit hit;
@@ -165,9 +226,21 @@ void HitListener::PreSolve(b2Contact *contact, const b2Manifold *old_manifold) {
 }
 
 void HitListener::PostSolve(b2Contact *contact, const b2ContactImpulse *impulse) {
-    if (world_->hits.empty()) return;
     double sum = 0.0;
     for (int i = 0; i < impulse->count; ++i) sum += static_cast<double>(impulse->normalImpulses[i]);
+    kerb_b2_car *car_a = world_->car_of(contact->GetFixtureA()->GetBody());
+    kerb_b2_car *car_b = world_->car_of(contact->GetFixtureB()->GetBody());
+    const int wall_a = world_->wall_of(contact->GetFixtureA());
+    const int wall_b = world_->wall_of(contact->GetFixtureB());
+    if (car_a && (car_b || wall_b >= 0)) {
+        kerb_b2_contact_track *t = world_->contact_track(car_a, car_b, car_b ? -1 : wall_b);
+        if (t) t->impulse += sum;
+    }
+    if (car_b && (car_a || wall_a >= 0)) {
+        kerb_b2_contact_track *t = world_->contact_track(car_b, car_a, car_a ? -1 : wall_a);
+        if (t) t->impulse += sum;
+    }
+    if (world_->hits.empty()) return;
     for (size_t i = 0; i < world_->hits.size(); ++i)
         if (world_->hit_contacts[i] == contact) world_->hits[i].normal_impulse += sum;
 }
@@ -207,8 +280,8 @@ bool wall_points(const kerb_track *track, const kerb_track_wall &wall, std::vect
 }
 
 // One chain through v[0..n-1] in order (reversed: v[n-1] first).
-void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, bool closed, const kerb_b2_world_def &d,
-               b2Vec2 *v) {
+void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, bool closed, int wall,
+               const kerb_b2_world_def &d, b2Vec2 *v) {
     const int n = static_cast<int>(pts.size());
     for (int i = 0; i < n; ++i) v[i] = to_b2(pts[static_cast<size_t>(reversed ? n - 1 - i : i)]);
     b2ChainShape chain;
@@ -225,7 +298,103 @@ void add_chain(b2Body *body, const std::vector<kerb_vec2> &pts, bool reversed, b
     fd.friction = static_cast<float>(d.wall_friction);
     fd.restitution = static_cast<float>(d.wall_restitution);
     fd.restitutionThreshold = static_cast<float>(d.restitution_threshold);
+    fd.userData.pointer = static_cast<uintptr_t>(wall) + 1; // the contact events' wall index
     body->CreateFixture(&fd);
+}
+
+// One side of a touching contact seen from `car`: the followed contact's
+// geometry and speeds after this sub-step.
+void touch(kerb_b2_world *w, b2Contact *contact, kerb_b2_car *car, kerb_b2_car *other, int wall, bool car_is_a) {
+    kerb_b2_contact_track *t = w->contact_track(car, other, wall);
+    if (!t) return;
+    const b2Manifold *manifold = contact->GetManifold();
+    b2WorldManifold wm;
+    contact->GetWorldManifold(&wm);
+    const b2Body *self = car->body;
+    const b2Body *them = car_is_a ? contact->GetFixtureB()->GetBody() : contact->GetFixtureA()->GetBody();
+    // wm.normal points from A to B: into B, so against it into A.
+    const double sign = car_is_a ? -1.0 : 1.0;
+    const kerb_vec2 n = {sign * static_cast<double>(wm.normal.x), sign * static_cast<double>(wm.normal.y)};
+    b2Vec2 point(0.0f, 0.0f);
+    for (int i = 0; i < manifold->pointCount; ++i) point += wm.points[i];
+    point *= 1.0f / static_cast<float>(manifold->pointCount);
+    const kerb_vec2 rel =
+        to_kerb(self->GetLinearVelocityFromWorldPoint(point) - them->GetLinearVelocityFromWorldPoint(point));
+    const double vn = rel.x * n.x + rel.y * n.y;
+    t->point = to_kerb(point);
+    t->normal = n;
+    t->normal_speed = -vn; // moving against the normal closes
+    t->tangential_speed = std::hypot(rel.x - vn * n.x, rel.y - vn * n.y);
+    if (!t->active && !t->touched) t->begin_time = w->time;
+    t->touched = true;
+    t->touching = true;
+    t->last_time = w->time;
+    t->substep_time = w->substep_time;
+}
+
+// After each sub-step: which followed contacts touch now.
+void update_contacts(kerb_b2_world *w) {
+    for (size_t i = 0; i < w->contact_tracks.size(); ++i) w->contact_tracks[i].touching = false;
+    for (b2Contact *c = w->world.GetContactList(); c; c = c->GetNext()) {
+        if (!c->IsTouching() || c->GetManifold()->pointCount == 0) continue;
+        kerb_b2_car *car_a = w->car_of(c->GetFixtureA()->GetBody());
+        kerb_b2_car *car_b = w->car_of(c->GetFixtureB()->GetBody());
+        const int wall_a = w->wall_of(c->GetFixtureA());
+        const int wall_b = w->wall_of(c->GetFixtureB());
+        if (car_a && (car_b || wall_b >= 0)) touch(w, c, car_a, car_b, car_b ? -1 : wall_b, true);
+        if (car_b && (car_a || wall_a >= 0)) touch(w, c, car_b, car_a, car_a ? -1 : wall_a, false);
+    }
+}
+
+void add_event(kerb_b2_world *w, const kerb_b2_contact_track &t, kerb_b2_contact_phase phase) {
+    if (w->events.size() >= static_cast<size_t>(w->def.max_hits)) {
+        ++w->events_dropped;
+        return;
+    }
+    kerb_b2_contact_event e;
+    e.phase = phase;
+    e.id = t.id;
+    e.car = t.car->index;
+    e.other_car = t.other ? t.other->index : -1;
+    e.wall = t.wall;
+    e.point = t.point;
+    e.normal = t.normal;
+    e.approach_speed = phase == KERB_B2_CONTACT_BEGIN ? t.approach : 0.0;
+    e.normal_speed = t.normal_speed;
+    e.tangential_speed = t.tangential_speed;
+    e.normal_impulse = t.impulse;
+    e.duration = (phase == KERB_B2_CONTACT_END ? t.last_time : w->time) - t.begin_time;
+    e.time = t.substep_time;
+    w->events.push_back(e); // capacity reserved at creation: never allocates
+}
+
+// At the end of a step: each contact that touched during it gives its event.
+void emit_contact_events(kerb_b2_world *w) {
+    size_t kept = 0;
+    for (size_t i = 0; i < w->contact_tracks.size(); ++i) {
+        kerb_b2_contact_track t = w->contact_tracks[i];
+        if (!t.active && t.touched) {
+            t.id = w->next_contact_id++;
+            t.active = true;
+            add_event(w, t, KERB_B2_CONTACT_BEGIN);
+            if (!t.touching) {
+                add_event(w, t, KERB_B2_CONTACT_END);
+                t.active = false;
+            }
+        } else if (t.active) {
+            if (t.touching) {
+                add_event(w, t, KERB_B2_CONTACT_PERSIST);
+            } else {
+                add_event(w, t, KERB_B2_CONTACT_END);
+                t.active = false;
+            }
+        }
+        if (!t.active) continue; // ended or never touched: no longer followed
+        t.touched = false;
+        t.impulse = 0.0;
+        w->contact_tracks[kept++] = t;
+    }
+    w->contact_tracks.resize(kept);
 }
 
 int substeps_for(const kerb_b2_world *w, double dt, int requested) {
@@ -286,6 +455,8 @@ kerb_b2_world *kerb_b2_world_create(const kerb_b2_world_def *def) {
         w = new kerb_b2_world(*def);
         w->hits.reserve(static_cast<size_t>(def->max_hits));
         w->hit_contacts.reserve(static_cast<size_t>(def->max_hits));
+        w->contact_tracks.reserve(static_cast<size_t>(def->max_hits));
+        w->events.reserve(static_cast<size_t>(def->max_hits));
     } catch (...) {
         delete w;
         return NULL;
@@ -335,8 +506,8 @@ kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *trac
                 if (v.size() < (closed ? 3u : 2u)) continue;
                 // A 2.4 chain collides on its right-hand side only: add the
                 // reversed chain too so that the wall stops cars on both sides.
-                add_chain(body, v, false, closed, world->def, scratch);
-                add_chain(body, v, true, closed, world->def, scratch);
+                add_chain(body, v, false, closed, i, world->def, scratch);
+                add_chain(body, v, true, closed, i, world->def, scratch);
             }
         } catch (...) {
             delete[] scratch;
@@ -419,10 +590,19 @@ kerb_result kerb_b2_car_remove(kerb_b2_world *world, kerb_b2_car *car) {
     world->world.DestroyBody(car->body);
     world->cars.erase(world->cars.begin() + static_cast<std::ptrdiff_t>(at));
     for (size_t i = at; i < world->cars.size(); ++i) world->cars[i]->index = static_cast<int>(i);
-    // Old hits name indices that have just moved.
+    // Old hits and events name indices that have just moved; the removed
+    // car's contacts end without an event.
     world->hits.clear();
     world->hit_contacts.clear();
     world->dropped = 0;
+    world->events.clear();
+    world->events_dropped = 0;
+    size_t kept = 0;
+    for (size_t i = 0; i < world->contact_tracks.size(); ++i) {
+        const kerb_b2_contact_track &t = world->contact_tracks[i];
+        if (t.car != car && t.other != car) world->contact_tracks[kept++] = t;
+    }
+    world->contact_tracks.resize(kept);
     delete car;
     return KERB_OK;
 }
@@ -496,6 +676,8 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
     world->hits.clear();
     world->hit_contacts.clear();
     world->dropped = 0;
+    world->events.clear();
+    world->events_dropped = 0;
     world->last_substeps = n;
     kerb_result result = KERB_OK;
     // Scratch for the batch call, kept by the world: it grows when cars are
@@ -533,12 +715,15 @@ kerb_result kerb_b2_world_step(kerb_b2_world *world, const kerb_car_input *input
             c->body->ApplyTorque(static_cast<float>(f.total_torque), true);
         }
         world->world.Step(static_cast<float>(h), world->def.velocity_iterations, world->def.position_iterations);
+        world->time += h;
         for (size_t i = 0; i < count; ++i) {
             kerb_b2_car *c = world->cars[i];
             c->car->body = read_state(c->body);
             if (!state_ok(c->car->body)) result = KERB_ERROR_INVALID_STATE;
         }
+        update_contacts(world);
     }
+    emit_contact_events(world);
     return result;
 }
 
@@ -564,6 +749,26 @@ kerb_b2_hit kerb_b2_world_hit(const kerb_b2_world *world, int i) {
 }
 
 int kerb_b2_world_hits_dropped(const kerb_b2_world *world) { return world ? world->dropped : 0; }
+
+int kerb_b2_world_contact_event_count(const kerb_b2_world *world) {
+    return world ? static_cast<int>(world->events.size()) : 0;
+}
+
+kerb_b2_contact_event kerb_b2_world_contact_event(const kerb_b2_world *world, int i) {
+    if (!world || i < 0 || static_cast<size_t>(i) >= world->events.size()) {
+        kerb_b2_contact_event e;
+        e.phase = KERB_B2_CONTACT_BEGIN;
+        e.id = -1;
+        e.car = e.other_car = e.wall = -1;
+        e.point.x = e.point.y = e.normal.x = e.normal.y = 0.0;
+        e.approach_speed = e.normal_speed = e.tangential_speed = e.normal_impulse = 0.0;
+        e.duration = e.time = 0.0;
+        return e;
+    }
+    return world->events[static_cast<size_t>(i)];
+}
+
+int kerb_b2_world_contact_events_dropped(const kerb_b2_world *world) { return world ? world->events_dropped : 0; }
 
 void *kerb_b2_world_b2world(const kerb_b2_world *world) { return world ? const_cast<b2World *>(&world->world) : NULL; }
 

@@ -100,6 +100,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
             FUZZ_CHECK(h.car == 0 && h.other_car == -1);
             FUZZ_CHECK(isfinite(h.point.x) && isfinite(h.point.y) && isfinite(h.normal_impulse));
         }
+        for (int i = 0; i < kerb_b2_world_contact_event_count(world); ++i) {
+            const kerb_b2_contact_event e = kerb_b2_world_contact_event(world, i);
+            FUZZ_CHECK(e.car == 0 && e.other_car == -1 && e.wall >= 0 && t && e.wall < t->wall_count);
+            FUZZ_CHECK(isfinite(e.normal_speed) && e.tangential_speed >= 0.0 && e.duration >= 0.0);
+        }
         if (r != KERB_OK) break;
     }
     kerb_b2_world_destroy(world);

@@ -24,6 +24,7 @@
  *         kerb_car_input in[1] = {...};             // one per car, in add order
  *         kerb_b2_world_step(world, in, 1.0 / 60.0, KERB_B2_WORLD_SUBSTEPS);
  *         for (int i = 0; i < kerb_b2_world_hit_count(world); ++i) ...;
+ *         for (int i = 0; i < kerb_b2_world_contact_event_count(world); ++i) ...;
  *         // draw car.body (updated every step)
  *     }
  *     kerb_b2_world_destroy(world);
@@ -41,10 +42,17 @@
  *     largest count over the cars in the world) unless the def overrides it.
  *   - Integration. Box2D 2.4 integrates v += h*F/m, then x += h*v
  *     (semi-implicit Euler), like kerb. The adapter sets linear and angular
- *     damping to zero and applies each wheel's force at its contact patch
- *     (kerb_car_forces), the resistance at the centre of mass and the
- *     assists' yaw torque. Box2D stores state in float: expect differences
- *     from kerb_car_step() of the order of 1e-6 relative.
+ *     damping to zero and applies kerb's total force at the centre of mass
+ *     and its total torque about it (kerb_car_forces, both summed in
+ *     double: a wheel's force applied at its world point would take its
+ *     lever arm from float coordinates, which far from the origin turned a
+ *     straight launch into a spin). Box2D stores state in float: expect
+ *     differences from kerb_car_step() of the order of 1e-6 relative.
+ *   - Far from the origin. Positions are bounded, not shifted: cars and
+ *     tracks must lie within |x|, |y| <= KERB_MAX_POSITION (1e5 m), where
+ *     float's spacing is 8 mm; a launch there covers the distance it
+ *     covers at the origin within millimetres. The adapter has no movable
+ *     world origin.
  *   - Speed cap. Box2D limits a body's travel to b2_maxTranslation = 2 m per
  *     Box2D step and its rotation to pi/2 per step; faster motion is
  *     silently clipped. So the top speed a Box2D step can carry is
@@ -90,6 +98,12 @@ extern "C" {
 /** Largest number of sub-steps one kerb_b2_world_step() runs. */
 #define KERB_B2_MAX_SUBSTEPS 64
 
+/** Fastest linear speed (m/s) and yaw rate (rad/s) a car may be added or
+ *  placed with (kerb_b2_car_add(), kerb_b2_car_set_state()): far beyond
+ *  any car, within what Box2D's float carries. */
+#define KERB_B2_MAX_STATE_SPEED 1e4
+#define KERB_B2_MAX_STATE_YAW_RATE 1e3
+
 /** Settings of an adapter world. Start from kerb_b2_default_world_def(). */
 typedef struct kerb_b2_world_def {
     /** Box2D velocity-constraint iterations per sub-step (>= 1; default 8). */
@@ -117,8 +131,11 @@ typedef struct kerb_b2_world_def {
     /** Flag cars as Box2D bullets: continuous collision between cars too
      *  (0 or 1; default 1). Car-versus-wall is always continuous. */
     int bullet_cars;
-    /** Capacity of the hit buffer per kerb_b2_world_step() (>= 1; default
-     *  256). Hits beyond it are counted in kerb_b2_world_hits_dropped(). */
+    /** Capacity of the hit buffer per kerb_b2_world_step(), and of the
+     *  contact-event buffer, and the most contacts followed at once (>= 1;
+     *  default 256). Hits and events beyond it are counted in
+     *  kerb_b2_world_hits_dropped() and
+     *  kerb_b2_world_contact_events_dropped(). */
     int max_hits;
     /** Contacts that begin with a closing speed below this are not reported
      *  as hits: a car scraping along a wall touches edge after edge at about
@@ -152,7 +169,7 @@ KERB_API void kerb_b2_world_destroy(kerb_b2_world *world);
  *  removes the walls and makes every surface asphalt.
  *  Returns KERB_ERROR_NULL_ARGUMENT without a world, KERB_ERROR_INVALID_INPUT
  *  (and changes nothing) if a wall's span lies outside the points or a point
- *  is not finite. */
+ *  is not finite or has |x| or |y| past KERB_MAX_POSITION. */
 KERB_API kerb_result kerb_b2_world_set_track(kerb_b2_world *world, const kerb_track *track);
 
 /** The track set with kerb_b2_world_set_track() (NULL if none). */
@@ -166,7 +183,8 @@ KERB_API const kerb_track *kerb_b2_world_track(const kerb_b2_world *world);
  *  are set to exactly body.mass and body.yaw_inertia with the centre of mass
  *  at the body origin. The car's index (for inputs and hits) is the number
  *  of cars before it. Returns NULL on a NULL or uninitialised car, a car
- *  already in this world, or out of memory. */
+ *  already in this world, one whose car->body kerb_b2_car_set_state() would
+ *  refuse, or out of memory. */
 KERB_API kerb_b2_car *kerb_b2_car_add(kerb_b2_world *world, kerb_car *car);
 
 /** Removes a car and its body. The cars after it move down one index.
@@ -187,7 +205,9 @@ KERB_API kerb_car *kerb_b2_car_kerb(const kerb_b2_car *car);
 
 /** Moves the body to a new state (teleport: pose, velocity, yaw rate) and
  *  copies it into the kerb_car. Wheel spins are left alone.
- *  KERB_ERROR_INVALID_STATE for a non-finite state. */
+ *  KERB_ERROR_INVALID_STATE (and nothing moves) for a non-finite state, a
+ *  position with |x| or |y| past KERB_MAX_POSITION, a speed past
+ *  KERB_B2_MAX_STATE_SPEED or a yaw rate past KERB_B2_MAX_STATE_YAW_RATE. */
 KERB_API kerb_result kerb_b2_car_set_state(kerb_b2_car *car, const kerb_body_state *state);
 
 /** The body's current state read from Box2D (the same as car->body after a
@@ -202,7 +222,7 @@ KERB_API void kerb_b2_car_surfaces(const kerb_b2_car *car, kerb_surface_type typ
 
 /** Advances the world by dt (s) in `substeps` equal sub-steps
  *  (1..KERB_B2_MAX_SUBSTEPS, or KERB_B2_WORLD_SUBSTEPS for the def's rule);
- *  each sub-step must be 0 < dt/substeps <= KERB_MAX_DT. The count is raised
+ *  each sub-step must be KERB_MIN_DT <= dt/substeps <= KERB_MAX_DT. The count is raised
  *  for this step when a car would otherwise come within
  *  KERB_B2_SPEED_MARGIN of Box2D's speed or rotation cap (see the top of
  *  this header). inputs holds one input per car in index order (may be NULL
@@ -225,9 +245,12 @@ KERB_API double kerb_b2_max_speed(double h);
 /* Hits: new contacts of a car with a wall or another car                   */
 /* ------------------------------------------------------------------------ */
 
-/** One new contact of a car during the last kerb_b2_world_step(). A
- *  car-versus-car contact gives one hit for each car. A contact that stays
- *  touching is reported once, when it begins. */
+/** One new Box2D contact of a car during the last kerb_b2_world_step(),
+ *  for impacts: a car-versus-car contact gives one hit for each car. A
+ *  Box2D contact that stays touching is reported once, when it begins; a
+ *  car sliding along a wall meets edge after edge, each a new Box2D
+ *  contact, so for scrapes use the contact events below, which follow a
+ *  contact with a wall or car from its begin to its end. */
 typedef struct kerb_b2_hit {
     int car;               /**< index of the car that was hit */
     int other_car;         /**< index of the other car, or -1 for a wall */
@@ -251,6 +274,60 @@ KERB_API kerb_b2_hit kerb_b2_world_hit(const kerb_b2_world *world, int i);
 
 /** Hits of the last step that did not fit into def.max_hits. */
 KERB_API int kerb_b2_world_hits_dropped(const kerb_b2_world *world);
+
+/* ------------------------------------------------------------------------ */
+/* Contact events: begin, persist and end of a car's contact                */
+/* ------------------------------------------------------------------------ */
+
+/** What a contact event reports. */
+typedef enum kerb_b2_contact_phase {
+    KERB_B2_CONTACT_BEGIN = 0,   /**< the car started touching the wall or car */
+    KERB_B2_CONTACT_PERSIST = 1, /**< still touching at the end of this step */
+    KERB_B2_CONTACT_END = 2      /**< no longer touching at the end of this step */
+} kerb_b2_contact_phase;
+
+/** One event of a contact between a car and one wall (all of that wall's
+ *  edges, on both sides) or another car. Unlike a hit, a contact is the
+ *  whole touch: a car scraping along a wall from edge to edge is one
+ *  contact, with one BEGIN, a PERSIST for every later step that ends
+ *  touching, and one END. Every kerb_b2_world_step() reports each contact
+ *  that touched during it once: BEGIN in the step it began (and END as well
+ *  if it also ended then), PERSIST or END in the steps after. A
+ *  car-versus-car contact gives events for each car. Speeds and the
+ *  contact's geometry are read at the end of the step (at the last
+ *  sub-step that touched, for END). */
+typedef struct kerb_b2_contact_event {
+    kerb_b2_contact_phase phase; /**< begin, persist or end */
+    int id;                      /**< the same for every event of one contact; unique in the world */
+    int car;                     /**< index of the car */
+    int other_car;               /**< index of the other car, or -1 for a wall */
+    int wall;                    /**< index of the wall in the track, or -1 for a car */
+    kerb_vec2 point;             /**< mean contact point, world (m) */
+    kerb_vec2 normal;            /**< unit normal, world, pointing into this car */
+    /** BEGIN: closing speed along the normal when it began (m/s, >= 0);
+     *  0 for the other phases. */
+    double approach_speed;
+    /** Relative speed along the normal, positive closing (m/s). */
+    double normal_speed;
+    /** Sliding speed along the contact, across the normal (m/s, >= 0): a
+     *  scrape's speed, for sparks and scraping sound. */
+    double tangential_speed;
+    double normal_impulse; /**< normal impulse on this car during this step (N*s, >= 0) */
+    double duration;       /**< time since the contact began (s); END: its whole length */
+    double time;           /**< time since the start of the step at the sub-step it refers to (s) */
+} kerb_b2_contact_event;
+
+/** Number of contact events of the last kerb_b2_world_step() (at most
+ *  def.max_hits; the rest are counted in
+ *  kerb_b2_world_contact_events_dropped()). */
+KERB_API int kerb_b2_world_contact_event_count(const kerb_b2_world *world);
+
+/** Contact event i (0..count-1) of the last step, contacts in the order
+ *  they began; out of range a zeroed event with car = -1. */
+KERB_API kerb_b2_contact_event kerb_b2_world_contact_event(const kerb_b2_world *world, int i);
+
+/** Contact events of the last step that did not fit into def.max_hits. */
+KERB_API int kerb_b2_world_contact_events_dropped(const kerb_b2_world *world);
 
 /* ------------------------------------------------------------------------ */
 /* Box2D access (C++)                                                       */

@@ -278,9 +278,9 @@ static double energy(const kerb_car *c) {
     return e + 0.5 * d->engine.inertia * engine_speed(c) * engine_speed(c);
 }
 
-/* Random valid defs, light wheels and engines and torques up to 300 times
+/* 10^4 random valid defs, light wheels and engines and torques up to 300 times
  * the bundled cars' among them, at 30 to 240 Hz, on a held throttle and
- * steer: the engine stays within its limiter band, nothing goes NaN, and
+ * steer, half a second each: the engine stays within its limiter band, nothing goes NaN, and
  * at the clutch's lock-up the car's energy grows by no more than the
  * engine's work over the step (the slipping clutch and the limiter once let
  * light wheels throw the engine to ten times its limiter, taking 14 kJ to
@@ -291,8 +291,11 @@ static void clutch_and_limiter_never_add_energy(void **state) {
     const double rates[4] = {30.0, 60.0, 120.0, 240.0};
     long steps = 0, lockups = 0;
     double worst_rpm = 0.0, worst_gain = 0.0;
-    for (int k = 0; k < 400; ++k) {
-        kerb_car_def d = k % 3 == 0 ? kerb_default_car_def() : load_car(car_files[k % CAR_FILES]);
+    kerb_car_def bases[CAR_FILES + 1];
+    for (size_t i = 0; i < CAR_FILES; ++i) bases[i] = load_car(car_files[i]);
+    bases[CAR_FILES] = kerb_default_car_def();
+    for (int k = 0; k < 10000; ++k) {
+        kerb_car_def d = bases[k % (CAR_FILES + 1)];
         d.front_tyre.wheel_inertia = d.rear_tyre.wheel_inertia = exp(kt_rng_range(log(0.01), log(3.0)));
         d.engine.inertia = exp(kt_rng_range(log(0.02), log(1.0)));
         const double torque_scale = exp(kt_rng_range(0.0, log(k % 10 == 0 ? 300.0 : 10.0)));
@@ -306,7 +309,7 @@ static void clutch_and_limiter_never_add_energy(void **state) {
         const kerb_car_input in = kt_input(kt_rng_range(0.05, 1.0), 0.0, kt_rng_range(-1.0, 1.0));
         /* One step first: the held throttle sets the clutch's launch speed. */
         assert_int_equal(kerb_car_step(&c, &in, 1.0 / hz), KERB_OK);
-        for (int s = 0; s < (int)(2.0 * hz); ++s, ++steps) {
+        for (int s = 0; s < (int)(0.5 * hz); ++s, ++steps) {
             const double before = energy(&c);
             const int slipped = c.clutch_slip == 1.0;
             const double w_before = engine_speed(&c);
@@ -335,7 +338,7 @@ static void clutch_and_limiter_never_add_energy(void **state) {
     print_message("%ld steps, %ld clutch lock-ups: engine at most %.4f of its limiter; energy gain past the "
                   "engine's work at a lock-up at most %.4f of the car's\n",
                   steps, lockups, worst_rpm, worst_gain);
-    assert_true(lockups > 100);
+    assert_true(lockups > 1000);
 }
 
 /* The driver's assists, chosen per step on one shared model: a switch

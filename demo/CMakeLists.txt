@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # The demo programs: kerb-replay (the headless demo; needs kerb_io, uses the
 # Box2D adapter for walls when it is built), kerb-lap-driver (the recorder
-# of the bundled lap), kerb-game-loop (loop.cmake) and kerb-bench
+# of the bundled lap), kerb-race (needs kerb_io and Box2D), kerb-game-loop (loop.cmake) and kerb-bench
 # (bench.cmake). All are installed to bin/, the bundled assets to
 # share/kerb/, where the programs look for the files they are given by name
 # (assets.c).
@@ -56,6 +56,16 @@ if(TARGET kerb_io)
   set_target_properties(kerb-lap-driver PROPERTIES
     C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
   list(APPEND KERB_DEMO_PROGRAMS kerb-replay kerb-lap-driver)
+  # The headless race: computer drivers on Box2D, recorded and replayed.
+  if(TARGET kerb_box2d)
+    add_executable(kerb-race kerb_race.c)
+    target_link_libraries(kerb-race PRIVATE kerb::io kerb::kerb kerb::box2d kerb_demo_assets kerb_build_flags)
+    if(KERB_REPLAY_LIBM)
+      target_link_libraries(kerb-race PRIVATE m)
+    endif()
+    set_target_properties(kerb-race PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+    list(APPEND KERB_DEMO_PROGRAMS kerb-race)
+  endif()
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake)

@@ -51,6 +51,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/calibration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/viewer.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/readme.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/help.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/race.cmake)
 
 # Races: the track's line and progress along it, lap timing.
 kerb_add_test(test_track_line SOURCES test_track_line.c LIBS m)

@@ -1,0 +1,14 @@
+# SPDX-License-Identifier: MIT
+# kerb-race: a race of the three bundled cars on the Kerb Ring, run twice
+# and replayed from its recording; corrupted recordings refused.
+if(TARGET kerb-race)
+  set(kerb_race_cars ${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini,${PROJECT_SOURCE_DIR}/assets/cars/golf_gti_mk4.ini,${PROJECT_SOURCE_DIR}/assets/cars/kart_kz2.ini)
+  foreach(mode race corrupt)
+    add_test(NAME race_ring_${mode}
+             COMMAND ${CMAKE_COMMAND} -DRACE=$<TARGET_FILE:kerb-race> -DMODE=${mode}
+                     -DTRACK=${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini -DCARS=${kerb_race_cars} -DLAPS=2
+                     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/ring_${mode}
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
+    set_tests_properties(race_ring_${mode} PROPERTIES LABELS race)
+  endforeach()
+endif()

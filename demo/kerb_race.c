@@ -1021,6 +1021,16 @@ int main(int argc, char **argv) {
         kerb_demo_output_discard(&rec);
         return 1;
     }
+    if (recording && checksum != tape.checksum) {
+        /* Not the recorded race: say so, and keep no outputs of it. */
+        print_results(&setup, &track, steps);
+        printf("checksum 0x%016llx\n", checksum);
+        fprintf(stderr, "kerb-race: %s: the replay ends with checksum 0x%016llx, the recording with 0x%016llx\n",
+                recording, checksum, tape.checksum);
+        kerb_demo_output_discard(&csv);
+        kerb_demo_output_discard(&svg);
+        return 1;
+    }
     if (svg.f) write_svg(svg.f, &track, &setup);
     /* A failed commit leaves none of the later outputs behind either. */
     if (!kerb_demo_output_commit(&csv, "kerb-race")) {
@@ -1035,11 +1045,6 @@ int main(int argc, char **argv) {
     if (!kerb_demo_output_commit(&rec, "kerb-race")) return 1;
     print_results(&setup, &track, steps);
     printf("checksum 0x%016llx\n", checksum);
-    if (recording && checksum != tape.checksum) {
-        fprintf(stderr, "kerb-race: %s: the replay ends with checksum 0x%016llx, the recording with 0x%016llx\n",
-                recording, checksum, tape.checksum);
-        return 1;
-    }
     free(tape.inputs);
     free(setup.track_text);
     for (int i = 0; i < setup.car_count; ++i) {

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: MIT
 # kerb-race: a race of the three bundled cars on the Kerb Ring, run twice
-# and replayed from its recording; corrupted recordings refused.
+# and replayed from its recording, and a full grid of six over 3 laps;
+# corrupted recordings refused.
 if(TARGET kerb-race)
   set(kerb_race_cars ${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini,${PROJECT_SOURCE_DIR}/assets/cars/golf_gti_mk4.ini,${PROJECT_SOURCE_DIR}/assets/cars/kart_kz2.ini)
   foreach(mode race corrupt)
@@ -11,4 +12,12 @@ if(TARGET kerb-race)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
     set_tests_properties(race_ring_${mode} PROPERTIES LABELS race)
   endforeach()
+  # A full grid: two of each car over 3 laps.
+  add_test(NAME race_ring_six_race
+           COMMAND ${CMAKE_COMMAND} -DRACE=$<TARGET_FILE:kerb-race> -DMODE=race
+                   -DTRACK=${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini
+                   -DCARS=${kerb_race_cars},${kerb_race_cars} -DLAPS=3
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/ring_six_race
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
+  set_tests_properties(race_ring_six_race PROPERTIES LABELS race)
 endif()

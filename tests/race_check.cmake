@@ -6,7 +6,8 @@ cmake_minimum_required(VERSION 3.25)
 #          each total is at least laps x best lap; the CSV has a row per car
 #          and step plus t = 0; the same race twice and its replay give the
 #          same checksum
-# corrupt: a recording with a bad input line, and one with a bad line in its
+# corrupt: a recording with one input changed replays to another checksum
+#          and exits nonzero; a recording with a bad input line, and one with a bad line in its
 #          embedded track, are refused naming the recording's line, with a
 #          nonzero exit and no output left behind
 include(${CMAKE_CURRENT_LIST_DIR}/script_common.cmake)
@@ -110,8 +111,19 @@ elseif(MODE STREQUAL "corrupt")
   math(EXPR cut "${at} + 8")
   string(SUBSTRING "${text}" 0 ${cut} head)
   string(SUBSTRING "${text}" ${cut} -1 tail)
-  string(REGEX REPLACE "^0 [^ ]+" "0 throttle" tail "${tail}")
-  file(WRITE ${WORK}/bad_input.rec "${head}${tail}")
+  string(REGEX REPLACE "^0 [^ ]+" "0 throttle" bad_tail "${tail}")
+  file(WRITE ${WORK}/bad_input.rec "${head}${bad_tail}")
+  # A valid but different first throttle: the replay follows the recorded
+  # inputs, so it ends elsewhere and the recorded checksum gives it away.
+  string(REGEX REPLACE "^0 [^ ]+" "0 0.25" tampered_tail "${tail}")
+  file(WRITE ${WORK}/tampered.rec "${head}${tampered_tail}")
+  execute_process(COMMAND ${RACE} --replay ${WORK}/tampered.rec RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+  kerb_script_checksum("${out}" recorded)
+  kerb_script_checksum("${o}" replayed)
+  if(rc EQUAL 0 OR recorded STREQUAL replayed OR NOT e MATCHES "tampered\\.rec: the replay ends with checksum")
+    message(FATAL_ERROR "a tampered recording replayed to ${replayed} (recorded ${recorded}), exit ${rc}:\n${e}")
+  endif()
+  message(STATUS "tampered.rec: ${e}")
   # The track's name line: its text starts on the next line.
   string(REGEX REPLACE "name = [^\n]*" "name_typo = Kerb Ring" bad_track "${text}")
   string(FIND "${bad_track}" "name_typo" at)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # kerb-race: a race of the three bundled cars on the Kerb Ring, run twice
-# and replayed from its recording, and a full grid of six over 3 laps;
+# and replayed from its recording, and six cars over 3 laps of Kerb Park;
 # corrupted recordings refused.
 if(TARGET kerb-race)
   set(kerb_race_cars ${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini,${PROJECT_SOURCE_DIR}/assets/cars/golf_gti_mk4.ini,${PROJECT_SOURCE_DIR}/assets/cars/kart_kz2.ini)
@@ -12,12 +12,12 @@ if(TARGET kerb-race)
                      -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
     set_tests_properties(race_ring_${mode} PROPERTIES LABELS race)
   endforeach()
-  # A full grid: two of each car over 3 laps.
-  add_test(NAME race_ring_six_race
+  # Six cars, two of each, over 3 laps of the larger track.
+  add_test(NAME race_park_six_race
            COMMAND ${CMAKE_COMMAND} -DRACE=$<TARGET_FILE:kerb-race> -DMODE=race
-                   -DTRACK=${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini
+                   -DTRACK=${PROJECT_SOURCE_DIR}/assets/tracks/kerb_park.ini
                    -DCARS=${kerb_race_cars},${kerb_race_cars} -DLAPS=3
-                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/ring_six_race
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/park_six_race
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
-  set_tests_properties(race_ring_six_race PROPERTIES LABELS race)
+  set_tests_properties(race_park_six_race PROPERTIES LABELS race TIMEOUT 600)
 endif()

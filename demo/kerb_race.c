@@ -5,7 +5,7 @@
  *
  *   kerb-race --track kerb_ring.ini \
  *       --car corvette_c5.ini,golf_gti_mk4.ini,kart_kz2.ini --laps 2 \
- *       --out trajectory.csv --svg race.svg --record race.rec
+ *       --out trajectory.csv --svg race.svg --html race.html --record race.rec
  *   kerb-race --replay race.rec
  *
  * It prints a results table and a checksum of every car's final state. A
@@ -31,6 +31,7 @@
 #include "kerb/kerb_track.h"
 
 #include "assets.h"
+#include "html.h"
 #include "output.h"
 
 #define MAX_CARS KERB_TRACK_MAX_GRID
@@ -48,8 +49,9 @@
 
 static const char *const usage_text = "usage: kerb-race --track FILE --car FILE [--car FILE ...] [--laps N]\n"
                                       "                 [--skill S[,S...]] [--seed N] [--hz N] [--out trajectory.csv]\n"
-                                      "                 [--svg race.svg] [--record FILE]\n"
+                                      "                 [--svg race.svg] [--html race.html] [--record FILE]\n"
                                       "       kerb-race --replay FILE [--out trajectory.csv] [--svg race.svg]\n"
+                                      "                 [--html race.html]\n"
                                       "       kerb-race --help\n"
                                       "\n"
                                       "Races computer drivers (kerb_driver.h) on Box2D with collisions between\n"
@@ -72,6 +74,8 @@ static const char *const usage_text = "usage: kerb-race --track FILE --car FILE 
                                       "  --hz N            fixed steps per second, 10..10000 (default 60)\n"
                                       "  --out FILE        trajectory CSV: one row per car and step plus t = 0\n"
                                       "  --svg FILE        the track and each car's path in its colour\n"
+                                      "  --html FILE       a page that plays the race back (one file, works\n"
+                                      "                    offline): every car on the track, laps and sectors\n"
                                       "  --record FILE     everything needed to rerun the race: the track and\n"
                                       "                    car files' text, the grid, the options and each\n"
                                       "                    car's inputs at each step\n"
@@ -122,7 +126,14 @@ typedef struct race_car {
     int wall_contacts, car_contacts;
     double *path; /* x, y pairs for the SVG (malloc) */
     long path_count, path_capacity;
+    replay_sample *samples; /* every step, for the page (malloc; NULL without --html) */
+    size_t sample_count, sample_capacity;
+    int step_contacts; /* hits reported in the step that ended last */
+    replay_laps laps;  /* its laps and sectors, for the page */
 } race_car;
+
+/* Keep every step of every car for the page (--html). */
+static int keep_samples;
 
 static race_car cars[MAX_CARS];
 
@@ -575,6 +586,32 @@ static void path_add(race_car *c) {
     ++c->path_count;
 }
 
+/* One step of a car for the page; 0, or -1 when out of memory. */
+static int sample_add(race_car *c, double t, const kerb_car_input *input) {
+    if (!keep_samples) return 0;
+    if (c->sample_count == c->sample_capacity) {
+        const size_t capacity = c->sample_capacity ? 2 * c->sample_capacity : 4096;
+        replay_sample *bigger = realloc(c->samples, capacity * sizeof *bigger);
+        if (!bigger) return -1;
+        c->samples = bigger;
+        c->sample_capacity = capacity;
+    }
+    replay_sample *s = &c->samples[c->sample_count++];
+    memset(s, 0, sizeof *s);
+    s->t = t;
+    s->x = c->car.body.position.x;
+    s->y = c->car.body.position.y;
+    s->speed = kerb_car_speed(&c->car);
+    s->rpm = c->car.engine_rpm;
+    s->gear = c->car.gear;
+    for (int w = 0; w < KERB_WHEEL_COUNT; ++w) s->slip_ratio[w] = c->car.wheels[w].slip_ratio;
+    s->contacts = c->step_contacts;
+    kerb_car_input none = kerb_default_input();
+    replay_html_sample(s, &c->car, input ? input : &none);
+    if (t > 0.0 && replay_laps_update(&c->laps, &c->car, t) != 0) return -1;
+    return 0;
+}
+
 static void write_csv_rows(FILE *f, double t, int count, const kerb_car_input *inputs) {
     for (int i = 0; i < count; ++i) {
         const race_car *c = &cars[i];
@@ -754,6 +791,11 @@ static int run(const race_setup *s, const kerb_track *track, const race_tape *ta
             goto done;
         }
         path_add(&cars[i]);
+        if (keep_samples &&
+            (replay_laps_start(&cars[i].laps, track, &cars[i].car, 0.0) != 0 || sample_add(&cars[i], 0.0, NULL) != 0)) {
+            fprintf(stderr, "kerb-race: out of memory for the page\n");
+            goto done;
+        }
     }
     if (csv) {
         fprintf(csv, "t,car,x,y,heading,vx,vy,throttle,brake,steer,gear,rpm,laps,distance,wall_contacts,car_contacts,"
@@ -790,9 +832,11 @@ static int run(const race_setup *s, const kerb_track *track, const race_tape *ta
             fprintf(stderr, "kerb-race: step %ld: %s\n", k, kerb_result_string(r));
             goto done;
         }
+        for (int i = 0; i < n; ++i) cars[i].step_contacts = 0;
         for (int h = 0; h < kerb_b2_world_hit_count(world); ++h) {
             const kerb_b2_hit hit = kerb_b2_world_hit(world, h);
             if (hit.car < 0 || hit.car >= n) continue;
+            ++cars[hit.car].step_contacts;
             if (hit.other_car < 0)
                 ++cars[hit.car].wall_contacts;
             else
@@ -815,6 +859,10 @@ static int run(const race_setup *s, const kerb_track *track, const race_tape *ta
                 }
             }
             if ((k + 1) % path_every == 0) path_add(c);
+            if (sample_add(c, t, &inputs[i]) != 0) {
+                fprintf(stderr, "kerb-race: out of memory for the page\n");
+                goto done;
+            }
         }
         if (csv) write_csv_rows(csv, t, n, inputs);
     }
@@ -836,7 +884,8 @@ done:
 }
 
 int main(int argc, char **argv) {
-    const char *track_arg = NULL, *out_path = NULL, *svg_path = NULL, *record_path = NULL, *replay_path = NULL;
+    const char *track_arg = NULL, *out_path = NULL, *svg_path = NULL, *html_path = NULL, *record_path = NULL,
+               *replay_path = NULL;
     const char *laps_text = NULL, *skill_text = NULL, *seed_text = NULL, *hz_text = NULL;
     static char car_args[MAX_CARS * 2][4300];
     char *car_list[MAX_CARS + 1];
@@ -877,6 +926,8 @@ int main(int argc, char **argv) {
             target = &out_path;
         else if (strcmp(argv[i], "--svg") == 0)
             target = &svg_path;
+        else if (strcmp(argv[i], "--html") == 0)
+            target = &html_path;
         else if (strcmp(argv[i], "--record") == 0)
             target = &record_path;
         else if (strcmp(argv[i], "--replay") == 0)
@@ -895,8 +946,8 @@ int main(int argc, char **argv) {
     const char *car_paths[MAX_CARS];
     if (replay_path) {
         if (track_arg || car_count || laps_text || skill_text || seed_text || hz_text || record_path) {
-            fprintf(stderr, "kerb-race: --replay takes the race from the recording: only --out and --svg go with "
-                            "it\n");
+            fprintf(stderr, "kerb-race: --replay takes the race from the recording: only --out, --svg and --html go "
+                            "with it\n");
             return 2;
         }
     } else {
@@ -962,8 +1013,9 @@ int main(int argc, char **argv) {
             inputs[input_count++] = car_paths[i];
         }
     }
-    const char *outputs[3] = {out_path, svg_path, record_path};
-    if (!kerb_demo_outputs_check("kerb-race", outputs, 3, inputs, input_count)) return 1;
+    const char *outputs[4] = {out_path, svg_path, html_path, record_path};
+    if (!kerb_demo_outputs_check("kerb-race", outputs, 4, inputs, input_count)) return 1;
+    keep_samples = html_path != NULL;
 
     const char *recording = NULL;
     if (replay_path) {
@@ -1001,48 +1053,54 @@ int main(int argc, char **argv) {
     }
 
     kerb_demo_outputs_clean_on_signal();
-    kerb_demo_output csv, svg, rec;
-    if (!kerb_demo_output_open(&csv, "kerb-race", out_path)) return 1;
-    if (!kerb_demo_output_open(&svg, "kerb-race", svg_path)) {
-        kerb_demo_output_discard(&csv);
-        return 1;
-    }
-    if (!kerb_demo_output_open(&rec, "kerb-race", record_path)) {
-        kerb_demo_output_discard(&csv);
-        kerb_demo_output_discard(&svg);
+    kerb_demo_output csv, svg, html, rec;
+    kerb_demo_output *const all[4] = {&csv, &svg, &html, &rec};
+    const char *const paths[4] = {out_path, svg_path, html_path, record_path};
+    for (int i = 0; i < 4; ++i) {
+        if (kerb_demo_output_open(all[i], "kerb-race", paths[i])) continue;
+        for (int j = 0; j < i; ++j) kerb_demo_output_discard(all[j]);
         return 1;
     }
     if (rec.f) write_recording_header(rec.f, &setup);
     unsigned long long checksum = 0;
     long steps = 0;
-    if (run(&setup, &track, recording ? &tape : NULL, rec.f, csv.f, &checksum, &steps) != 0) {
-        kerb_demo_output_discard(&csv);
-        kerb_demo_output_discard(&svg);
-        kerb_demo_output_discard(&rec);
-        return 1;
-    }
-    if (recording && checksum != tape.checksum) {
+    int ok = run(&setup, &track, recording ? &tape : NULL, rec.f, csv.f, &checksum, &steps) == 0;
+    if (ok && recording && checksum != tape.checksum) {
         /* Not the recorded race: say so, and keep no outputs of it. */
         print_results(&setup, &track, steps);
         printf("checksum 0x%016llx\n", checksum);
         fprintf(stderr, "kerb-race: %s: the replay ends with checksum 0x%016llx, the recording with 0x%016llx\n",
                 recording, checksum, tape.checksum);
-        kerb_demo_output_discard(&csv);
-        kerb_demo_output_discard(&svg);
-        return 1;
+        ok = 0;
     }
-    if (svg.f) write_svg(svg.f, &track, &setup);
+    if (ok && svg.f) write_svg(svg.f, &track, &setup);
+    if (ok && html.f) {
+        replay_html_car page[MAX_CARS];
+        char title[512];
+        snprintf(title, sizeof title, "kerb-race: %s, %d laps, %d cars", setup.track_name, setup.laps, setup.car_count);
+        for (int i = 0; i < setup.car_count; ++i) {
+            page[i].name = setup.car_name[i];
+            page[i].model = &cars[i].model;
+            page[i].samples = cars[i].samples;
+            page[i].count = cars[i].sample_count;
+            page[i].laps = &cars[i].laps;
+        }
+        if (replay_html_write(html.f, &track, page, setup.car_count, setup.hz, title) != 0) {
+            fprintf(stderr, "kerb-race: write error on %s\n", html.temp);
+            ok = 0;
+        }
+    }
     /* A failed commit leaves none of the later outputs behind either. */
-    if (!kerb_demo_output_commit(&csv, "kerb-race")) {
-        kerb_demo_output_discard(&svg);
-        kerb_demo_output_discard(&rec);
-        return 1;
+    for (int i = 0; i < 4; ++i) {
+        if (ok && kerb_demo_output_commit(all[i], "kerb-race")) continue;
+        ok = 0;
+        kerb_demo_output_discard(all[i]);
     }
-    if (!kerb_demo_output_commit(&svg, "kerb-race")) {
-        kerb_demo_output_discard(&rec);
-        return 1;
+    for (int i = 0; i < setup.car_count; ++i) {
+        free(cars[i].samples);
+        replay_laps_free(&cars[i].laps);
     }
-    if (!kerb_demo_output_commit(&rec, "kerb-race")) return 1;
+    if (!ok) return 1;
     print_results(&setup, &track, steps);
     printf("checksum 0x%016llx\n", checksum);
     free(tape.inputs);

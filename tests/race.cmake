@@ -20,4 +20,12 @@ if(TARGET kerb-race)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/park_six_race
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
   set_tests_properties(race_park_six_race PROPERTIES LABELS race TIMEOUT 600)
+  # The race's page: one file holding every car and the page's script.
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/race/html)
+  add_test(NAME race_ring_html
+           COMMAND sh -c "\"$0\" --track \"$1\" --car \"$2\" --laps 1 --html \"$3\" >/dev/null && grep -o '\"name\":\"[a-z0-9_.]*\"' \"$3\" | sort -u | tr '\\n' ' ' && grep -c '</html>' \"$3\""
+                   $<TARGET_FILE:kerb-race> ${PROJECT_SOURCE_DIR}/assets/tracks/kerb_ring.ini ${kerb_race_cars}
+                   ${CMAKE_CURRENT_BINARY_DIR}/race/html/race.html)
+  set_tests_properties(race_ring_html PROPERTIES LABELS race
+    PASS_REGULAR_EXPRESSION "corvette_c5.*golf_gti_mk4.*kart_kz2.* 1")
 endif()

@@ -21,6 +21,7 @@ kerb_library(kerb EXPORT_NAME kerb EXPORT_SET kerbTargets
   body.c
   track.c
   track_line.c
+  racing_line.c
   lap_timer.c
   driver.c
   report.c

@@ -56,3 +56,15 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/race.cmake)
 # Races: the track's line and progress along it, lap timing.
 kerb_add_test(test_track_line SOURCES test_track_line.c LIBS m)
 kerb_add_test(test_lap_timer SOURCES test_lap_timer.c LIBS m)
+
+# The racing line on an analytic circle and on every bundled car and track.
+if(TARGET kerb_io)
+  file(GLOB kerb_racing_line_cars ${PROJECT_SOURCE_DIR}/assets/cars/*.ini)
+  file(GLOB kerb_racing_line_tracks ${PROJECT_SOURCE_DIR}/assets/tracks/*.ini)
+  list(JOIN kerb_racing_line_cars "|" kerb_racing_line_cars)
+  list(JOIN kerb_racing_line_tracks "|" kerb_racing_line_tracks)
+  kerb_add_test(test_racing_line SOURCES test_racing_line.c LIBS kerb::io m)
+  target_compile_definitions(test_racing_line PRIVATE "KERB_RACING_LINE_CARS=\"${kerb_racing_line_cars}\""
+                             "KERB_RACING_LINE_TRACKS=\"${kerb_racing_line_tracks}\"")
+  set_tests_properties(test_racing_line PROPERTIES TIMEOUT 600)
+endif()

@@ -209,6 +209,35 @@ KERB_API int kerb_track_line_point_at(const kerb_track_line *line, double distan
 KERB_API int kerb_track_sector_at(const kerb_track_line *line, double distance);
 
 /* ------------------------------------------------------------------------ */
+/* Racing line                                                              */
+/* ------------------------------------------------------------------------ */
+
+/** Fills *out with a copy of the track whose line is a racing line: each
+ *  point moved along the input line's normal there, within its widths less
+ *  a clearance, to make least the integral of the squared second
+ *  derivative of its position by the input line's distance: the curvature
+ *  squared where the line is not stretched, so a minimum-curvature line
+ *  (wide into a corner, the apex, wide out). Measured by the input's
+ *  distance, a smaller circle bends less: a bend of constant radius is
+ *  taken on its inside.
+ *  The clearance is margin (m, >= 0) plus half the model's width, or margin
+ *  alone for a NULL model. The widths are changed so the track's edges stay
+ *  where they were; where the track is narrower than twice the clearance
+ *  the point goes to its middle. The start/finish stays at point 0 (moved
+ *  sideways with it) and each sector starts at the same place along the
+ *  track, at its new distance. The walls, zones and grid are copied as
+ *  they are, so a driver initialised with *out drives the racing line.
+ *  Deterministic (a fixed number of sweeps, coarse to fine); costs a few
+ *  milliseconds for the bundled tracks and allocates nothing. out may be
+ *  the track itself. Returns KERB_ERROR_NULL_ARGUMENT, KERB_ERROR_UNINITIALIZED
+ *  (no valid line, or a model never initialised), KERB_ERROR_INVALID_INPUT
+ *  (margin negative or not finite; *out untouched) or, should the moved
+ *  points come within 1 mm of each other, KERB_ERROR_INVALID_STATE with
+ *  out's line not valid. */
+KERB_API kerb_result kerb_track_racing_line(const kerb_track *track, const kerb_car_model *model, double margin,
+                                            kerb_track *out);
+
+/* ------------------------------------------------------------------------ */
 /* Lap and sector timing                                                    */
 /* ------------------------------------------------------------------------ */
 

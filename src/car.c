@@ -82,7 +82,7 @@ static void solve_wheels(const kerb_car *car, kerb_substep *st) {
         kerb_differential_solve(&st->differential, st->wi, &st->par, st->wo, st->transfer);
         const double end = driven_spin_after(m, st);
         passed = kerb_driveline_drive_limit_passed(full, limit, end);
-        if (fabs(end - limit) <= 1e-6 * fabs(limit) || hi - lo < 1e-9) break;
+        if (fabs(end - limit) <= 1e-4 * fabs(limit) || hi - lo < 1e-9) break;
         if (passed) {
             hi = share;
             end_hi = end;
@@ -95,7 +95,7 @@ static void solve_wheels(const kerb_car *car, kerb_substep *st) {
             side = -1;
         }
     }
-    if (passed && fabs(driven_spin_after(m, st) - limit) > 1e-6 * fabs(limit)) {
+    if (passed && fabs(driven_spin_after(m, st) - limit) > 1e-4 * fabs(limit)) {
         /* Not converged on the far side (the end spin can jump, where a
          * wheel's brake or the friction circle takes hold): the best share
          * short of the limit. */
@@ -231,7 +231,7 @@ static void substep_finish(const kerb_car *car, kerb_substep *st) {
         w->brake_torque = st->wi[i].brake_torque;
         w->surface_grip = st->surface_grip[i];
         w->surface_rolling = st->surface_rolling[i];
-        w->slide_speed = hypot(o->slide_long, o->slide_lat);
+        w->slide_speed = sqrt(o->slide_long * o->slide_long + o->slide_lat * o->slide_lat);
         w->skid = kerb_tyre_skid_intensity(o->combined_slip, w->slide_speed);
         w->rotation = car->wheels[i].rotation + h * w->spin;
         if (w->rotation >= 2.0 * KERB_PI || w->rotation < 0.0) {

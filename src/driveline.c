@@ -587,7 +587,8 @@ void kerb_wheels_solve(const kerb_wheel_solve_in in[KERB_WHEEL_COUNT], const ker
                                    u[1][2 * i + 1] * body_response[1] + u[2][2 * i + 1] * body_response[2];
         out[i].slide_long = out[i].spin * in[i].tyre->radius - v_long_after[i];
         out[i].slide_lat = v_lat_after;
-        out[i].combined_slip =
-            hypot(out[i].slip_ratio * in[i].inv_peak_ratio, v_lat_after * p[i].inv_vden * in[i].inv_tan_peak_angle);
+        const double sx_after = out[i].slip_ratio * in[i].inv_peak_ratio;
+        const double sy_after = v_lat_after * p[i].inv_vden * in[i].inv_tan_peak_angle;
+        out[i].combined_slip = sqrt(sx_after * sx_after + sy_after * sy_after);
     }
 }

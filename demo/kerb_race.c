@@ -48,7 +48,8 @@
 #define RECORDING_MAGIC "kerb-race-recording 1"
 
 static const char *const usage_text = "usage: kerb-race --track FILE --car FILE [--car FILE ...] [--laps N]\n"
-                                      "                 [--skill S[,S...]] [--seed N] [--hz N] [--out trajectory.csv]\n"
+                                      "                 [--skill S[,S...]] [--seed N] [--hz N] [--racing-line]\n"
+                                      "                 [--out trajectory.csv]\n"
                                       "                 [--svg race.svg] [--html race.html] [--record FILE]\n"
                                       "       kerb-race --replay FILE [--out trajectory.csv] [--svg race.svg]\n"
                                       "                 [--html race.html]\n"
@@ -74,6 +75,8 @@ static const char *const usage_text = "usage: kerb-race --track FILE --car FILE 
                                       "  --hz N            fixed steps per second, 10..10000 (default 60)\n"
                                       "  --out FILE        trajectory CSV: one row per car and step plus t = 0\n"
                                       "  --svg FILE        the track and each car's path in its colour\n"
+                                      "  --racing-line     the drivers follow a minimum-curvature line of their\n"
+                                      "                    car's (kerb_track_racing_line), not the track's own\n"
                                       "  --html FILE       a page that plays the race back (one file, works\n"
                                       "                    offline): every car on the track, laps and sectors\n"
                                       "  --record FILE     everything needed to rerun the race: the track and\n"
@@ -134,6 +137,11 @@ typedef struct race_car {
 
 /* Keep every step of every car for the page (--html). */
 static int keep_samples;
+/* Drivers follow a racing line of their car's (--racing-line), not the
+ * track's own line; lap timing stays on the track's. */
+static int racing_line;
+#define RACING_LINE_MARGIN 0.5 /* m, beyond half the car's width */
+static kerb_track driver_tracks[MAX_CARS];
 
 static race_car cars[MAX_CARS];
 
@@ -723,8 +731,16 @@ static int set_up(const race_setup *s, const char *recording, kerb_track *track)
             return 0;
         }
         const kerb_track_slot slot = track->grid[s->slot[i]];
+        const kerb_track *driven = track;
+        if (racing_line) {
+            if (kerb_track_racing_line(track, &c->model, RACING_LINE_MARGIN, &driver_tracks[i]) != KERB_OK) {
+                fprintf(stderr, "%s: no racing line for car %d on this track\n", where, i);
+                return 0;
+            }
+            driven = &driver_tracks[i];
+        }
         if (kerb_car_init(&c->car, &c->model, slot.position, slot.heading) != KERB_OK ||
-            kerb_driver_init(&c->driver, &c->model, track, s->skill[i], (uint64_t)s->driver_seed[i]) != KERB_OK ||
+            kerb_driver_init(&c->driver, &c->model, driven, s->skill[i], (uint64_t)s->driver_seed[i]) != KERB_OK ||
             kerb_lap_timer_init(&c->timer, NULL, track, slot.position, 0.0) != KERB_OK) {
             fprintf(stderr, "%s: cannot set up car %d\n", name, i);
             return 0;
@@ -910,6 +926,10 @@ int main(int argc, char **argv) {
                 return 2;
             }
             car_count += m;
+            continue;
+        }
+        if (strcmp(argv[i], "--racing-line") == 0) {
+            racing_line = 1;
             continue;
         }
         if (strcmp(argv[i], "--track") == 0)

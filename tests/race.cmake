@@ -20,6 +20,13 @@ if(TARGET kerb-race)
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/race/park_six_race
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/race_check.cmake)
   set_tests_properties(race_park_six_race PROPERTIES LABELS race TIMEOUT 600)
+  # On its racing line the C5 laps Kerb Park faster than on the track's own
+  # line (both on Box2D, no wall touched).
+  add_test(NAME race_park_racing_line_is_faster
+           COMMAND sh -c "a=$(\"$0\" --track \"$1\" --car \"$2\" --laps 1 | awk '$1 == 1 && $7 == \"s\" && $10 == 0 {print $6}'); b=$(\"$0\" --track \"$1\" --car \"$2\" --laps 1 --racing-line | awk '$1 == 1 && $7 == \"s\" && $10 == 0 {print $6}'); echo \"centre line $a s, racing line $b s\"; awk -v a=\"$a\" -v b=\"$b\" 'BEGIN { exit !(a > 0 && b > 0 && b < a) }'"
+                   $<TARGET_FILE:kerb-race> ${PROJECT_SOURCE_DIR}/assets/tracks/kerb_park.ini
+                   ${PROJECT_SOURCE_DIR}/assets/cars/corvette_c5.ini)
+  set_tests_properties(race_park_racing_line_is_faster PROPERTIES LABELS race)
   # The race's page: one file holding every car and the page's script.
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/race/html)
   add_test(NAME race_ring_html

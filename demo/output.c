@@ -144,6 +144,17 @@ static int free_slot(void) {
     return -1;
 }
 
+/* Blocks the signals whose handler removes the temporaries; *old gets the
+ * mask to restore. */
+static void block_cleanup_signals(sigset_t *old) {
+    sigset_t block;
+    sigemptyset(&block);
+    sigaddset(&block, SIGINT);
+    sigaddset(&block, SIGTERM);
+    sigaddset(&block, SIGHUP);
+    sigprocmask(SIG_BLOCK, &block, old);
+}
+
 int kerb_demo_output_open(kerb_demo_output *o, const char *program, const char *path) {
     memset(o, 0, sizeof *o);
     o->slot = -1;
@@ -157,12 +168,8 @@ int kerb_demo_output_open(kerb_demo_output *o, const char *program, const char *
         return 0;
     }
     /* Blocked while the handler's list and the file disagree. */
-    sigset_t block, old;
-    sigemptyset(&block);
-    sigaddset(&block, SIGINT);
-    sigaddset(&block, SIGTERM);
-    sigaddset(&block, SIGHUP);
-    sigprocmask(SIG_BLOCK, &block, &old);
+    sigset_t old;
+    block_cleanup_signals(&old);
     const int fd = mkstemp(o->temp); /* O_CREAT | O_EXCL, a name no one else has */
     if (fd >= 0) {
         open_temps[slot] = o->temp;
@@ -215,12 +222,8 @@ int kerb_demo_output_commit(kerb_demo_output *o, const char *program) {
         ok = 0;
     } else {
         /* Blocked so that the handler cannot remove the name once renamed. */
-        sigset_t block, old;
-        sigemptyset(&block);
-        sigaddset(&block, SIGINT);
-        sigaddset(&block, SIGTERM);
-        sigaddset(&block, SIGHUP);
-        sigprocmask(SIG_BLOCK, &block, &old);
+        sigset_t old;
+        block_cleanup_signals(&old);
         if (rename(o->temp, o->path) == 0) {
             forget(o);
         } else {

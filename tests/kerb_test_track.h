@@ -52,4 +52,36 @@ static inline void kt_stadium_line(kerb_track *t, double straight, double r, dou
     assert_int_equal(kerb_track_line_update(&t->line), KERB_OK);
 }
 
+/* Whether segments ab and cd cross (or touch). */
+static inline int kt_segments_cross(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c, kerb_vec2 d) {
+    const double d1 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+    const double d2 = (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x);
+    const double d3 = (d.x - c.x) * (a.y - c.y) - (d.y - c.y) * (a.x - c.x);
+    const double d4 = (d.x - c.x) * (b.y - c.y) - (d.y - c.y) * (b.x - c.x);
+    return d1 * d2 <= 0.0 && d3 * d4 <= 0.0;
+}
+
+/* Whether the car's box, grown by 5 cm, crosses a wall edge: contact on
+ * either integrator (Box2D keeps the box out of the wall, so it touches). */
+static inline int kt_touches_wall(const kerb_track *track, const kerb_car *car) {
+    const double hl = 0.5 * car->model->def.body.length + 0.05, hw = 0.5 * car->model->def.body.width + 0.05;
+    const double c = cos(car->body.heading), s = sin(car->body.heading);
+    kerb_vec2 corner[4];
+    const double sx[4] = {1, 1, -1, -1}, sy[4] = {1, -1, -1, 1};
+    for (int k = 0; k < 4; ++k) {
+        corner[k].x = car->body.position.x + c * sx[k] * hl - s * sy[k] * hw;
+        corner[k].y = car->body.position.y + s * sx[k] * hl + c * sy[k] * hw;
+    }
+    for (int w = 0; w < track->wall_count; ++w) {
+        const kerb_track_span sp = track->walls[w].span;
+        const int edges = track->walls[w].closed ? sp.count : sp.count - 1;
+        for (int e = 0; e < edges; ++e) {
+            const kerb_vec2 a = track->points[sp.first + e], b = track->points[sp.first + (e + 1) % sp.count];
+            for (int k = 0; k < 4; ++k)
+                if (kt_segments_cross(a, b, corner[k], corner[(k + 1) % 4])) return 1;
+        }
+    }
+    return 0;
+}
+
 #endif

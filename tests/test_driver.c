@@ -3,7 +3,7 @@
  * integrators without touching a wall, on the asphalt, within 10 % of the
  * lap-time estimate; the same twice; recovery from a spin and from a wall;
  * traffic. */
-#include "kerb_test.h"
+#include "kerb_test_track.h"
 
 #include "kerb/kerb_box2d.h"
 #include "kerb/kerb_driver.h"
@@ -62,37 +62,6 @@ static kerb_car_model load_model(int c) {
 static const char *base_name(const char *path) {
     const char *s = strrchr(path, '/');
     return s ? s + 1 : path;
-}
-
-/* Whether the car's box, grown by 5 cm, crosses a wall edge: contact on
- * either integrator (Box2D keeps the box out of the wall, so it touches). */
-static int segments_cross(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c, kerb_vec2 d) {
-    const double d1 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    const double d2 = (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x);
-    const double d3 = (d.x - c.x) * (a.y - c.y) - (d.y - c.y) * (a.x - c.x);
-    const double d4 = (d.x - c.x) * (b.y - c.y) - (d.y - c.y) * (b.x - c.x);
-    return d1 * d2 <= 0.0 && d3 * d4 <= 0.0;
-}
-
-static int touches_wall(const kerb_track *track, const kerb_car *car) {
-    const double hl = 0.5 * car->model->def.body.length + 0.05, hw = 0.5 * car->model->def.body.width + 0.05;
-    const double c = cos(car->body.heading), s = sin(car->body.heading);
-    kerb_vec2 corner[4];
-    const double sx[4] = {1, 1, -1, -1}, sy[4] = {1, -1, -1, 1};
-    for (int k = 0; k < 4; ++k) {
-        corner[k].x = car->body.position.x + c * sx[k] * hl - s * sy[k] * hw;
-        corner[k].y = car->body.position.y + s * sx[k] * hl + c * sy[k] * hw;
-    }
-    for (int w = 0; w < track->wall_count; ++w) {
-        const kerb_track_span sp = track->walls[w].span;
-        const int edges = track->walls[w].closed ? sp.count : sp.count - 1;
-        for (int e = 0; e < edges; ++e) {
-            const kerb_vec2 a = track->points[sp.first + e], b = track->points[sp.first + (e + 1) % sp.count];
-            for (int k = 0; k < 4; ++k)
-                if (segments_cross(a, b, corner[k], corner[(k + 1) % 4])) return 1;
-        }
-    }
-    return 0;
 }
 
 /* One AI car (or two) driven on a track. */
@@ -154,7 +123,7 @@ static run_result drive_laps(const kerb_car_model *model, const kerb_track *trac
             ++res.wheel_steps;
             if (types[w] == KERB_SURFACE_ASPHALT || types[w] == KERB_SURFACE_KERB) ++res.on_surface;
         }
-        if (touches_wall(track, &car)) ++res.wall_contacts;
+        if (kt_touches_wall(track, &car)) ++res.wall_contacts;
         const int before = timer.laps;
         assert_int_equal(kerb_lap_timer_update_car(&timer, track, &car, (double)k / HZ, NULL), KERB_OK);
         if (timer.laps > before && timer.laps <= 4) res.lap_time[timer.laps - 1] = timer.last_lap;

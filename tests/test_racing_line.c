@@ -4,7 +4,7 @@
  * integral falls, the sectors stay in place, and every bundled car laps
  * every bundled track quicker on it than on the centreline, both in the
  * lap-time estimate and driven, on the asphalt and clear of the walls. */
-#include "kerb_test.h"
+#include "kerb_test_track.h"
 
 #include "kerb/kerb_driver.h"
 #include "kerb/kerb_io.h"
@@ -158,37 +158,6 @@ static void bundled_tracks_stay_within_their_widths(void **state) {
     }
 }
 
-/* Same wall test as tests/test_driver.c: the car's box, grown by 5 cm,
- * crossing a wall edge. */
-static int segments_cross(kerb_vec2 a, kerb_vec2 b, kerb_vec2 c, kerb_vec2 d) {
-    const double d1 = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-    const double d2 = (b.x - a.x) * (d.y - a.y) - (b.y - a.y) * (d.x - a.x);
-    const double d3 = (d.x - c.x) * (a.y - c.y) - (d.y - c.y) * (a.x - c.x);
-    const double d4 = (d.x - c.x) * (b.y - c.y) - (d.y - c.y) * (b.x - c.x);
-    return d1 * d2 <= 0.0 && d3 * d4 <= 0.0;
-}
-
-static int touches_wall(const kerb_track *track, const kerb_car *car) {
-    const double hl = 0.5 * car->model->def.body.length + 0.05, hw = 0.5 * car->model->def.body.width + 0.05;
-    const double c = cos(car->body.heading), s = sin(car->body.heading);
-    kerb_vec2 corner[4];
-    const double sx[4] = {1, 1, -1, -1}, sy[4] = {1, -1, -1, 1};
-    for (int k = 0; k < 4; ++k) {
-        corner[k].x = car->body.position.x + c * sx[k] * hl - s * sy[k] * hw;
-        corner[k].y = car->body.position.y + s * sx[k] * hl + c * sy[k] * hw;
-    }
-    for (int w = 0; w < track->wall_count; ++w) {
-        const kerb_track_span sp = track->walls[w].span;
-        const int edges = track->walls[w].closed ? sp.count : sp.count - 1;
-        for (int e = 0; e < edges; ++e) {
-            const kerb_vec2 a = track->points[sp.first + e], b = track->points[sp.first + (e + 1) % sp.count];
-            for (int k = 0; k < 4; ++k)
-                if (segments_cross(a, b, corner[k], corner[(k + 1) % 4])) return 1;
-        }
-    }
-    return 0;
-}
-
 typedef struct lap_run {
     int laps;
     double flying_lap;            /* the second lap (s) */
@@ -219,7 +188,7 @@ static lap_run drive(const kerb_car_model *model, const kerb_track *track) {
             ++res.wheel_steps;
             if (types[w] == KERB_SURFACE_ASPHALT || types[w] == KERB_SURFACE_KERB) ++res.on_surface;
         }
-        if (touches_wall(track, &car)) ++res.wall_contacts;
+        if (kt_touches_wall(track, &car)) ++res.wall_contacts;
         assert_int_equal(kerb_lap_timer_update_car(&timer, track, &car, (double)k / HZ, NULL), KERB_OK);
         if (timer.laps == 2) res.flying_lap = timer.last_lap;
     }
